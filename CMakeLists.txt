@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(ofc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")  # no -DNDEBUG: asserts guard programming errors and cost nothing measurable here
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OFC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OFC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Debian 12 packages only (scripts/install_deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED)
+
+# The library: every concept under src/, the CLI a thin layer over it.
+file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
+  src/math/*.cpp src/systems/*.cpp src/trajectory/*.cpp src/controllers/*.cpp
+  src/sensors/*.cpp src/simulation/*.cpp src/stability/*.cpp src/tuning/*.cpp src/io/*.cpp)
+add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
+target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(ofc_core PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(ofc_core PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  nlohmann_json::nlohmann_json NLopt::nlopt)
+
+file(GLOB OFC_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(ofc ${OFC_CLI_SOURCES})
+target_compile_options(ofc PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(ofc PRIVATE ofc_core CLI11::CLI11)
+
+if(OFC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(orocos_kdl REQUIRED)  # independent cross-check of the robot model, tests only
+  file(GLOB_RECURSE OFC_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  add_executable(ofc_tests ${OFC_TEST_SOURCES})
+  target_include_directories(ofc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
+  target_compile_definitions(ofc_tests PRIVATE
+    OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+    OFC_BINARY="$<TARGET_FILE:ofc>")
+  add_dependencies(ofc_tests ofc)
+  include(GoogleTest)
+  gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+if(OFC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB OFC_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(OFC_BENCH_SOURCES)
+    add_executable(ofc_bench ${OFC_BENCH_SOURCES})
+    target_compile_definitions(ofc_bench PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_link_libraries(ofc_bench PRIVATE ofc_core benchmark::benchmark benchmark::benchmark_main)
+  endif()
+endif()

@@ -1,0 +1,28 @@
+/// ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "io/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
+  app.require_subcommand(1);
+  ofc::cli::SimulateOptions simulate;
+  ofc::cli::add_simulate(app, simulate);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (app.got_subcommand("simulate")) return ofc::cli::run_simulate(simulate);
+  } catch (const ofc::io::InputError& e) {
+    std::cerr << "ofc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ofc: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,53 @@
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "io/output_file.hpp"
+#include "simulation/setup.hpp"
+
+namespace ofc::cli {
+
+void add_simulate(CLI::App& app, SimulateOptions& opt) {
+  auto* sub = app.add_subcommand("simulate", "Run one closed-loop simulation of a scenario (SPEC 3, 5)");
+  sub->add_option("scenario", opt.scenario, "Scenario JSON file")->required();
+  sub->add_option("--csv", opt.csv, "Time histories (default: results/<name>.csv)");
+  sub->add_option("--metrics", opt.metrics, "Write the run's metrics as JSON to this file");
+  sub->add_flag("--stats", opt.stats, "Print integrator steps, RHS evaluations and in-process time");
+  sub->add_flag("-q,--quiet", opt.quiet, "Print nothing but errors");
+}
+
+namespace {
+nlohmann::json metrics_json(const simulation::RunResult& r) {
+  const auto& m = r.metrics;
+  nlohmann::json j;
+  if (m.has_position) {
+    j["rms_pos"] = m.rms_pos;
+    j["max_pos"] = m.max_pos;
+  }
+  j["rms_att"] = m.rms_att;
+  j["max_att"] = m.max_att;
+  j["chatter"] = m.chatter;
+  j["status"] = r.status;
+  return j;
+}
+}  // namespace
+
+int run_simulate(const SimulateOptions& opt) {
+  const io::Scenario sc = io::load_scenario(opt.scenario);
+  for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
+  const simulation::RunResult r = simulation::simulate(sc);
+  const std::string csv = opt.csv.empty() ? "results/" + sc.name + ".csv" : opt.csv;
+  io::write_csv(csv, r.columns, r.data);
+  const nlohmann::json m = metrics_json(r);
+  if (!opt.metrics.empty()) io::write_atomically(opt.metrics, [&](std::ostream& o) { o << m.dump(2) << "\n"; });
+  if (!opt.quiet) {
+    std::cout << sc.name << ": " << r.status << ", " << r.row_count() << " rows -> " << csv << "\n" << m.dump() << "\n";
+  }
+  if (opt.stats) {
+    std::cout << "stats: samples " << r.samples << ", steps " << r.stats.steps << ", rhs_evals " << r.stats.rhs_evals
+              << ", reinits " << r.stats.reinits << ", in-process time " << r.seconds * 1e3 << " ms\n";
+  }
+  return r.ok() ? 0 : 1;
+}
+
+}  // namespace ofc::cli

@@ -1,0 +1,63 @@
+#include "controllers/passivity.hpp"
+
+namespace ofc::controllers {
+
+Passivity::Passivity(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
+                     VelocitySource source, double filter_tau)
+    : model_(model), motion_(motion), gains_(std::move(gains)), estimator_(model, source, filter_tau),
+      L_(model.layout()), point_(model.make_point()) {}
+
+const double* Passivity::prepare(double t, const double* y) {
+  motion_.evaluate(t, d_);
+  // The estimator works on coordinates whose quaternions sit in the hemisphere of Q_d, which
+  // moves continuously: a sign flip between samples would make the filter see a jump of 2.
+  const int nc = model_.coordinate_count();
+  for (int j = 0; j < nc; ++j) y_aligned_[j] = y[j];
+  model_.align_coordinates(y_aligned_, d_.X_d);
+  model_.configuration(y_aligned_, X_);
+  for (int i = 0; i < L_.l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
+  return y_aligned_;
+}
+
+void Passivity::init(double t0, const double* y0, double* xc) { estimator_.init(prepare(t0, y0), xc); }
+
+void Passivity::control_law(Vec& u) {
+  const int n = L_.n, l = L_.l, p = L_.p();
+  const Gains& G = gains_;
+  ErrorTerms e_d;
+  error_between(X_, d_.X_d, L_, e_d);  // (11)
+  Vec v_d, a_d;
+  desired_velocity(d_, X_, L_, v_d, a_d);
+  const Vec v_r = v_d + G.Lambda_d.cwiseProduct(e_d.e);
+
+  // de_d/dt at v^: for Q~_d = Q^-1 * Q_d the relative rate in the body frame is w_d - w^ (A5).
+  Vec e_d_dot(p), S_O_v_d(p);
+  e_d_dot.head(n) = d_.x_dot - v_hat_.head(n);
+  S_O_v_d.head(n).setZero();
+  for (int i = 0; i < l; ++i) {
+    const int o = n + 3 * i;
+    const Vector3d w_d = v_d.segment<3>(o);
+    const Vector3d w_tilde = w_d - v_hat_.segment<3>(o);
+    e_d_dot.segment<3>(o) = propagation(e_d.Q_err[i], w_tilde).eps;  // (A5)
+    S_O_v_d.segment<3>(o) = w_tilde.cross(w_d);                       // S_O(w~_d) v_d (9)
+  }
+  const Vec v_r_dot = a_d + S_O_v_d + G.Lambda_d.cwiseProduct(e_d_dot);
+
+  model_.evaluate(y_aligned_, *point_);
+  Mat C;
+  model_.C(*point_, v_hat_, C);
+  u = point_->M * v_r_dot + C * v_r + G.Kv.cwiseProduct(v_r - v_hat_) + G.Kp.cwiseProduct(e_d.e) + point_->g;  // (37)/(42)
+}
+
+void Passivity::sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
+                       double* xc_next) {
+  estimator_.sample(T, prepare(t, y), v_true, xc, v_hat_, xc_next);
+  control_law(u);
+}
+
+void Passivity::derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) {
+  estimator_.derivative(prepare(t, y), v_true, xc, v_hat_, xc_dot);
+  control_law(u);
+}
+
+}  // namespace ofc::controllers

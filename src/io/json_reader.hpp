@@ -1,0 +1,61 @@
+#pragma once
+/// A strict, path-aware view of a JSON document: every accessor either returns a value of the
+/// expected shape or throws InputError naming the file, the dotted key path and what was expected.
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/input_error.hpp"
+#include "math/types.hpp"
+
+namespace ofc::io {
+
+using nlohmann::json;
+
+/// Parse a JSON file; throws InputError for an unreadable file or a syntax error.
+json read_json_file(const std::string& path);
+
+class JsonNode {
+ public:
+  JsonNode(const json& j, std::string file, std::string path = "") : j_(&j), file_(std::move(file)), path_(std::move(path)) {}
+
+  const json& raw() const { return *j_; }
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+
+  bool has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
+  JsonNode operator[](const std::string& key) const;  ///< required key
+  JsonNode operator[](std::size_t index) const;        ///< array element
+  std::optional<JsonNode> get(const std::string& key) const;
+  /// Every key of this object must be among `known` (SPEC 6: an unknown key is an error).
+  void only_keys(std::initializer_list<const char*> known) const;
+
+  bool is_number() const { return j_->is_number(); }
+  bool is_string() const { return j_->is_string(); }
+  bool is_array() const { return j_->is_array(); }
+  bool is_object() const { return j_->is_object(); }
+  std::size_t size() const;  ///< array length (throws if not an array)
+
+  double number() const;
+  double positive() const;      ///< > 0
+  double non_negative() const;  ///< >= 0
+  long integer() const;
+  bool boolean() const;
+  std::string string() const;
+  std::string one_of(std::initializer_list<const char*> choices) const;
+  std::vector<double> numbers() const;  ///< array of numbers
+  std::vector<double> numbers(std::size_t n) const;  ///< array of exactly n numbers
+  Vector3d vector3() const;
+  Matrix3d matrix3() const;  ///< 3x3 array of arrays
+
+  [[noreturn]] void fail(const std::string& expected) const;
+
+ private:
+  const json* j_;
+  std::string file_;
+  std::string path_;
+};
+
+}  // namespace ofc::io

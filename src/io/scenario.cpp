@@ -1,0 +1,285 @@
+#include "io/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <Eigen/Cholesky>
+
+namespace ofc::io {
+
+namespace {
+
+std::string resolve(const std::string& dir, const std::string& p) {
+  const std::filesystem::path path(p);
+  return path.is_absolute() ? p : (std::filesystem::path(dir) / path).lexically_normal().string();
+}
+
+Matrix3d inertia(const JsonNode& node) {
+  Matrix3d I;
+  if (node.is_array() && node.size() == 3 && node[0].is_number()) {
+    const Vector3d d = node.vector3();
+    I = d.asDiagonal();
+  } else if (node.is_array() && node.size() == 3) {
+    I = node.matrix3();
+  } else {
+    node.fail("a diagonal [Ixx, Iyy, Izz] or a 3x3 array");
+  }
+  Eigen::LLT<Matrix3d> llt(I);
+  if ((I - I.transpose()).norm() > 1e-12 * I.norm() || llt.info() != Eigen::Success)
+    node.fail("a symmetric positive-definite inertia");
+  return I;
+}
+
+Quaternion quaternion(const JsonNode& node) {
+  const auto v = node.numbers(4);
+  Quaternion q(v[0], Vector3d(v[1], v[2], v[3]));
+  if (std::abs(q.norm() - 1.0) > 1e-3) node.fail("a unit quaternion [eta, e1, e2, e3] (norm within 1e-3 of 1)");
+  return q.normalized();
+}
+
+/// A list with one entry per body; a single bare entry is accepted (SPEC 6).
+template <class F>
+auto per_body(const JsonNode& node, F&& one) -> std::vector<decltype(one(node))> {
+  std::vector<decltype(one(node))> out;
+  if (!node.is_array()) node.fail("a list with one entry per body");
+  if (node.size() > 0 && node[0].is_number()) {
+    out.push_back(one(node));
+    return out;
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(one(node[i]));
+  return out;
+}
+
+SystemSpec parse_system(const JsonNode& node, const std::string& dir, bool is_controller_model, const std::string& type_hint) {
+  SystemSpec s;
+  s.key = node.path();
+  s.type = is_controller_model && !node.has("type") ? type_hint : node["type"].one_of({"rigid_body", "rigid_bodies", "manipulator"});
+  if (is_controller_model && s.type != type_hint) node["type"].fail("the plant's type \"" + type_hint + "\"");
+  if (s.type == "rigid_body") {
+    node.only_keys({"type", "inertia"});
+    s.bodies.push_back({inertia(node["inertia"]), 1.0, false});
+  } else if (s.type == "rigid_bodies") {
+    node.only_keys({"type", "bodies", "translation"});
+    if (const auto t = node.get("translation")) s.translation = t->boolean();
+    const JsonNode bodies = node["bodies"];
+    if (bodies.size() == 0) bodies.fail("a non-empty array of bodies");
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const JsonNode b = bodies[i];
+      b.only_keys({"inertia", "mass"});
+      BodySpec spec{inertia(b["inertia"]), 1.0, false};
+      if (const auto m = b.get("mass")) {
+        spec.mass = m->positive();
+        spec.mass_given = true;
+      } else if (s.translation) {
+        b["mass"];  // throws: required with translation
+      }
+      s.bodies.push_back(spec);
+    }
+  } else {
+    node.only_keys({"type", "model", "friction"});
+    if (is_controller_model && !node.has("model")) {
+      s.model_path.clear();  // same model file as the plant
+    } else {
+      s.model_path = resolve(dir, node["model"].string());
+    }
+    if (const auto f = node.get("friction")) {
+      if (!(f->is_string() && f->string() == "none") && !f->is_object()) f->fail("\"none\" or a friction object");
+      s.friction = f->raw();
+    }
+  }
+  return s;
+}
+
+GainSpec parse_gain(const JsonNode& node) {
+  GainSpec g;
+  g.given = true;
+  g.key = node.path();
+  if (node.is_number()) {
+    g.value = node.positive();
+    return g;
+  }
+  if (!node.is_object()) node.fail("a positive number or {\"position\": ..., \"attitude\": ...}");
+  node.only_keys({"position", "attitude"});
+  g.scalar = false;
+  auto values = [](const JsonNode& n) {
+    std::vector<double> v;
+    if (n.is_number()) return std::vector<double>{n.positive()};
+    for (std::size_t i = 0; i < n.size(); ++i) v.push_back(n[i].positive());
+    if (v.empty()) n.fail("a positive number or a non-empty array of positive numbers");
+    return v;
+  };
+  if (const auto p = node.get("position")) g.position = values(*p);
+  if (const auto a = node.get("attitude")) g.attitude = values(*a);
+  return g;
+}
+
+ControllerSpec parse_controller(const JsonNode& node) {
+  ControllerSpec c;
+  c.type = node["type"].one_of({"output_feedback", "passivity"});
+  if (c.type == "output_feedback") {
+    node.only_keys({"type", "Kp", "Kv", "Lambda_d", "Lp", "Lv", "Lambda_e", "initial_velocity_estimate"});
+    c.Lp = parse_gain(node["Lp"]);
+    c.Lv = parse_gain(node["Lv"]);
+    c.Lambda_e = parse_gain(node["Lambda_e"]);
+    if (const auto v = node.get("initial_velocity_estimate")) c.initial_velocity_estimate = v->numbers();
+  } else {
+    node.only_keys({"type", "velocity", "filter_tau", "Kp", "Kv", "Lambda_d"});
+    c.velocity = node["velocity"].one_of({"true", "quaternion_filter", "difference"});
+    if (c.velocity == "quaternion_filter") c.filter_tau = node["filter_tau"].positive();
+    else if (node.has("filter_tau")) node["filter_tau"].positive();
+  }
+  c.Kp = parse_gain(node["Kp"]);
+  c.Kv = parse_gain(node["Kv"]);
+  c.Lambda_d = parse_gain(node["Lambda_d"]);
+  return c;
+}
+
+TrajectorySpec parse_trajectory(const JsonNode& node) {
+  node.only_keys({"duration", "attitude", "position"});
+  TrajectorySpec t;
+  t.duration = node["duration"].positive();
+  if (const auto att = node.get("attitude")) {
+    for (std::size_t i = 0; i < att->size(); ++i) {
+      const JsonNode a = (*att)[i];
+      a.only_keys({"start", "axis", "angle"});
+      AttitudeSpec s;
+      if (const auto st = a.get("start")) s.start = quaternion(*st);
+      s.axis = a["axis"].vector3();
+      if (!(s.axis.norm() > 1e-12)) a["axis"].fail("a non-zero axis");
+      s.angle = a["angle"].number();
+      t.attitude.push_back(s);
+    }
+  }
+  if (const auto pos = node.get("position")) {
+    pos->only_keys({"start", "displacement"});
+    if (const auto st = pos->get("start")) t.position_start = st->numbers();
+    t.displacement = (*pos)["displacement"].numbers();
+  }
+  return t;
+}
+
+InitialSpec parse_initial(const JsonNode& node, bool manipulator) {
+  InitialSpec s;
+  if (manipulator) {
+    node.only_keys({"q", "qdot"});
+    if (const auto q = node.get("q")) s.q = q->numbers(6);
+    if (const auto qd = node.get("qdot")) s.qdot = qd->numbers(6);
+    return s;
+  }
+  node.only_keys({"attitude", "attitude_error", "position", "velocity", "linear_velocity"});
+  if (node.has("attitude") && node.has("attitude_error"))
+    node["attitude_error"].fail("either `attitude` or `attitude_error`, not both");
+  if (const auto a = node.get("attitude")) s.attitude = per_body(*a, [](const JsonNode& n) { return quaternion(n); });
+  if (const auto a = node.get("attitude_error"))
+    s.attitude_error = per_body(*a, [](const JsonNode& n) {
+      const Vector3d e = n.vector3();
+      if (!(e.norm() < 1.0)) n.fail("a quaternion vector part with norm below 1 (eta~_d(0) > 0)");
+      return e;
+    });
+  auto vec3 = [](const JsonNode& n) { return n.vector3(); };
+  if (const auto p = node.get("position")) s.position = per_body(*p, vec3);
+  if (const auto v = node.get("velocity")) s.velocity = per_body(*v, vec3);
+  if (const auto v = node.get("linear_velocity")) s.linear_velocity = per_body(*v, vec3);
+  return s;
+}
+
+SensorSpec parse_sensor(const JsonNode& node) {
+  node.only_keys({"noise_power", "noise_std", "bits", "range", "seed"});
+  SensorSpec s;
+  s.present = true;
+  if (node.has("noise_power") && node.has("noise_std")) node["noise_std"].fail("either `noise_power` or `noise_std`, not both");
+  if (const auto p = node.get("noise_power")) s.noise_power = p->non_negative();
+  if (const auto sd = node.get("noise_std")) {
+    if (sd->is_number()) s.noise_std = {sd->non_negative()};
+    else for (std::size_t i = 0; i < sd->size(); ++i) s.noise_std.push_back((*sd)[i].non_negative());
+  }
+  if (const auto b = node.get("bits")) {
+    auto one = [](const JsonNode& n) {
+      const long v = n.integer();
+      if (v < 0 || v > 52) n.fail("a number of bits between 0 and 52");
+      return v;
+    };
+    if (b->is_number()) s.bits = {one(*b)};
+    else for (std::size_t i = 0; i < b->size(); ++i) s.bits.push_back(one((*b)[i]));
+  }
+  if (const auto r = node.get("range")) {
+    auto one = [](const JsonNode& n) {
+      const auto v = n.numbers(2);
+      if (!(v[1] > v[0])) n.fail("a range [lo, hi] with hi > lo");
+      return std::make_pair(v[0], v[1]);
+    };
+    if (r->size() > 0 && (*r)[0].is_number()) s.ranges = {one(*r)};
+    else for (std::size_t i = 0; i < r->size(); ++i) s.ranges.push_back(one((*r)[i]));
+  }
+  if (const auto seed = node.get("seed")) {
+    const long v = seed->integer();
+    if (v < 0) seed->fail("a non-negative integer seed");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
+  return s;
+}
+
+SimulationSpec parse_simulation(const JsonNode& node) {
+  node.only_keys({"integrator", "method", "order", "t_final", "rtol", "atol", "log_every", "log_period",
+                  "min_singular_value", "max_step"});
+  SimulationSpec s;
+  if (const auto v = node.get("integrator")) s.integrator = v->one_of({"cvode", "arkode_erk"});
+  if (const auto v = node.get("method")) s.method = v->one_of({"adams", "bdf"});
+  if (const auto v = node.get("order")) {
+    const long o = v->integer();
+    if (o < 2 || o > 8) v->fail("an explicit Runge-Kutta order between 2 and 8");
+    s.order = static_cast<int>(o);
+  }
+  if (const auto v = node.get("t_final")) s.t_final = v->positive();
+  if (const auto v = node.get("rtol")) s.rtol = v->positive();
+  if (const auto v = node.get("atol")) s.atol = v->positive();
+  if (const auto v = node.get("log_every")) {
+    const long k = v->integer();
+    if (k < 1) v->fail("a positive integer");
+    s.log_every = static_cast<int>(k);
+  }
+  if (const auto v = node.get("log_period")) s.log_period = v->positive();
+  if (const auto v = node.get("min_singular_value")) s.min_singular_value = v->non_negative();
+  if (const auto v = node.get("max_step")) s.max_step = v->non_negative();
+  return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const json& document, const std::string& file) {
+  Scenario sc;
+  sc.file = file;
+  sc.dir = std::filesystem::path(file).parent_path().string();
+  sc.document = document;
+  const JsonNode root(document, file);
+  root.only_keys({"name", "description", "system", "controller_model", "trajectory", "initial", "controller",
+                  "sampling", "sensor", "simulation"});
+  sc.name = root["name"].string();
+  if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
+  if (const auto d = root.get("description")) sc.description = d->string();
+  sc.system = parse_system(root["system"], sc.dir, false, "");
+  if (const auto cm = root.get("controller_model")) sc.controller_model = parse_system(*cm, sc.dir, true, sc.system.type);
+  sc.trajectory = parse_trajectory(root["trajectory"]);
+  const bool manipulator = sc.system.type == "manipulator";
+  if (const auto init = root.get("initial")) sc.initial = parse_initial(*init, manipulator);
+  sc.controller = parse_controller(root["controller"]);
+  if (const auto smp = root.get("sampling")) {
+    smp->only_keys({"period"});
+    sc.period = (*smp)["period"].non_negative();
+  }
+  if (const auto sen = root.get("sensor")) {
+    sc.sensor = parse_sensor(*sen);
+    if (sc.period == 0.0) {
+      sc.sensor.present = false;
+      sc.warnings.push_back(file + ": sensor: ignored in continuous time (sampling.period = 0): exact measurements");
+    }
+  }
+  if (const auto sim = root.get("simulation")) sc.simulation = parse_simulation(*sim);
+  if (sc.controller.velocity == "difference" && sc.period == 0.0)
+    root["controller"]["velocity"].fail("`true` or `quaternion_filter` in continuous time (`difference` needs sampling.period > 0)");
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path) { return parse_scenario(read_json_file(path), path); }
+
+}  // namespace ofc::io

@@ -1,0 +1,208 @@
+#include "simulation/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "controllers/lyapunov.hpp"
+#include "controllers/output_feedback.hpp"
+
+namespace ofc::simulation {
+
+namespace {
+
+std::string at_time(const std::string& what, double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << what << " at t=" << t;
+  return os.str();
+}
+
+/// Everything the logger and the RHS share for one run. Allocated once.
+class Runner {
+ public:
+  Runner(ClosedLoop& loop, const LoopOptions& opt)
+      : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()), nc_(plant_.coordinate_count()),
+        ns_(plant_.state_size()), na_(plant_.actuator_count()), nx_(loop.controller->state_size()),
+        of_(dynamic_cast<controllers::OutputFeedback*>(loop.controller)), point_(plant_.make_point()),
+        metrics_(L_.n > 0) {
+    result_.columns = csv_columns(plant_, of_ != nullptr);
+  }
+
+  RunResult run() {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      if (opt_.T > 0.0) run_sampled(); else run_continuous();
+    } catch (const IntegrationError& e) {
+      result_.status = at_time(std::string("integrator failure (") + e.what() + ")", e.t());
+    }
+    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result_.metrics = metrics_.result();
+    return std::move(result_);
+  }
+
+ private:
+  // -- sampled data ---------------------------------------------------------------------------
+  static void sampled_rhs(double t, const double* s, double* s_dot, void* self) {
+    auto* r = static_cast<Runner*>(self);
+    r->plant_.rhs(t, s, r->c_, s_dot);  // c_ held over the sample (zero-order hold)
+  }
+
+  void run_sampled() {
+    const double T = opt_.T;
+    const long K = static_cast<long>(std::floor(opt_.t_final / T * (1.0 + 1e-9)));
+    result_.data.reserve(static_cast<std::size_t>(K / opt_.log_every + 1) * result_.columns.size());
+    OdeIntegrator integrator(ns_, &Runner::sampled_rhs, this, opt_.integrator);
+    double s[kMaxState], xc[2 * kMaxState], xc_next[2 * kMaxState], y[kMaxState];
+    for (int j = 0; j < ns_; ++j) s[j] = loop_.s0(j);
+    plant_.normalise(s);
+    measure(s, y);
+    loop_.controller->init(0.0, y, xc);
+    Vec u;
+    for (long k = 0;; ++k) {
+      const double t = static_cast<double>(k) * T;
+      if (k > 0) measure(s, y);
+      plant_.velocity(s, v_);
+      loop_.controller->sample(t, T, y, v_, xc, u, xc_next);
+      plant_.actuator_command(y, u, c_);
+      ++result_.samples;
+      if (!check(t, s, y, u)) return;
+      metrics_.add_command(c_, na_);
+      if (k % opt_.log_every == 0) log_row(t, s, xc, u);
+      if (k == K) break;
+      integrator.reset(t, s);
+      integrator.advance_to(static_cast<double>(k + 1) * T, s);
+      plant_.normalise(s);
+      result_.stats = integrator.stats();
+      for (int j = 0; j < nx_; ++j) xc[j] = xc_next[j];
+    }
+    result_.stats = integrator.stats();
+  }
+
+  // -- continuous time ------------------------------------------------------------------------
+  static void continuous_rhs(double t, const double* w, double* w_dot, void* self) {
+    auto* r = static_cast<Runner*>(self);
+    double y[kMaxState];
+    r->exact_measurement(w, y);
+    r->plant_.velocity(w, r->v_);
+    Vec u;
+    r->loop_.controller->derivative(t, y, r->v_, w + r->ns_, u, w_dot + r->ns_);
+    r->plant_.actuator_command(y, u, r->c_);
+    r->plant_.rhs(t, w, r->c_, w_dot);
+  }
+
+  void run_continuous() {
+    const double dt = opt_.log_period;
+    const long J = static_cast<long>(std::floor(opt_.t_final / dt * (1.0 + 1e-9)));
+    result_.data.reserve(static_cast<std::size_t>(J + 1) * result_.columns.size());
+    const int nw = ns_ + nx_;
+    OdeIntegrator integrator(nw, &Runner::continuous_rhs, this, opt_.integrator);
+    double w[3 * kMaxState], y[kMaxState], xc_dot[2 * kMaxState];
+    for (int j = 0; j < ns_; ++j) w[j] = loop_.s0(j);
+    plant_.normalise(w);
+    exact_measurement(w, y);
+    loop_.controller->init(0.0, y, w + ns_);
+    integrator.reset(0.0, w);
+    Vec u;
+    for (long j = 0; j <= J; ++j) {
+      const double t = static_cast<double>(j) * dt;
+      if (j > 0) integrator.advance_to(t, w);
+      exact_measurement(w, y);
+      plant_.velocity(w, v_);
+      loop_.controller->derivative(t, y, v_, w + ns_, u, xc_dot);
+      plant_.actuator_command(y, u, c_);
+      ++result_.samples;
+      if (!check(t, w, y, u)) break;
+      metrics_.add_command(c_, na_);
+      log_row(t, w, w + ns_, u);
+    }
+    result_.stats = integrator.stats();
+  }
+
+  // -- shared ---------------------------------------------------------------------------------
+  void exact_measurement(const double* s, double* y) const {
+    for (int j = 0; j < nc_; ++j) y[j] = s[j];
+    plant_.normalise(y);  // touches only the quaternion blocks, which lie in the coordinate part
+  }
+
+  void measure(const double* s, double* y) {
+    if (!loop_.sensor) return exact_measurement(s, y);
+    loop_.sensor->measure(s, y);
+    plant_.normalise(y);  // the measured quaternion is re-normalised (SPEC 3)
+  }
+
+  bool check(double t, const double* s, const double* y, const Vec& u) {
+    for (int j = 0; j < ns_; ++j)
+      if (!std::isfinite(s[j]) || std::abs(s[j]) > opt_.divergence_limit) {
+        result_.status = at_time("diverged (plant state beyond " + std::to_string(opt_.divergence_limit) + ")", t);
+        return false;
+      }
+    if (!u.allFinite()) {
+      result_.status = at_time("diverged (non-finite command)", t);
+      return false;
+    }
+    if (opt_.min_singular_value > 0.0 && plant_.min_singular_value(y) < opt_.min_singular_value) {
+      result_.status = at_time("singularity", t);
+      return false;
+    }
+    return true;
+  }
+
+  void log_row(double t, const double* s, const double* xc, const Vec& u) {
+    loop_.motion->evaluate(t, d_);
+    plant_.configuration(s, X_);
+    for (int i = 0; i < L_.l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
+    controllers::ErrorTerms e_d, e_e;
+    controllers::error_between(X_, d_.X_d, L_, e_d);
+    auto& row = result_.data;
+    row.push_back(t);
+    for (int j = 0; j < L_.p(); ++j) row.push_back(e_d.e(j));
+    if (of_) {
+      of_->estimated_configuration(xc, X_e_);
+      controllers::error_between(X_, X_e_, L_, e_e);
+      for (int j = 0; j < L_.p(); ++j) row.push_back(e_e.e(j));
+    }
+    for (int j = 0; j < L_.p(); ++j) row.push_back(u(j));
+    if (plant_.logs_actuator_command())
+      for (int j = 0; j < na_; ++j) row.push_back(c_[j]);
+    if (of_) {
+      plant_.evaluate(s, *point_);
+      const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->terms().v_e, &point_->M};
+      row.push_back(controllers::lyapunov_V(in));
+    }
+    metrics_.add_tracking(e_d.e.head(L_.n).norm(), e_d.e.tail(3 * L_.l).norm());
+  }
+
+  ClosedLoop& loop_;
+  const LoopOptions& opt_;
+  const systems::MechanicalSystem& plant_;
+  systems::Layout L_;
+  int nc_, ns_, na_, nx_;
+  controllers::OutputFeedback* of_;
+  std::unique_ptr<systems::ModelPoint> point_;
+  MetricsAccumulator metrics_;
+  RunResult result_;
+  trajectory::DesiredState d_;
+  systems::Configuration X_, X_e_;
+  Vec v_;
+  double c_[kMaxP] = {};
+};
+
+}  // namespace
+
+std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, bool has_observer) {
+  const int p = plant.layout().p();
+  std::vector<std::string> cols{"t"};
+  for (int j = 1; j <= p; ++j) cols.push_back("ed_" + std::to_string(j));
+  if (has_observer)
+    for (int j = 1; j <= p; ++j) cols.push_back("ee_" + std::to_string(j));
+  for (int j = 1; j <= p; ++j) cols.push_back("u_" + std::to_string(j));
+  if (plant.logs_actuator_command())
+    for (int j = 1; j <= plant.actuator_count(); ++j) cols.push_back("tau_" + std::to_string(j));
+  if (has_observer) cols.push_back("V");
+  return cols;
+}
+
+RunResult run(ClosedLoop& loop, const LoopOptions& options) { return Runner(loop, options).run(); }
+
+}  // namespace ofc::simulation

@@ -1,0 +1,56 @@
+#pragma once
+/// The closed loop: plant (SUNDIALS), sensor, controller, logger and metrics.
+///
+/// Sampled data (T > 0), as SUNDIALS' cvDisc_dns example integrates across input jumps: at
+/// t_k = k T the sensor reads the plant, the controller computes u_k (held until t_k+1, zero-order
+/// hold) and its next state (forward Euler for the observer), and the integrator is re-initialised
+/// at t_k and stopped exactly at t_k+1. Rows are logged at every `log_every`-th sample, t = 0
+/// included; u_K at t_K is computed and logged although never applied.
+/// Continuous time (T = 0): plant, controller and observer states in one ODE, exact
+/// measurements, rows every `log_period`.
+#include <string>
+#include <vector>
+
+#include "controllers/controller.hpp"
+#include "sensors/sensor.hpp"
+#include "simulation/metrics.hpp"
+#include "simulation/ode_integrator.hpp"
+
+namespace ofc::simulation {
+
+struct LoopOptions {
+  double T = 0.0;              ///< [s] sampling period; 0 = continuous time
+  double t_final = 1.0;        ///< [s]
+  int log_every = 1;           ///< sampled data: log every k-th sample
+  double log_period = 1e-3;    ///< [s] continuous time: log interval
+  IntegratorOptions integrator;
+  double min_singular_value = 0.0;  ///< end the run when the measured J gets closer to a singularity
+  double divergence_limit = 1e6;    ///< end the run when |any plant state| exceeds this
+};
+
+struct ClosedLoop {
+  const systems::MechanicalSystem* plant = nullptr;
+  const trajectory::DesiredMotion* motion = nullptr;
+  controllers::Controller* controller = nullptr;
+  sensors::Sensor* sensor = nullptr;  ///< nullptr: exact measurements
+  StateVec s0;                        ///< initial plant state [y; nu]
+};
+
+struct RunResult {
+  std::vector<std::string> columns;
+  std::vector<double> data;  ///< row-major, columns.size() per row
+  Metrics metrics;
+  std::string status = "ok";  ///< `ok` or why the run ended early
+  IntegratorStats stats;
+  long samples = 0;           ///< control samples computed
+  double seconds = 0.0;       ///< in-process wall time of the run
+  bool ok() const { return status == "ok"; }
+  std::size_t row_count() const { return columns.empty() ? 0 : data.size() / columns.size(); }
+};
+
+/// Column names of SPEC 5 for this loop.
+std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, bool has_observer);
+
+RunResult run(ClosedLoop& loop, const LoopOptions& options);
+
+}  // namespace ofc::simulation

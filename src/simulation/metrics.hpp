@@ -1,0 +1,37 @@
+#pragma once
+/// Run metrics of SPEC 5: RMS and maximum of ||x~_d|| and of the stacked eps~_d over the logged
+/// instants, and `chatter` = sqrt(mean over successive control samples of ||c_k - c_k-1||^2) of
+/// the actuator command c.
+#include <cmath>
+#include <limits>
+
+#include "math/types.hpp"
+
+namespace ofc::simulation {
+
+struct Metrics {
+  bool has_position = false;
+  double rms_pos = 0.0, max_pos = 0.0;
+  double rms_att = 0.0, max_att = 0.0;
+  double chatter = 0.0;
+};
+
+/// Accumulates the metrics sample by sample (no storage).
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(bool has_position) { m_.has_position = has_position; }
+  /// One logged instant: ||x~_d|| and ||eps~_d||.
+  void add_tracking(double pos_error_norm, double att_error_norm);
+  /// One control sample's actuator command.
+  void add_command(const double* c, int size);
+  Metrics result() const;
+
+ private:
+  Metrics m_;
+  double sum_pos2_ = 0.0, sum_att2_ = 0.0, sum_dc2_ = 0.0;
+  long n_rows_ = 0, n_diffs_ = 0;
+  double c_prev_[kMaxP] = {};
+  bool have_prev_ = false;
+};
+
+}  // namespace ofc::simulation

@@ -1,0 +1,103 @@
+#include "simulation/system_factory.hpp"
+
+#include "systems/rigid_bodies.hpp"
+
+namespace ofc::simulation {
+
+using io::InputError;
+
+namespace {
+
+const systems::RigidBodies* as_free_bodies(const systems::MechanicalSystem& s) {
+  return dynamic_cast<const systems::RigidBodies*>(&s);
+}
+
+}  // namespace
+
+std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario& sc, const io::SystemSpec& spec,
+                                                             const io::SystemSpec* plant_spec) {
+  if (spec.type == "rigid_body" || spec.type == "rigid_bodies") {
+    if (plant_spec) {
+      const bool translation = spec.type == "rigid_bodies" ? spec.translation : false;
+      if (spec.bodies.size() != plant_spec->bodies.size() || translation != plant_spec->translation)
+        throw InputError(sc.file, spec.key, "expected the same bodies and `translation` as `system` (" +
+                                                std::to_string(plant_spec->bodies.size()) + " bodies)");
+    }
+    std::vector<systems::RigidBodyParameters> bodies;
+    for (const auto& b : spec.bodies) bodies.push_back({b.inertia, b.mass});
+    if (static_cast<int>(bodies.size()) > (spec.translation ? kMaxP / 6 : kMaxL))
+      throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(spec.translation ? kMaxP / 6 : kMaxL) + " bodies");
+    return std::make_shared<systems::RigidBodies>(std::move(bodies), spec.translation);
+  }
+  throw InputError(sc.file, spec.key + ".type", "\"manipulator\" is not available in this build yet");
+}
+
+std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
+  const systems::Layout L = plant.layout();
+  const io::TrajectorySpec& t = sc.trajectory;
+  if (static_cast<int>(t.attitude.size()) != L.l)
+    throw InputError(sc.file, "trajectory.attitude", "expected " + std::to_string(L.l) + " entries (one per body)");
+  std::vector<trajectory::AttitudeMotion> att;
+  for (const auto& a : t.attitude) att.push_back({a.start.value_or(Quaternion::identity()), a.axis.normalized(), a.angle});
+  Vec start = Vec::Zero(L.n), dx = Vec::Zero(L.n);
+  if (L.n == 0 && (t.position_start || !t.displacement.empty()))
+    throw InputError(sc.file, "trajectory.position", "not expected: this system has no position coordinates");
+  if (L.n > 0) {
+    auto vec_n = [&](const std::vector<double>& v, const std::string& key) {
+      if (v.size() != static_cast<std::size_t>(L.n))
+        throw InputError(sc.file, key, "expected " + std::to_string(L.n) + " numbers (3 per body)");
+      return Vec(Eigen::Map<const Eigen::VectorXd>(v.data(), L.n));
+    };
+    if (t.position_start) start = vec_n(*t.position_start, "trajectory.position.start");
+    else if (!sc.initial.position.empty())
+      for (std::size_t i = 0; i < sc.initial.position.size() && 3 * i < static_cast<std::size_t>(L.n); ++i)
+        start.segment<3>(3 * i) = sc.initial.position[i];
+    if (!t.displacement.empty()) dx = vec_n(t.displacement, "trajectory.position.displacement");
+  }
+  return std::make_unique<trajectory::DesiredMotion>(t.duration, start, dx, std::move(att));
+}
+
+StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& plant,
+                       const trajectory::DesiredMotion& motion) {
+  const auto* bodies = as_free_bodies(plant);
+  if (!bodies) throw InputError(sc.file, "system.type", "an initial state for this system type");
+  const systems::Layout L = plant.layout();
+  const io::InitialSpec& in = sc.initial;
+  const int k = bodies->body_count();
+  auto check_count = [&](std::size_t size, const char* key) {
+    if (size != 0 && size != static_cast<std::size_t>(k))
+      throw InputError(sc.file, std::string("initial.") + key, "expected " + std::to_string(k) + " entries (one per body)");
+  };
+  check_count(in.attitude.size(), "attitude");
+  check_count(in.attitude_error.size(), "attitude_error");
+  check_count(in.position.size(), "position");
+  check_count(in.velocity.size(), "velocity");
+  check_count(in.linear_velocity.size(), "linear_velocity");
+  if (!bodies->translation() && !in.position.empty())
+    throw InputError(sc.file, "initial.position", "not expected without translation");
+  if (!bodies->translation() && !in.linear_velocity.empty())
+    throw InputError(sc.file, "initial.linear_velocity", "not expected without translation");
+
+  trajectory::DesiredState d;
+  motion.evaluate(0.0, d);
+  StateVec s = StateVec::Zero(plant.state_size());
+  const int nc = plant.coordinate_count();
+  for (int i = 0; i < k; ++i) {
+    if (bodies->translation())
+      s.segment<3>(3 * i) = in.position.empty() ? Vector3d(d.X_d.x.segment<3>(3 * i)) : in.position[i];
+    Quaternion Q = d.X_d.Q[i];
+    if (!in.attitude.empty()) Q = in.attitude[i];
+    if (!in.attitude_error.empty()) {
+      // eps~_d(0) given with eta~_d(0) > 0: Q~_d = Q^-1 * Q_d, so Q = Q_d * Q~_d^-1.
+      const Vector3d e = in.attitude_error[i];
+      const Quaternion Qt(std::sqrt(1.0 - e.squaredNorm()), e);
+      Q = d.X_d.Q[i] * Qt.inverse();
+    }
+    s.segment<4>(bodies->quaternion_offset(i)) = Q.to_vector();
+    if (!in.velocity.empty()) s.segment<3>(nc + L.n + 3 * i) = in.velocity[i];
+    if (!in.linear_velocity.empty()) s.segment<3>(nc + 3 * i) = in.linear_velocity[i];
+  }
+  return s;
+}
+
+}  // namespace ofc::simulation

@@ -1,0 +1,23 @@
+#pragma once
+/// Systems, desired motion and initial plant state from a scenario's `system`,
+/// `controller_model`, `trajectory` and `initial` blocks (SPEC 6).
+#include <memory>
+
+#include "io/scenario.hpp"
+#include "systems/mechanical_system.hpp"
+#include "trajectory/desired_motion.hpp"
+
+namespace ofc::simulation {
+
+/// The system a block describes. `plant_spec` is given for `controller_model`, whose omitted
+/// keys (e.g. the robot file) default to the plant's.
+std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario& sc, const io::SystemSpec& spec,
+                                                             const io::SystemSpec* plant_spec);
+
+std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, const systems::MechanicalSystem& plant);
+
+/// s0 = [y; nu] of the plant.
+StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& plant,
+                       const trajectory::DesiredMotion& motion);
+
+}  // namespace ofc::simulation

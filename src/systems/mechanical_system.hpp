@@ -1,0 +1,92 @@
+#pragma once
+/// The class of systems (5): M(X) vdot + C(X, v) v + g(X) = u on R^n x SO(3)^l.
+///
+/// One small abstract interface with const methods (Drake style) serves the rigid body, several
+/// rigid bodies and the manipulator; the controllers, sensors and loop see only this. A system
+/// object holds immutable parameters and is shared freely across threads; everything that
+/// evolves (plant state, controller states, workspaces) belongs to the run.
+///
+/// Three vectors appear:
+///  - the measured *coordinates* y: what a sensor reads (positions and quaternion components
+///    [eta, eps] of each body for free bodies; joint angles q for the manipulator);
+///  - the *plant state* s = [y; nu] integrated by SUNDIALS (nu = v for free bodies, qdot for
+///    the arm);
+///  - the *actuator command* c applied to the plant (u for free bodies, tau = J^T u (41)).
+#include <array>
+#include <memory>
+
+#include "math/quaternion.hpp"
+#include "math/types.hpp"
+
+namespace ofc::systems {
+
+/// Block structure of R^n x SO(3)^l: p = m = n + 3l.
+struct Layout {
+  int n = 0;  ///< generalised coordinates in R^n
+  int l = 0;  ///< bodies whose attitude is in SO(3)
+  int p() const { return n + 3 * l; }
+};
+
+/// X = {x, Q_1..Q_l}.
+struct Configuration {
+  Vec x;                                  ///< size n
+  std::array<Quaternion, kMaxL> Q{};      ///< first l used; each maps body frame -> base frame
+};
+
+/// A sensor channel's default full-scale range, used when a scenario gives none.
+struct ChannelRange {
+  double lo = -1.0;
+  double hi = 1.0;
+  bool has_default = true;  ///< false: the scenario must give a range (e.g. positions)
+};
+
+/// The model evaluated at one configuration: M and g, plus whatever a system caches to form
+/// C(X, a) for several a without recomputing its kinematics.
+struct ModelPoint {
+  virtual ~ModelPoint() = default;
+  Mat M;  ///< p x p, symmetric positive definite (Property 1)
+  Vec g;  ///< p, potential forces
+};
+
+class MechanicalSystem {
+ public:
+  virtual ~MechanicalSystem() = default;
+
+  virtual Layout layout() const = 0;
+
+  // -- coordinates and configuration -------------------------------------------------------
+  virtual int coordinate_count() const = 0;
+  virtual ChannelRange default_range(int channel) const = 0;
+  /// X from coordinates y (quaternions normalised; sign as stored in y).
+  virtual void configuration(const double* y, Configuration& X) const = 0;
+  /// Flip the quaternion blocks of y into the hemisphere of the desired attitudes (SPEC 3).
+  virtual void align_coordinates(double* y, const Configuration& X_d) const = 0;
+  /// v from y and its time derivative y_dot (rigid bodies: (38); arm: J(q) qdot).
+  virtual void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const = 0;
+  /// Smallest singular value of the map qdot -> v at y (kinematic singularity check); +inf if none.
+  virtual double min_singular_value(const double* /*y*/) const { return 1e300; }
+
+  // -- model terms (5), as the controller evaluates them ---------------------------------------
+  virtual std::unique_ptr<ModelPoint> make_point() const = 0;
+  /// Fill M(X), g(X) and the cache at coordinates y.
+  virtual void evaluate(const double* y, ModelPoint& point) const = 0;
+  /// C(X, a) at the evaluated point (Property 3: linear in a; Property 2: Mdot - 2C skew).
+  virtual void C(const ModelPoint& point, const Vec& a, Mat& C_out) const = 0;
+
+  // -- plant --------------------------------------------------------------------------------
+  virtual int state_size() const = 0;       ///< size of s = [y; nu]
+  virtual int actuator_count() const = 0;   ///< size of c
+  /// s_dot = f(t, s, c) with the command c held.
+  virtual void rhs(double t, const double* s, const double* c, double* s_dot) const = 0;
+  /// The plant's true velocity v at state s.
+  virtual void velocity(const double* s, Vec& v) const = 0;
+  /// Re-normalise the quaternions of s (between integrator restarts, never inside the RHS). Only
+  /// the coordinate part is touched, so this applies to a coordinate vector y as well.
+  virtual void normalise(double* s) const = 0;
+  /// Actuator command from u at measured coordinates y: c = u, or tau = J^T(q) u (41).
+  virtual void actuator_command(const double* y, const Vec& u, double* c) const = 0;
+  /// True when c is not u itself (joint torques), so that the CSV logs it as `tau_*`.
+  virtual bool logs_actuator_command() const { return false; }
+};
+
+}  // namespace ofc::systems
