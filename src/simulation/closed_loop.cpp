@@ -1,5 +1,6 @@
 #include "simulation/closed_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -59,6 +60,7 @@ class Runner {
     measure(s, y);
     loop_.controller->init(0.0, y, xc);
     Vec u;
+    double h_next = 0.0;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;
       if (k > 0) measure(s, y);
@@ -70,10 +72,15 @@ class Runner {
       metrics_.add_command(c_, na_);
       if (k % opt_.log_every == 0) log_row(t, s, xc, u);
       if (k == K) break;
-      integrator.reset(t, s);
+      // Restart with the step the solver would have taken next (capped at T): the RHS is smooth
+      // within a sample, so the previous sample's step is a better first guess than SUNDIALS'
+      // estimate from scratch, which costs RHS calls and starts small at every jump.
+      // (CVODE restarts at order 1 after a re-initialisation, where its own estimate is better.)
+      const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
+      integrator.reset(t, s, reuse ? std::min(h_next, T) : 0.0);
       integrator.advance_to(static_cast<double>(k + 1) * T, s);
       plant_.normalise(s);
-      result_.stats = integrator.stats();
+      h_next = integrator.next_step();
       for (int j = 0; j < nx_; ++j) xc[j] = xc_next[j];
     }
     result_.stats = integrator.stats();

@@ -26,6 +26,7 @@ struct LoopOptions {
   IntegratorOptions integrator;
   double min_singular_value = 0.0;  ///< end the run when the measured J gets closer to a singularity
   double divergence_limit = 1e6;    ///< end the run when |any plant state| exceeds this
+  bool reuse_step = true;           ///< sampled data: restart each sample with the previous step size
 };
 
 struct ClosedLoop {

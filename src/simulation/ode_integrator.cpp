@@ -1,0 +1,306 @@
+#include "simulation/ode_integrator.hpp"
+
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <type_traits>
+#include <utility>
+
+namespace ofc::simulation {
+
+// The RHS hands SUNDIALS' arrays straight to a double-based callback.
+static_assert(std::is_same_v<sunrealtype, double>, "ofc needs SUNDIALS built in double precision");
+
+namespace {
+
+template <auto Free>
+struct Deleter {
+  template <class T>
+  void operator()(T* p) const noexcept {
+    Free(p);
+  }
+};
+template <class Handle, auto Free>
+using Owned = std::unique_ptr<std::remove_pointer_t<Handle>, Deleter<Free>>;
+
+void free_context(SUNContext ctx) noexcept { SUNContext_Free(&ctx); }
+void free_vector(N_Vector v) noexcept { N_VDestroy(v); }
+void free_matrix(SUNMatrix m) noexcept { SUNMatDestroy(m); }
+void free_linear_solver(SUNLinearSolver s) noexcept { SUNLinSolFree(s); }
+void free_nonlinear_solver(SUNNonlinearSolver s) noexcept { SUNNonlinSolFree(s); }
+
+// CVODE and ERKStep memories are both void*, freed by different functions.
+struct MemDeleter {
+  void (*free)(void**) = nullptr;
+  void operator()(void* mem) const noexcept { free(&mem); }
+};
+
+template <class T>
+T created(T handle, const char* what) {
+  if (handle == nullptr) throw std::runtime_error(std::string("OdeIntegrator: ") + what + " failed");
+  return handle;
+}
+
+void check(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string("OdeIntegrator: ") + call + " returned " + std::to_string(flag));
+}
+
+bool erk_order_has_default_table(int q) { return q == 2 || q == 3 || q == 4 || q == 5 || q == 6 || q == 8; }
+
+void validate(int size, RhsFn f, const IntegratorOptions& o) {
+  auto fail = [](const char* what) { throw std::invalid_argument(std::string("OdeIntegrator: ") + what); };
+  if (size <= 0) fail("size must be positive");
+  if (f == nullptr) fail("the RHS function is null");
+  if (!(o.rtol > 0.0) || !(o.atol > 0.0) || !std::isfinite(o.rtol) || !std::isfinite(o.atol))
+    fail("rtol and atol must be positive and finite");
+  if (o.max_steps <= 0) fail("max_steps must be positive");  // SUNDIALS reads 0 as 500, < 0 as unlimited
+  if (!(o.max_step >= 0.0)) fail("max_step must be >= 0");
+  if (o.method == Method::arkode_erk && !erk_order_has_default_table(o.erk_order))
+    fail("erk_order must be 2, 3, 4, 5, 6 or 8 (orders with a default ARKODE ERK table)");
+}
+
+// SUNDIALS 6.4 mallocs the returned name; the caller frees it.
+std::string flag_name(bool erk, int flag) {
+  char* raw = erk ? ERKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
+  std::string name = raw != nullptr ? raw : "(unknown)";
+  std::free(raw);
+  return name;
+}
+
+std::string format_time(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
+}
+
+}  // namespace
+
+IntegrationError::IntegrationError(int flag, std::string name, double t, std::string solver_message)
+    : std::runtime_error("OdeIntegrator: " + name + " (" + std::to_string(flag) + ") at t = " + format_time(t) +
+                         (solver_message.empty() ? "" : ": " + solver_message)),
+      flag_(flag), flag_name_(std::move(name)), t_(t), solver_message_(std::move(solver_message)) {}
+
+struct OdeIntegrator::Impl {
+  Impl(int size, RhsFn f, void* user, const IntegratorOptions& opt);
+  bool erk() const { return opt.method == Method::arkode_erk; }
+  void setup_cvode();
+  void setup_erk();
+  void read_counters();
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* self);
+  static void on_error(int code, const char* module, const char* function, char* msg, void* self);
+
+  int n;
+  RhsFn f;
+  void* user;
+  IntegratorOptions opt;
+  // Declaration order is destruction order reversed: the integrator memory goes first, the
+  // context (which every other object references) last.
+  Owned<SUNContext, free_context> ctx;
+  Owned<N_Vector, free_vector> y;
+  Owned<SUNMatrix, free_matrix> A;
+  Owned<SUNLinearSolver, free_linear_solver> ls;
+  Owned<SUNNonlinearSolver, free_nonlinear_solver> nls;
+  std::unique_ptr<void, MemDeleter> mem;
+
+  double t = 0.0;
+  bool ready = false;
+  long done_steps = 0, done_rhs = 0;  // finished segments (before the last reset)
+  long seg_steps = 0, seg_rhs = 0;    // the current segment, as SUNDIALS reports it
+  long reinits = 0, failures = 0;
+  std::exception_ptr pending;
+  std::array<char, 512> message{};  // fixed buffer: the error handler must not allocate or throw
+};
+
+OdeIntegrator::Impl::Impl(int size, RhsFn f_, void* user_, const IntegratorOptions& opt_)
+    : n(size), f(f_), user(user_), opt(opt_) {
+  validate(size, f_, opt_);
+  SUNContext raw = nullptr;
+  check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
+  ctx.reset(raw);
+  y.reset(created(N_VNew_Serial(n, ctx.get()), "N_VNew_Serial"));
+  N_VConst(0.0, y.get());
+  if (erk())
+    setup_erk();
+  else
+    setup_cvode();
+}
+
+void OdeIntegrator::Impl::setup_cvode() {
+  const bool bdf = opt.method == Method::cvode_bdf;
+  mem = std::unique_ptr<void, MemDeleter>(created(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()), "CVodeCreate"),
+                                          MemDeleter{&CVodeFree});
+  void* m = mem.get();
+  // The handler goes in first so that nothing, not even CVodeInit, prints to stderr.
+  check(CVodeSetErrHandlerFn(m, &Impl::on_error, this), "CVodeSetErrHandlerFn");
+  check(CVodeInit(m, &Impl::rhs, 0.0, y.get()), "CVodeInit");
+  check(CVodeSetUserData(m, this), "CVodeSetUserData");
+  check(CVodeSStolerances(m, opt.rtol, opt.atol), "CVodeSStolerances");
+  check(CVodeSetMaxNumSteps(m, opt.max_steps), "CVodeSetMaxNumSteps");
+  check(CVodeSetMaxStep(m, opt.max_step), "CVodeSetMaxStep");
+  if (bdf) {
+    // Our own Newton solver (not CVODE's implicit default) so that this object owns all of them.
+    nls.reset(created(SUNNonlinSol_Newton(y.get(), ctx.get()), "SUNNonlinSol_Newton"));
+    A.reset(created(SUNDenseMatrix(n, n, ctx.get()), "SUNDenseMatrix"));
+    ls.reset(created(SUNLinSol_Dense(y.get(), A.get(), ctx.get()), "SUNLinSol_Dense"));
+    check(CVodeSetNonlinearSolver(m, nls.get()), "CVodeSetNonlinearSolver");
+    check(CVodeSetLinearSolver(m, ls.get(), A.get()), "CVodeSetLinearSolver");  // no Jacobian fn: DQ
+  } else {
+    // Adams is for non-stiff problems, where a fixed-point iteration converges without a Jacobian.
+    nls.reset(created(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()), "SUNNonlinSol_FixedPoint"));
+    check(CVodeSetNonlinearSolver(m, nls.get()), "CVodeSetNonlinearSolver");
+  }
+}
+
+void OdeIntegrator::Impl::setup_erk() {
+  mem = std::unique_ptr<void, MemDeleter>(created(ERKStepCreate(&Impl::rhs, 0.0, y.get(), ctx.get()), "ERKStepCreate"),
+                                          MemDeleter{&ERKStepFree});
+  void* m = mem.get();
+  check(ERKStepSetErrHandlerFn(m, &Impl::on_error, this), "ERKStepSetErrHandlerFn");
+  check(ERKStepSetUserData(m, this), "ERKStepSetUserData");
+  check(ERKStepSetOrder(m, opt.erk_order), "ERKStepSetOrder");
+  check(ERKStepSStolerances(m, opt.rtol, opt.atol), "ERKStepSStolerances");
+  check(ERKStepSetMaxNumSteps(m, opt.max_steps), "ERKStepSetMaxNumSteps");
+  check(ERKStepSetMaxStep(m, opt.max_step), "ERKStepSetMaxStep");
+}
+
+// Only called after CVode/ERKStepEvolve ran: CVODE resets the linear solver's counters in its
+// first call after CVodeReInit, not in CVodeReInit itself.
+void OdeIntegrator::Impl::read_counters() {
+  long nst = 0, nfe = 0, nfe_ls = 0;
+  if (erk()) {
+    ERKStepGetNumSteps(mem.get(), &nst);
+    ERKStepGetNumRhsEvals(mem.get(), &nfe);
+  } else {
+    CVodeGetNumSteps(mem.get(), &nst);
+    CVodeGetNumRhsEvals(mem.get(), &nfe);
+    if (opt.method == Method::cvode_bdf) CVodeGetNumLinRhsEvals(mem.get(), &nfe_ls);
+  }
+  seg_steps = nst;
+  seg_rhs = nfe + nfe_ls;
+}
+
+int OdeIntegrator::Impl::rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* self) {
+  auto* impl = static_cast<Impl*>(self);
+  // After a throw, f is not called again and every further call fails: CVODE 6.4 with the
+  // fixed-point solver treats a negative return as a convergence failure and retries with a
+  // smaller step, which (if f still worked below the throwing t) would creep towards that t for
+  // max_steps steps. With every retry failing it gives up after its convergence-failure limit.
+  if (impl->pending) return -1;
+  try {
+    impl->f(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), impl->user);
+    return 0;
+  } catch (...) {
+    // An exception must not unwind through C frames: park it, make SUNDIALS stop (a negative
+    // return is unrecoverable), and rethrow from advance_to.
+    impl->pending = std::current_exception();
+    return -1;
+  }
+}
+
+void OdeIntegrator::Impl::on_error(int code, const char*, const char* function, char* msg, void* self) {
+  if (code >= 0) return;  // warnings (e.g. "t + h = t") are silenced, not reported
+  auto& buf = static_cast<Impl*>(self)->message;
+  std::snprintf(buf.data(), buf.size(), "%s: %s", function != nullptr ? function : "?", msg != nullptr ? msg : "");
+}
+
+OdeIntegrator::OdeIntegrator(int size, RhsFn f, void* user, const IntegratorOptions& opt)
+    : impl_(std::make_unique<Impl>(size, f, user, opt)) {}
+OdeIntegrator::~OdeIntegrator() = default;
+OdeIntegrator::OdeIntegrator(OdeIntegrator&&) noexcept = default;
+OdeIntegrator& OdeIntegrator::operator=(OdeIntegrator&&) noexcept = default;
+
+void OdeIntegrator::reset(double t0, const double* y0, double h0) {
+  Impl& s = *impl_;
+  std::copy_n(y0, s.n, N_VGetArrayPointer(s.y.get()));
+  s.done_steps += s.seg_steps;
+  s.done_rhs += s.seg_rhs;
+  s.seg_steps = s.seg_rhs = 0;
+  s.pending = nullptr;
+  s.message[0] = '\0';
+  const int flag = s.erk() ? ERKStepReInit(s.mem.get(), &Impl::rhs, t0, s.y.get())
+                           : CVodeReInit(s.mem.get(), t0, s.y.get());
+  ++s.reinits;
+  if (flag < 0) {
+    s.ready = false;
+    throw IntegrationError(flag, flag_name(s.erk(), flag), t0, s.message.data());
+  }
+  // A zero h0 lets SUNDIALS estimate the first step (a few extra RHS calls); a caller that
+  // restarts every sample passes the step the solver would have taken next instead.
+  if (s.erk()) ERKStepSetInitStep(s.mem.get(), h0);
+  else CVodeSetInitStep(s.mem.get(), h0);
+  s.t = t0;
+  s.ready = true;
+}
+
+void OdeIntegrator::advance_to(double t_stop, double* y_out) {
+  Impl& s = *impl_;
+  if (!s.ready) throw std::logic_error("OdeIntegrator::advance_to: call reset() first (also after a failure)");
+  if (!(t_stop >= s.t)) throw std::invalid_argument("OdeIntegrator::advance_to: t_stop is before time()");
+  double* y = N_VGetArrayPointer(s.y.get());
+  // SUNDIALS refuses a first step shorter than its roundoff threshold (CV_TOO_CLOSE); the state
+  // does not change measurably over such an interval, so return it as is.
+  const double eps = std::numeric_limits<double>::epsilon();
+  if (t_stop - s.t <= 2.0 * eps * std::max(std::abs(s.t), std::abs(t_stop))) {
+    std::copy_n(y, s.n, y_out);
+    return;
+  }
+  s.message[0] = '\0';
+  double t_ret = s.t;
+  int flag = 0;
+  void* m = s.mem.get();
+  // The stop time is set on every call: both solvers disable it once it has been reached.
+  if (s.erk()) {
+    flag = ERKStepSetStopTime(m, t_stop);
+    if (flag >= 0) flag = ERKStepEvolve(m, t_stop, s.y.get(), &t_ret, ARK_NORMAL);
+  } else {
+    flag = CVodeSetStopTime(m, t_stop);
+    if (flag >= 0) flag = CVode(m, t_stop, s.y.get(), &t_ret, CV_NORMAL);
+  }
+  s.read_counters();
+  if (s.pending) {
+    s.ready = false;
+    ++s.failures;
+    std::rethrow_exception(std::exchange(s.pending, nullptr));
+  }
+  if (flag < 0) {
+    s.ready = false;
+    ++s.failures;
+    s.t = t_ret;
+    throw IntegrationError(flag, flag_name(s.erk(), flag), t_ret, s.message.data());
+  }
+  s.t = t_stop;
+  std::copy_n(y, s.n, y_out);
+}
+
+IntegratorStats OdeIntegrator::stats() const {
+  const Impl& s = *impl_;
+  return {s.done_steps + s.seg_steps, s.done_rhs + s.seg_rhs, s.reinits, s.failures};
+}
+
+int OdeIntegrator::size() const { return impl_->n; }
+double OdeIntegrator::time() const { return impl_->t; }
+
+double OdeIntegrator::next_step() const {
+  const Impl& s = *impl_;
+  double h = 0.0;
+  if (s.erk()) ERKStepGetCurrentStep(s.mem.get(), &h);
+  else CVodeGetCurrentStep(s.mem.get(), &h);
+  return h;
+}
+
+}  // namespace ofc::simulation
