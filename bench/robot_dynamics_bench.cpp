@@ -1,0 +1,195 @@
+// Cost per call of the arm model: the plant RHS terms (M_q, C_q(q, qd) qd, g_q), the controller
+// terms (dM/dq, Christoffel C_q(q, a), J, Jdot) and kinematics alone. Times are ns per call.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "io/robot_file.hpp"
+#include "systems/robot_dynamics.hpp"
+
+#ifndef OFC_SOURCE_DIR
+#define OFC_SOURCE_DIR "/work/main"
+#endif
+
+namespace {
+
+using ofc::Matrix6d;
+using ofc::Vector6d;
+using ofc::systems::DynamicsLevel;
+using ofc::systems::DynamicTerms;
+using ofc::systems::KinematicTerms;
+using ofc::systems::RobotDynamics;
+
+const RobotDynamics& arm() {
+  static const RobotDynamics dynamics(
+      ofc::io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
+  return dynamics;
+}
+
+/// A fixed pool of configurations and rates, cycled so that no call sees a constant input.
+struct Inputs {
+  static constexpr int kCount = 64;
+  std::array<Vector6d, kCount> q, qdot;
+  Inputs() {
+    std::mt19937_64 rng(7);
+    const auto u = [&](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53); };
+    for (int k = 0; k < kCount; ++k) {
+      for (int i = 0; i < 6; ++i) {
+        q[k][i] = u(-3.14, 3.14);
+        qdot[k][i] = u(-2.0, 2.0);
+      }
+    }
+  }
+};
+const Inputs& inputs() {
+  static const Inputs in;
+  return in;
+}
+
+// Plant RHS: M_q, g_q and C_q(q, qd) qd by RNEA (no dM/dq).
+void BM_PlantTerms(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(in.q[k], terms, DynamicsLevel::mass_gravity);
+    Vector6d h = dyn.C_q_qdot(terms, in.qdot[k]) + terms.g_q;
+    benchmark::DoNotOptimize(h);
+    benchmark::DoNotOptimize(terms.M_q);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_PlantTerms);
+
+// The same through the exact Christoffel matrix: evaluate with dM/dq, then C_q(q, qd) qd + g_q.
+void BM_EvaluateChristoffelCqd(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(in.q[k], terms);
+    Vector6d h = RobotDynamics::C_q(terms, in.qdot[k]) * in.qdot[k] + terms.g_q;
+    benchmark::DoNotOptimize(h);
+    benchmark::DoNotOptimize(terms.M_q);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_EvaluateChristoffelCqd);
+
+// Controller: everything at q (M_q, dM/dq, g_q, J) plus C_q(q, a) and Jdot(q, a).
+void BM_ControllerTerms(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(in.q[k], terms);
+    Matrix6d C = RobotDynamics::C_q(terms, in.qdot[k]);
+    Matrix6d Jd = RobotDynamics::Jdot(terms, in.qdot[k]);
+    benchmark::DoNotOptimize(C);
+    benchmark::DoNotOptimize(Jd);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_ControllerTerms);
+
+void BM_EvaluateFull(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(in.q[k], terms);
+    benchmark::DoNotOptimize(terms.dM_q);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_EvaluateFull);
+
+void BM_EvaluateMassGravity(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.evaluate(in.q[k], terms, DynamicsLevel::mass_gravity);
+    benchmark::DoNotOptimize(terms.M_q);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_EvaluateMassGravity);
+
+void BM_RneaCqd(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  dyn.evaluate(in.q[0], terms, DynamicsLevel::mass_gravity);
+  int k = 0;
+  for (auto _ : state) {
+    Vector6d h = dyn.C_q_qdot(terms, in.qdot[k]);
+    benchmark::DoNotOptimize(h);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_RneaCqd);
+
+void BM_ChristoffelMatrix(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  DynamicTerms terms;
+  dyn.evaluate(in.q[0], terms);
+  int k = 0;
+  for (auto _ : state) {
+    Matrix6d C = RobotDynamics::C_q(terms, in.qdot[k]);
+    benchmark::DoNotOptimize(C);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_ChristoffelMatrix);
+
+// Forward kinematics and both Jacobians.
+void BM_KinematicsFkJ(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  KinematicTerms kin;
+  int k = 0;
+  for (auto _ : state) {
+    dyn.kinematics().evaluate(in.q[k], kin);
+    benchmark::DoNotOptimize(kin.J);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_KinematicsFkJ);
+
+void BM_Jdot(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  KinematicTerms kin;
+  dyn.kinematics().evaluate(in.q[0], kin);
+  int k = 0;
+  for (auto _ : state) {
+    Matrix6d Jd = ofc::systems::RobotKinematics::Jdot(kin, in.qdot[k]);
+    benchmark::DoNotOptimize(Jd);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_Jdot);
+
+void BM_FrictionTorque(benchmark::State& state) {
+  const RobotDynamics& dyn = arm();
+  const Inputs& in = inputs();
+  int k = 0;
+  for (auto _ : state) {
+    Vector6d tau = dyn.tau_f(in.qdot[k]);
+    benchmark::DoNotOptimize(tau);
+    k = (k + 1) % Inputs::kCount;
+  }
+}
+BENCHMARK(BM_FrictionTorque);
+
+}  // namespace

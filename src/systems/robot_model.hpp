@@ -1,0 +1,60 @@
+#pragma once
+/// The data of a 6R serial arm (SPEC 1.1), as read from a robot file under `configs/robots/`.
+/// Plain values: no behaviour beyond what the numbers mean. RobotKinematics and RobotDynamics
+/// turn them into frames, Jacobians and the joint-space model; io::load_robot_model reads them.
+#include <array>
+#include <string>
+
+#include "math/types.hpp"
+
+namespace ofc::systems {
+
+inline constexpr int kArmJoints = 6;  ///< the arm is a 6R chain
+
+/// One row of the standard (distal) Denavit-Hartenberg table:
+/// T_{i-1,i} = Rz(q_i + theta0) Tz(d) Tx(a) Rx(alpha); joint i rotates about z_{i-1}.
+struct DHRow {
+  double a = 0.0;       ///< link length along x_i [m]
+  double alpha = 0.0;   ///< link twist about x_i [rad]
+  double d = 0.0;       ///< link offset along z_{i-1} [m]
+  double theta0 = 0.0;  ///< joint-angle offset, theta_i = q_i + theta0 [rad]
+};
+
+/// Mass properties of link i, expressed in DH frame i.
+struct LinkInertial {
+  double m = 0.0;                            ///< mass [kg], > 0
+  Vector3d com = Vector3d::Zero();           ///< centre of mass in DH frame i [m]
+  Matrix3d I = Matrix3d::Zero();             ///< inertia about the COM, axes of DH frame i [kg m^2], SPD
+};
+
+/// Joint-side friction of the plant, per joint j:
+/// tau_f,j = Fv qd + (Fc + (Fs - Fc) exp(-(qd / vs)^2)) tanh(qd / eps).
+struct Friction {
+  Vector6d Fv = Vector6d::Zero();        ///< viscous coefficient [N m s/rad], >= 0
+  Vector6d Fc = Vector6d::Zero();        ///< Coulomb level [N m], >= 0
+  Vector6d Fs = Vector6d::Zero();        ///< static (Stribeck peak) level [N m], >= 0
+  Vector6d vs = Vector6d::Constant(1.0); ///< Stribeck velocity [rad/s], > 0
+  Vector6d eps = Vector6d::Constant(1.0);///< sign-smoothing velocity of tanh [rad/s], > 0
+};
+
+/// Joint travel limits in DH joint coordinates.
+struct JointLimits {
+  Vector6d lower = Vector6d::Constant(-1.0e9);  ///< [rad]
+  Vector6d upper = Vector6d::Constant(1.0e9);   ///< [rad]
+};
+
+/// Everything the simulator knows about one arm.
+struct RobotModel {
+  std::string name;                                  ///< free text from the file
+  std::array<DHRow, kArmJoints> dh{};                ///< DH rows 1..6 (index 0 = joint 1)
+  std::array<LinkInertial, kArmJoints> links{};      ///< links 1..6 (index 0 = link 1)
+  Vector3d gravity = Vector3d(0.0, 0.0, -9.81);      ///< gravitational acceleration, base frame [m/s^2]
+  /// Drives' rotor inertias reflected to the joint side [kg m^2]; they add to diag(M_q), with no
+  /// gyroscopic rotor terms.
+  Vector6d rotor_inertia = Vector6d::Zero();
+  Friction friction;                                 ///< plant friction (the controller does not know it by default)
+  Vector6d q_rest = Vector6d::Zero();                ///< rest (default initial) configuration [rad]
+  JointLimits limits;                                ///< joint limits [rad]
+};
+
+}  // namespace ofc::systems
