@@ -41,6 +41,8 @@ class OutputFeedback final : public Controller {
   /// The terms of the last evaluation.
   const ObserverTerms& terms() const { return terms_; }
   const Gains& gains() const { return gains_; }
+  /// Offset in xc of Q_e of body i (x_e starts at p, z at 0).
+  int q_e_offset(int i) const { return L_.p() + L_.n + 4 * i; }
   /// Estimated configuration {x_e, Q_e} stored in xc.
   void estimated_configuration(const double* xc, systems::Configuration& X_e) const;
 

@@ -14,6 +14,7 @@
 ///  - the *actuator command* c applied to the plant (u for free bodies, tau = J^T u (41)).
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "math/quaternion.hpp"
 #include "math/types.hpp"
@@ -85,6 +86,9 @@ class MechanicalSystem {
   virtual void normalise(double* s) const = 0;
   /// Actuator command from u at measured coordinates y: c = u, or tau = J^T(q) u (41).
   virtual void actuator_command(const double* y, const Vec& u, double* c) const = 0;
+  /// Offsets in s (and y) of the unit-quaternion blocks [eta, eps], for charts on the state
+  /// manifold (linearisation). Setup-time use only.
+  virtual std::vector<int> quaternion_blocks() const { return {}; }
   /// True when c is not u itself (joint torques), so that the CSV logs it as `tau_*`.
   virtual bool logs_actuator_command() const { return false; }
 };

@@ -100,4 +100,10 @@ void RigidBodies::actuator_command(const double* /*y*/, const Vec& u, double* c)
   Eigen::Map<Vec>(c, layout_.p()) = u;
 }
 
+std::vector<int> RigidBodies::quaternion_blocks() const {
+  std::vector<int> offsets;
+  for (int i = 0; i < layout_.l; ++i) offsets.push_back(quaternion_offset(i));
+  return offsets;
+}
+
 }  // namespace ofc::systems

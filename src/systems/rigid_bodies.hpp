@@ -43,6 +43,7 @@ class RigidBodies final : public MechanicalSystem {
   void velocity(const double* s, Vec& v) const override;
   void normalise(double* s) const override;
   void actuator_command(const double* y, const Vec& u, double* c) const override;
+  std::vector<int> quaternion_blocks() const override;
 
   /// Index of body i's quaternion [eta, eps] in y (and s).
   int quaternion_offset(int i) const { return layout_.n + 4 * i; }
