@@ -84,7 +84,9 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
   model_.C(*point_, v_o, C_o);
   const Vec M_a_r = M * a_r;
   const Vec C_o_v_r = C_o * v_r;
-  u = M_a_r + C_o_v_r + G.Kv.cwiseProduct(v_r - v_o) + G.Kp.cwiseProduct(e_d) + point_->g;  // (22)
+  Vec f;
+  model_.compensation(*point_, v_e, f);  // friction the model knows, at the estimate (SPEC 6)
+  u = M_a_r + C_o_v_r + G.Kv.cwiseProduct(v_r - v_o) + G.Kp.cwiseProduct(e_d) + point_->g + f;  // (22)
 
   if (xc_dot) {
     model_.C(*point_, v_r, C_r);

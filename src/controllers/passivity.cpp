@@ -46,7 +46,9 @@ void Passivity::control_law(Vec& u) {
   model_.evaluate(y_aligned_, *point_);
   Mat C;
   model_.C(*point_, v_hat_, C);
-  u = point_->M * v_r_dot + C * v_r + G.Kv.cwiseProduct(v_r - v_hat_) + G.Kp.cwiseProduct(e_d.e) + point_->g;  // (37)/(42)
+  Vec f;
+  model_.compensation(*point_, v_hat_, f);  // friction the model knows, at v^ (SPEC 6)
+  u = point_->M * v_r_dot + C * v_r + G.Kv.cwiseProduct(v_r - v_hat_) + G.Kp.cwiseProduct(e_d.e) + point_->g + f;  // (37)/(42)
 }
 
 void Passivity::sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,

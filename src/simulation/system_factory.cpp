@@ -1,5 +1,7 @@
 #include "simulation/system_factory.hpp"
 
+#include "io/robot_file.hpp"
+#include "systems/manipulator.hpp"
 #include "systems/rigid_bodies.hpp"
 
 namespace ofc::simulation {
@@ -29,17 +31,42 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario&
       throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(spec.translation ? kMaxP / 6 : kMaxL) + " bodies");
     return std::make_shared<systems::RigidBodies>(std::move(bodies), spec.translation);
   }
-  throw InputError(sc.file, spec.key + ".type", "\"manipulator\" is not available in this build yet");
+  // Manipulator. The controller model defaults to the plant's robot file and to no friction
+  // (SPEC 1.1: the controller does not know the plant's friction unless told).
+  const std::string path = spec.model_path.empty() && plant_spec ? plant_spec->model_path : spec.model_path;
+  systems::RobotModel model = io::load_robot_model(path);
+  systems::Friction friction = plant_spec ? systems::Friction{} : model.friction;
+  if (spec.friction) {
+    if (spec.friction->is_string()) friction = systems::Friction{};  // "none"
+    else friction = io::parse_friction(*spec.friction, model.friction, sc.file, spec.key + ".friction");
+  }
+  return std::make_shared<systems::Manipulator>(std::move(model), std::move(friction));
 }
+
+namespace {
+
+/// Initial joint angles of the arm: `initial.q`, or the model's rest configuration.
+Vector6d initial_joints(const io::Scenario& sc, const systems::Manipulator& arm) {
+  if (sc.initial.q) return Eigen::Map<const Vector6d>(sc.initial.q->data());
+  return arm.dynamics().model().q_rest;
+}
+
+}  // namespace
 
 std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
   const systems::Layout L = plant.layout();
   const io::TrajectorySpec& t = sc.trajectory;
   if (static_cast<int>(t.attitude.size()) != L.l)
     throw InputError(sc.file, "trajectory.attitude", "expected " + std::to_string(L.l) + " entries (one per body)");
+  // Free bodies start their rotation from [1, 0, 0, 0] by default; the arm from its initial pose.
+  systems::Configuration X0;
+  X0.Q[0] = Quaternion::identity();
+  const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant);
+  if (arm) arm->forward_kinematics(initial_joints(sc, *arm), X0);
   std::vector<trajectory::AttitudeMotion> att;
-  for (const auto& a : t.attitude) att.push_back({a.start.value_or(Quaternion::identity()), a.axis.normalized(), a.angle});
+  for (const auto& a : t.attitude) att.push_back({a.start.value_or(X0.Q[0]), a.axis.normalized(), a.angle});
   Vec start = Vec::Zero(L.n), dx = Vec::Zero(L.n);
+  if (arm) start = X0.x;
   if (L.n == 0 && (t.position_start || !t.displacement.empty()))
     throw InputError(sc.file, "trajectory.position", "not expected: this system has no position coordinates");
   if (L.n > 0) {
@@ -59,6 +86,12 @@ std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, c
 
 StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& plant,
                        const trajectory::DesiredMotion& motion) {
+  if (const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant)) {
+    StateVec s = StateVec::Zero(plant.state_size());
+    s.head<6>() = initial_joints(sc, *arm);
+    if (sc.initial.qdot) s.tail<6>() = Eigen::Map<const Vector6d>(sc.initial.qdot->data());
+    return s;
+  }
   const auto* bodies = as_free_bodies(plant);
   if (!bodies) throw InputError(sc.file, "system.type", "an initial state for this system type");
   const systems::Layout L = plant.layout();

@@ -73,6 +73,9 @@ class MechanicalSystem {
   virtual void evaluate(const double* y, ModelPoint& point) const = 0;
   /// C(X, a) at the evaluated point (Property 3: linear in a; Property 2: Mdot - 2C skew).
   virtual void C(const ModelPoint& point, const Vec& a, Mat& C_out) const = 0;
+  /// Forces the controller's model adds to u at the velocity estimate v (friction it knows of,
+  /// SPEC 6 `controller_model.friction`); zero for models without such terms.
+  virtual void compensation(const ModelPoint& /*point*/, const Vec& v, Vec& f) const { f.setZero(v.size()); }
 
   // -- plant --------------------------------------------------------------------------------
   virtual int state_size() const = 0;       ///< size of s = [y; nu]

@@ -51,12 +51,16 @@ void check_reference(const std::string& name) {
     const Metrics& m = r.metrics;
     const double ours = key == "rms_att" ? m.rms_att : key == "max_att" ? m.max_att : key == "chatter" ? m.chatter
                         : key == "rms_pos" ? m.rms_pos : key == "max_pos" ? m.max_pos : NAN;
-    EXPECT_NEAR(ours, theirs, 1e-6 * std::abs(theirs)) << name << " metric " << key;
+    // 1e-6 relative, but never tighter than the 1e-9 absolute stated for e_d itself: the arm's
+    // rms_pos (8.5e-6) inherits the integrator's ~1e-10 error in e_d (CVODE Adams at rtol 1e-10
+    // gives 4e-6 relative; ERK at rtol 1e-12 reproduces it to 5e-11, so the model agrees).
+    EXPECT_NEAR(ours, theirs, std::max(1e-6 * std::abs(theirs), 1e-9)) << name << " metric " << key;
   }
 }
 
 TEST(ReferenceValues, SpacecraftOutputFeedbackNoiseFree) { check_reference("public_spacecraft_of_noise_free"); }
 TEST(ReferenceValues, SpacecraftPassivityFilterNoiseFree) { check_reference("public_spacecraft_pf_noise_free"); }
+TEST(ReferenceValues, ArmOutputFeedbackNoiseFree) { check_reference("public_arm_of_noise_free"); }
 
 }  // namespace
 }  // namespace ofc::simulation

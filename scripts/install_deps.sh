@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages ofc builds, tests and plots with. Idempotent: packages already
+# present are not fetched again, so the test command can call it on every run.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev          # Eigen 3.4
+  libsundials-dev        # SUNDIALS 6.4: CVODE, ARKODE
+  libnlopt-cxx-dev       # NLopt (gain search)
+  libcli11-dev           # CLI11 (command line)
+  nlohmann-json3-dev     # JSON scenarios
+  liborocos-kdl-dev      # Orocos KDL: independent robot cross-check, tests only
+  libgtest-dev           # GoogleTest
+  libbenchmark-dev       # Google Benchmark
+  python3-matplotlib     # plots (scripts/plot_results.py)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install_deps: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

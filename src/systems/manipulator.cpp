@@ -1,0 +1,93 @@
+#include "systems/manipulator.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+namespace ofc::systems {
+
+namespace {
+
+/// The model at one joint configuration: the joint-space terms with dM/dq (for C_q(q, a)) and
+/// the factorised J, so that C(X, a) for several a reuses them.
+struct ManipulatorPoint final : ModelPoint {
+  DynamicTerms dyn;
+  Matrix6d J_inv;  // from one LU factorisation per configuration, reused by every C(X, a)
+};
+
+Vector6d joints(const double* y) { return Eigen::Map<const Vector6d>(y); }
+
+}  // namespace
+
+Manipulator::Manipulator(RobotModel model, Friction friction)
+    : dynamics_(std::move(model)), friction_(std::move(friction)),
+      has_friction_(friction_.Fv.any() || friction_.Fc.any() || friction_.Fs.any()) {}
+
+void Manipulator::forward_kinematics(const Vector6d& q, Configuration& X) const {
+  KinematicTerms kin;
+  dynamics_.kinematics().evaluate(q, kin);
+  X.x = kin.p();
+  X.Q[0] = Quaternion::from_rotation_matrix(kin.R_ee());
+}
+
+void Manipulator::configuration(const double* y, Configuration& X) const { forward_kinematics(joints(y), X); }
+
+void Manipulator::velocity_from_rate(const double* y, const double* y_dot, Vec& v) const {
+  v = dynamics_.kinematics().J(joints(y)) * Eigen::Map<const Vector6d>(y_dot);  // v = J qdot
+}
+
+double Manipulator::min_singular_value(const double* y) const {
+  const Matrix6d J = dynamics_.kinematics().J(joints(y));
+  return Eigen::JacobiSVD<Matrix6d>(J).singularValues()(kArmJoints - 1);
+}
+
+std::unique_ptr<ModelPoint> Manipulator::make_point() const { return std::make_unique<ManipulatorPoint>(); }
+
+void Manipulator::evaluate(const double* y, ModelPoint& point) const {
+  auto& pt = static_cast<ManipulatorPoint&>(point);
+  dynamics_.evaluate(joints(y), pt.dyn, DynamicsLevel::derivatives);
+  // J^-1 by one LU solve against I (6x6, fixed size): M, g, every C(X, a) and the friction
+  // compensation all need it, so it is formed once per configuration.
+  pt.J_inv = pt.dyn.kin.J.partialPivLu().solve(Matrix6d::Identity());
+  const Matrix6d& Jinv = pt.J_inv;
+  pt.M = Jinv.transpose() * pt.dyn.M_q * Jinv;
+  pt.M = 0.5 * (pt.M + pt.M.transpose()).eval();  // exact symmetry for the LDLT of the observer
+  pt.g = Jinv.transpose() * pt.dyn.g_q;
+}
+
+void Manipulator::C(const ModelPoint& point, const Vec& a, Mat& C_out) const {
+  const auto& pt = static_cast<const ManipulatorPoint&>(point);
+  const Matrix6d& Jinv = pt.J_inv;
+  const Vector6d qa = Jinv * a;  // J^-1 a
+  const Matrix6d inner = RobotDynamics::C_q(pt.dyn, qa) - pt.dyn.M_q * Jinv * RobotDynamics::Jdot(pt.dyn, qa);
+  C_out = Jinv.transpose() * inner * Jinv;  // SPEC 1.1
+}
+
+void Manipulator::compensation(const ModelPoint& point, const Vec& v, Vec& f) const {
+  if (!has_friction_) {
+    f.setZero(6);
+    return;
+  }
+  const auto& pt = static_cast<const ManipulatorPoint&>(point);
+  f = pt.J_inv.transpose() * friction_torque(pt.J_inv * v, friction_);  // J^-T tau_f(J^-1 v)
+}
+
+void Manipulator::rhs(double /*t*/, const double* s, const double* c, double* s_dot) const {
+  const Vector6d q = joints(s), qdot = Eigen::Map<const Vector6d>(s + kArmJoints);
+  DynamicTerms dyn;
+  dynamics_.evaluate(q, dyn, DynamicsLevel::mass_gravity);
+  Vector6d rhs = Eigen::Map<const Vector6d>(c) - dynamics_.C_q_qdot(dyn, qdot) - dyn.g_q;
+  if (has_friction_) rhs -= friction_torque(qdot, friction_);
+  Eigen::Map<Vector6d>{s_dot} = qdot;
+  Eigen::Map<Vector6d>(s_dot + kArmJoints) = dyn.M_q.llt().solve(rhs);  // M_q qddot = tau - C_q qdot - g_q - tau_f
+}
+
+void Manipulator::velocity(const double* s, Vec& v) const {
+  v = dynamics_.kinematics().J(joints(s)) * Eigen::Map<const Vector6d>(s + kArmJoints);
+}
+
+void Manipulator::actuator_command(const double* y, const Vec& u, double* c) const {
+  Eigen::Map<Vector6d>{c} = dynamics_.kinematics().J(joints(y)).transpose() * Vector6d(u);  // (41)
+}
+
+}  // namespace ofc::systems

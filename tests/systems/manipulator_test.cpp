@@ -1,0 +1,135 @@
+// The arm in operational space (SPEC 1.1): the model the controller sees must have the
+// structure of (5) — M SPD, Property 2 (Mdot - 2C skew) and Property 3 — and be consistent with
+// the joint-space plant: tau = J^T u maps the same power, and the plant driven by
+// tau = J^T (M vdot + C(X, v) v + g) moves with acceleration vdot.
+#include "systems/manipulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "io/robot_file.hpp"
+#include "support/random.hpp"
+
+namespace ofc::systems {
+namespace {
+
+Manipulator proxy_arm(bool with_friction) {
+  RobotModel m = io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json");
+  Friction f = with_friction ? m.friction : Friction{};
+  return Manipulator(std::move(m), f);
+}
+
+/// Random joint angles around the rest pose, away from the wrist singularity (|sin q5| large).
+Vector6d random_q(test::Random& rnd) {
+  Vector6d q;
+  q << rnd.uniform(-1, 1), rnd.uniform(-0.8, 0.8), rnd.uniform(-0.8, 0.8), rnd.uniform(-1.5, 1.5),
+      rnd.uniform(0.8, 2.3), rnd.uniform(-2, 2);
+  return q;
+}
+
+TEST(Manipulator, OperationalSpacePropertiesOneToThree) {
+  // Mdot along v from central differences of M(q + h qdot), h = 1e-6: truncation ~h^2 |M'''|,
+  // round-off ~1e-16 |M| / h; both far below the 1e-7 |M| bound.
+  const Manipulator arm = proxy_arm(false);
+  const auto pt = arm.make_point(), pp = arm.make_point(), pm = arm.make_point();
+  test::Random rnd(31);
+  int tested = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Vector6d q = random_q(rnd);
+    // Near a singularity M = J^-T M_q J^-1 grows like 1/sigma^2 and the differences lose their
+    // accuracy; the properties are claimed away from singularities (Sec. II).
+    if (arm.min_singular_value(q.data()) < 0.2) continue;
+    ++tested;
+    const Vector6d qdot = Vector6d(rnd.uniform(), rnd.uniform(), rnd.uniform(), rnd.uniform(), rnd.uniform(), rnd.uniform());
+    arm.evaluate(q.data(), *pt);
+    const Mat& M = pt->M;
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(Matrix6d(M)).eigenvalues().minCoeff(), 0.0);
+    const double h = 1e-6;
+    const Vector6d qp = q + h * qdot, qm = q - h * qdot;
+    arm.evaluate(qp.data(), *pp);
+    arm.evaluate(qm.data(), *pm);
+    const Matrix6d M_dot = (pp->M - pm->M) / (2 * h);
+    Vec v = arm.dynamics().kinematics().J(q) * qdot;
+    Mat C;
+    arm.C(*pt, v, C);
+    const Matrix6d N = M_dot - 2.0 * Matrix6d(C);
+    EXPECT_LT((N + N.transpose()).norm(), 1e-7 * M.norm()) << "Property 2 at sample " << k;
+    // Property 3: linear in a.
+    Vec a = Vector6d::Random(), b = Vector6d::Random();
+    Mat Ca, Cb, Cab;
+    arm.C(*pt, a, Ca);
+    arm.C(*pt, b, Cb);
+    arm.C(*pt, Vec(0.5 * a + 2.0 * b), Cab);
+    EXPECT_LT((Cab - (0.5 * Ca + 2.0 * Cb)).norm(), 1e-12 * (Ca.norm() + Cb.norm()));
+  }
+  EXPECT_GE(tested, 20);
+}
+
+TEST(Manipulator, OperationalModelDrivesTheJointSpacePlant) {
+  // Pick vdot; command u = M vdot + C(X, v) v + g and tau = J^T u (41). The joint-space plant
+  // (no friction) must then accelerate with J qddot + Jdot qdot = vdot: the operational model and
+  // the plant are the same mechanics. Round-off only (a few 1e-12 of |vdot|).
+  const Manipulator arm = proxy_arm(false);
+  const auto pt = arm.make_point();
+  test::Random rnd(32);
+  for (int k = 0; k < 30; ++k) {
+    const Vector6d q = random_q(rnd);
+    Vector6d qdot, vdot;
+    for (int j = 0; j < 6; ++j) qdot(j) = rnd.uniform(), vdot(j) = rnd.uniform(-2, 2);
+    arm.evaluate(q.data(), *pt);
+    const Matrix6d J = arm.dynamics().kinematics().J(q);
+    const Vec v = J * qdot;
+    Mat C;
+    arm.C(*pt, v, C);
+    const Vec u = pt->M * Vec(vdot) + C * v + pt->g;
+    double tau[6], s[12], s_dot[12];
+    arm.actuator_command(q.data(), u, tau);
+    EXPECT_LT((Eigen::Map<Vector6d>(tau) - J.transpose() * Vector6d(u)).norm(), 1e-12 * u.norm());
+    for (int j = 0; j < 6; ++j) s[j] = q(j), s[6 + j] = qdot(j);
+    arm.rhs(0.0, s, tau, s_dot);
+    const Vector6d qddot = Eigen::Map<Vector6d>(s_dot + 6);
+    const Vector6d v_dot = J * qddot + arm.dynamics().kinematics().Jdot(q, qdot) * qdot;
+    EXPECT_LT((v_dot - vdot).norm(), 1e-9 * (1 + vdot.norm())) << "sample " << k;
+    Vec v2;
+    arm.velocity(s, v2);
+    EXPECT_LT((v2 - v).norm(), 1e-14 * (1 + v.norm()));
+  }
+}
+
+TEST(Manipulator, PlantFrictionOpposesMotionAndControllerCompensatesIt) {
+  const Manipulator plant = proxy_arm(true), bare = proxy_arm(false);
+  const Vector6d q = plant.dynamics().model().q_rest;
+  Vector6d qdot;
+  qdot << 0.3, -0.2, 0.1, 0.5, -0.4, 0.2;
+  double s[12], with[12], without[12], tau[6] = {0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < 6; ++j) s[j] = q(j), s[6 + j] = qdot(j);
+  plant.rhs(0.0, s, tau, with);
+  bare.rhs(0.0, s, tau, without);
+  // The friction torque does negative work: qdot' M_q (qddot_f - qddot_0) = -qdot' tau_f < 0.
+  const Matrix6d Mq = plant.dynamics().M_q(q);
+  const double power = qdot.dot(Mq * (Eigen::Map<Vector6d>(with + 6) - Eigen::Map<Vector6d>(without + 6)));
+  EXPECT_NEAR(power, -qdot.dot(friction_torque(qdot, plant.friction())), 1e-9 * std::abs(power));
+  EXPECT_LT(power, 0.0);
+  // A controller model with friction adds J^-T tau_f(J^-1 v) at its velocity estimate.
+  const auto pt = plant.make_point();
+  plant.evaluate(q.data(), *pt);
+  const Matrix6d J = plant.dynamics().kinematics().J(q);
+  Vec f;
+  plant.compensation(*pt, Vec(J * qdot), f);
+  EXPECT_LT((J.transpose() * Vector6d(f) - friction_torque(qdot, plant.friction())).norm(), 1e-9);
+  bare.compensation(*pt, Vec(J * qdot), f);
+  EXPECT_EQ(f.norm(), 0.0);
+}
+
+TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
+  // q5 = 0 aligns joints 4 and 6: J loses rank, its smallest singular value is ~0.
+  const Manipulator arm = proxy_arm(false);
+  Vector6d q = arm.dynamics().model().q_rest;
+  EXPECT_GT(arm.min_singular_value(q.data()), 0.1);
+  q(4) = 0.0;
+  EXPECT_LT(arm.min_singular_value(q.data()), 1e-12);
+}
+
+}  // namespace
+}  // namespace ofc::systems
