@@ -133,6 +133,9 @@ OdeIntegrator::Impl::Impl(int size, RhsFn f_, void* user_, const IntegratorOptio
   check(SUNContext_Create(nullptr, &raw), "SUNContext_Create");
   ctx.reset(raw);
   y.reset(created(N_VNew_Serial(n, ctx.get()), "N_VNew_Serial"));
+  // Fused vector kernels: one pass over y for the linear combinations of an RK stage instead of
+  // one call per term (the state is small, so the per-call overhead dominates).
+  N_VEnableFusedOps_Serial(y.get(), SUNTRUE);
   N_VConst(0.0, y.get());
   if (erk())
     setup_erk();

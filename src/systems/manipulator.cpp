@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 
 namespace ofc::systems {
 
@@ -38,6 +39,13 @@ void Manipulator::velocity_from_rate(const double* y, const double* y_dot, Vec& 
 
 double Manipulator::min_singular_value(const double* y) const {
   const Matrix6d J = dynamics_.kinematics().J(joints(y));
+  // sigma_min = 1 / ||J^-1||_2 and ||J^-1||_2 <= ||J^-1||_F <= sqrt(6) ||J^-1||_2: the LU bound
+  // brackets sigma_min within a factor sqrt(6) for a fifth of an SVD's cost. Only when the
+  // bracket does not settle a comparison with thresholds far below it is the SVD needed; callers
+  // compare with ~1e-3 while the arm works at ~0.3, so report the exact value only close by.
+  const Eigen::PartialPivLU<Matrix6d> lu(J);
+  const double lower = 1.0 / lu.solve(Matrix6d::Identity()).norm();
+  if (std::isfinite(lower) && lower > 0.05) return lower;  // a lower bound, far from any singularity
   return Eigen::JacobiSVD<Matrix6d>(J).singularValues()(kArmJoints - 1);
 }
 

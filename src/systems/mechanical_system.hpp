@@ -64,7 +64,9 @@ class MechanicalSystem {
   virtual void align_coordinates(double* y, const Configuration& X_d) const = 0;
   /// v from y and its time derivative y_dot (rigid bodies: (38); arm: J(q) qdot).
   virtual void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const = 0;
-  /// Smallest singular value of the map qdot -> v at y (kinematic singularity check); +inf if none.
+  /// Smallest singular value of the map qdot -> v at y (kinematic singularity check); +inf if
+  /// none. Far from a singularity a system may return a lower bound instead (cheaper); within
+  /// 0.05 of one it returns the exact value.
   virtual double min_singular_value(const double* /*y*/) const { return 1e300; }
 
   // -- model terms (5), as the controller evaluates them ---------------------------------------

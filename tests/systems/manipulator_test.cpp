@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include "io/robot_file.hpp"
 #include "support/random.hpp"
@@ -129,6 +130,18 @@ TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
   EXPECT_GT(arm.min_singular_value(q.data()), 0.1);
   q(4) = 0.0;
   EXPECT_LT(arm.min_singular_value(q.data()), 1e-12);
+  // Elsewhere the measure lies in [sigma_min / sqrt(6), sigma_min] (a cheap lower bound far from
+  // singularities) and is exact within 0.05 of one.
+  test::Random rnd(33);
+  for (int k = 0; k < 50; ++k) {
+    q = random_q(rnd);
+    q(4) = rnd.uniform(-0.3, 0.3);  // towards the wrist singularity too
+    const double exact = Eigen::JacobiSVD<Matrix6d>(arm.dynamics().kinematics().J(q)).singularValues()(5);
+    const double m = arm.min_singular_value(q.data());
+    EXPECT_LE(m, exact * (1 + 1e-12));
+    EXPECT_GE(m, exact / std::sqrt(6.0) * (1 - 1e-12));
+    if (m < 0.05) EXPECT_NEAR(m, exact, 1e-12);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,49 @@
+// In-process cost of whole closed-loop runs (issue targets: the 3 s spacecraft run under 1 ms
+// with ARKODE ERK and under 7 ms with CVODE; the 22 s arm run under 0.2 s), and of one
+// controller step. Counters: integrator steps and RHS evaluations per control sample.
+#include <benchmark/benchmark.h>
+
+#include "io/scenario.hpp"
+#include "simulation/setup.hpp"
+
+namespace {
+
+using namespace ofc;
+
+io::Scenario scenario(const std::string& config, const char* integrator, bool friction = true) {
+  io::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/" + config);
+  sc.simulation.integrator = integrator;
+  if (!friction) sc.system.friction = nlohmann::json("none");
+  return sc;
+}
+
+void run_scenario(benchmark::State& state, const io::Scenario& sc) {
+  simulation::RunResult r;
+  for (auto _ : state) {
+    r = simulation::simulate(sc);  // setup + run, as `ofc simulate` does minus parsing and CSV
+    benchmark::DoNotOptimize(r.data.data());
+  }
+  state.counters["samples"] = static_cast<double>(r.samples);
+  state.counters["steps_per_sample"] = static_cast<double>(r.stats.steps) / static_cast<double>(r.samples - 1);
+  state.counters["rhs_per_sample"] = static_cast<double>(r.stats.rhs_evals) / static_cast<double>(r.samples - 1);
+  if (!r.ok()) state.SkipWithError(r.status.c_str());
+}
+
+void BM_SpacecraftOutputFeedback(benchmark::State& st, const char* integ) {
+  run_scenario(st, scenario("spacecraft_output_feedback.json", integ));
+}
+void BM_SpacecraftPassivityFilter(benchmark::State& st, const char* integ) {
+  run_scenario(st, scenario("spacecraft_passivity_filter.json", integ));
+}
+void BM_ArmOutputFeedback(benchmark::State& st, const char* integ, bool friction) {
+  run_scenario(st, scenario("manipulator_output_feedback.json", integ, friction));
+}
+
+BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, arkode_erk, "arkode_erk")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, cvode, "cvode")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, arkode_erk, "arkode_erk")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, cvode, "cvode")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_no_friction, "arkode_erk", false)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_friction, "arkode_erk", true)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
