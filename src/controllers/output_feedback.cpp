@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "math/blocks.hpp"
+
 namespace ofc::controllers {
 
 OutputFeedback::OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion,
@@ -64,21 +66,18 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
   // relative rate in the estimate's frame is R_e^T (w_d^0 - R w_e), by (A4)-(A5).
   Vec e_de_dot(p);
   e_de_dot.head(n) = d_.x_dot - v_e.head(n);
-  Vec A_Lambda_e_e_e(p);  // A(eta~_e, eps~_e) Lambda_e e_e (25)
-  A_Lambda_e_e_e.head(n) = G.Lambda_e.head(n).cwiseProduct(e_e.head(n));
   for (int i = 0; i < l; ++i) {
     const int o = n + 3 * i;
     const Vector3d w_e_0 = X_.Q[i].rotation_matrix() * v_e.segment<3>(o);
     const Vector3d w_rel = X_e_.Q[i].rotation_matrix().transpose() * (d_.omega_0[i] - w_e_0);
     e_de_dot.segment<3>(o) = propagation(terms_.e_de.Q_err[i], w_rel).eps;  // (A5)
-    const Quaternion& Qt_e = terms_.e_e.Q_err[i];
-    A_Lambda_e_e_e.segment<3>(o) = 0.5 * E3(Qt_e.eta, Qt_e.eps) * (G.Lambda_e.segment<3>(o).cwiseProduct(e_e.segment<3>(o)));
     if (xc_dot) {
       const Quaternion Q_e_dot = derivative_base_rate(X_e_.Q[i], w_e_0);  // Qdot_e = 1/2 {0, R w_e} * Q_e
       Eigen::Map<Eigen::Vector4d>(xc_dot + p + n + 4 * i) = Q_e_dot.to_vector();
     }
   }
   const Vec a_r = a_d + G.Lambda_d.cwiseProduct(e_de_dot);  // (23)
+  const Vec A_Lambda_e_e_e = apply_A(terms_.e_e.Q_err, n, l, G.Lambda_e.cwiseProduct(e_e));  // (25)
 
   Mat C_o, C_r;
   model_.C(*point_, v_o, C_o);

@@ -1,5 +1,7 @@
 #include "controllers/passivity.hpp"
 
+#include "math/blocks.hpp"
+
 namespace ofc::controllers {
 
 Passivity::Passivity(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
@@ -31,17 +33,12 @@ void Passivity::control_law(Vec& u) {
   const Vec v_r = v_d + G.Lambda_d.cwiseProduct(e_d.e);
 
   // de_d/dt at v^: for Q~_d = Q^-1 * Q_d the relative rate in the body frame is w_d - w^ (A5).
-  Vec e_d_dot(p), S_O_v_d(p);
-  e_d_dot.head(n) = d_.x_dot - v_hat_.head(n);
-  S_O_v_d.head(n).setZero();
-  for (int i = 0; i < l; ++i) {
-    const int o = n + 3 * i;
-    const Vector3d w_d = v_d.segment<3>(o);
-    const Vector3d w_tilde = w_d - v_hat_.segment<3>(o);
-    e_d_dot.segment<3>(o) = propagation(e_d.Q_err[i], w_tilde).eps;  // (A5)
-    S_O_v_d.segment<3>(o) = w_tilde.cross(w_d);                       // S_O(w~_d) v_d (9)
-  }
-  const Vec v_r_dot = a_d + S_O_v_d + G.Lambda_d.cwiseProduct(e_d_dot);
+  const Vec v_tilde = v_d - v_hat_;
+  Vec e_d_dot(p);
+  e_d_dot.head(n) = v_tilde.head(n);
+  for (int i = 0; i < l; ++i)
+    e_d_dot.segment<3>(n + 3 * i) = propagation(e_d.Q_err[i], v_tilde.segment<3>(n + 3 * i)).eps;  // (A5)
+  const Vec v_r_dot = a_d + apply_S_O(v_tilde, n, l, v_d) + G.Lambda_d.cwiseProduct(e_d_dot);  // (9)
 
   model_.evaluate(y_aligned_, *point_);
   Mat C;
