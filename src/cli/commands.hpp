@@ -18,4 +18,16 @@ struct SimulateOptions {
 void add_simulate(CLI::App& app, SimulateOptions& opt);
 int run_simulate(const SimulateOptions& opt);
 
+struct CheckOptions {
+  std::string scenario;
+  double rho = 0.0;         ///< the radius to check; not given: the largest admissible one
+  bool rho_given = false;
+  std::string json;         ///< optional JSON report (SPEC 7)
+  bool synthesize = false;  ///< propose the smallest scaled gains satisfying (B11)-(B14) at rho
+  std::string out;          ///< synthesised scenario (default results/<name>_synthesized.json)
+};
+
+void add_check(CLI::App& app, CheckOptions& opt);
+int run_check(const CheckOptions& opt);
+
 }  // namespace ofc::cli

@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ofc::cli::SimulateOptions simulate;
   ofc::cli::add_simulate(app, simulate);
+  ofc::cli::CheckOptions check;
+  ofc::cli::add_check(app, check);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("simulate")) return ofc::cli::run_simulate(simulate);
+    if (app.got_subcommand("check")) return ofc::cli::run_check(check);
   } catch (const ofc::io::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;

@@ -88,14 +88,7 @@ class Runner {
 
   // -- continuous time ------------------------------------------------------------------------
   static void continuous_rhs(double t, const double* w, double* w_dot, void* self) {
-    auto* r = static_cast<Runner*>(self);
-    double y[kMaxState];
-    r->exact_measurement(w, y);
-    r->plant_.velocity(w, r->v_);
-    Vec u;
-    r->loop_.controller->derivative(t, y, r->v_, w + r->ns_, u, w_dot + r->ns_);
-    r->plant_.actuator_command(y, u, r->c_);
-    r->plant_.rhs(t, w, r->c_, w_dot);
+    continuous_closed_loop_rhs(static_cast<Runner*>(self)->loop_, t, w, w_dot);
   }
 
   void run_continuous() {
@@ -195,7 +188,48 @@ class Runner {
   double c_[kMaxP] = {};
 };
 
+/// The plant with a held command, for sample_step.
+struct HeldCommand {
+  const systems::MechanicalSystem* plant;
+  double c[kMaxP];
+  static void rhs(double t, const double* s, double* s_dot, void* self) {
+    auto* h = static_cast<HeldCommand*>(self);
+    h->plant->rhs(t, s, h->c, s_dot);
+  }
+};
+
 }  // namespace
+
+void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, double* w_dot) {
+  const systems::MechanicalSystem& plant = *loop.plant;
+  const int nc = plant.coordinate_count(), ns = plant.state_size();
+  double y[kMaxState], c[kMaxP];
+  for (int j = 0; j < nc; ++j) y[j] = w[j];
+  plant.normalise(y);  // exact measurement: touches only the quaternion blocks
+  Vec v, u;
+  plant.velocity(w, v);
+  loop.controller->derivative(t, y, v, w + ns, u, w_dot + ns);
+  plant.actuator_command(y, u, c);
+  plant.rhs(t, w, c, w_dot);
+}
+
+void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, double* s, double* xc) {
+  const systems::MechanicalSystem& plant = *loop.plant;
+  const int nc = plant.coordinate_count(), ns = plant.state_size(), nx = loop.controller->state_size();
+  double y[kMaxState], xc_next[2 * kMaxState];
+  for (int j = 0; j < nc; ++j) y[j] = s[j];
+  plant.normalise(y);
+  Vec v, u;
+  plant.velocity(s, v);
+  loop.controller->sample(t, T, y, v, xc, u, xc_next);
+  HeldCommand held{&plant, {}};
+  plant.actuator_command(y, u, held.c);
+  OdeIntegrator integrator(ns, &HeldCommand::rhs, &held, options);
+  integrator.reset(t, s);
+  integrator.advance_to(t + T, s);
+  plant.normalise(s);
+  for (int j = 0; j < nx; ++j) xc[j] = xc_next[j];
+}
 
 std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, bool has_observer) {
   const int p = plant.layout().p();

@@ -54,4 +54,14 @@ std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, boo
 
 RunResult run(ClosedLoop& loop, const LoopOptions& options);
 
+/// Continuous time: w_dot = f(t, w) for w = [s; xc] (plant state, then controller state), from
+/// exact measurements, as run() integrates it (run() calls this). For linearising the loop.
+void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, double* w_dot);
+
+/// Sampled data, exact measurements: one sample of run()'s loop from t_k to t_k + T. At t_k the
+/// controller computes u_k from y_k = s(t_k) (and its state for t_k+1: forward Euler for the
+/// observer), the plant is integrated with u_k held and re-normalised. s and xc are updated in
+/// place. `loop.sensor` is not used. For linearising the loop.
+void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, double* s, double* xc);
+
 }  // namespace ofc::simulation

@@ -1,0 +1,224 @@
+// `ofc check`: Theorem 1's gain conditions (B11)-(B14), the region estimate (B15)-(B16) and the
+// local linearisation about the end of the motion (SPEC 4, 7); `--synthesize` proposes gains.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "io/output_file.hpp"
+#include "simulation/setup.hpp"
+#include "stability/conditions.hpp"
+#include "stability/linearisation.hpp"
+#include "stability/synthesis.hpp"
+
+namespace ofc::cli {
+
+void add_check(CLI::App& app, CheckOptions& opt) {
+  auto* sub = app.add_subcommand("check", "Check the gain conditions (B11)-(B14) of Theorem 1 and the local stability of a scenario (SPEC 4)");
+  sub->add_option("scenario", opt.scenario, "Scenario JSON file (output_feedback controller)")->required();
+  auto* rho = sub->add_option_function<double>(
+      "--rho", [&opt](double r) { opt.rho = r, opt.rho_given = true; },
+      "Radius rho in (0, 1) of B_rho to check (default: the largest for which (B11)-(B14) hold)");
+  sub->add_option("--json", opt.json, "Write the report as JSON to this file (SPEC 7)");
+  auto* syn = sub->add_flag("--synthesize", opt.synthesize,
+                            "Propose the smallest K_p, K_v, L_p, L_v (each scaled by one factor, block ratios and "
+                            "Lambda_d, Lambda_e kept) satisfying (B11)-(B14) at --rho, and write them as a scenario");
+  syn->needs(rho);
+  sub->add_option("--out", opt.out, "Synthesised scenario file (default: results/<name>_synthesized.json)")->needs(syn);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Report {
+  io::Scenario scenario;
+  stability::ModelBounds bounds;
+  stability::GainEigenvalues eig;
+  stability::RhoMax rho_max;
+  bool rho_given = false;
+  stability::Conditions conditions;
+  stability::Region region;
+  double initial_norm = 0;
+  std::optional<stability::Linearisation> lin;
+  std::string lin_error;
+  bool ok() const { return rho_given ? conditions.all_hold() : rho_max.exists; }
+  bool inside() const { return conditions.all_hold() && initial_norm < region.radius; }
+};
+
+Report make_report(const io::Scenario& sc, std::optional<double> rho) {
+  if (sc.controller.type != "output_feedback")
+    throw io::InputError(sc.file, "controller.type", "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
+  simulation::Setup setup = simulation::build_setup(sc);
+  Report r{sc, {}, {}, {}, rho.has_value(), {}, {}, 0, std::nullopt, ""};
+  double y0[kMaxState];
+  for (int j = 0; j < setup.plant->coordinate_count(); ++j) y0[j] = setup.s0(j);
+  setup.plant->normalise(y0);
+  r.bounds = stability::model_bounds(*setup.model, *setup.motion, y0);
+  r.eig = stability::gain_eigenvalues(setup.gains);
+  r.rho_max = stability::largest_rho(r.bounds, r.eig);
+  // Without --rho: the largest admissible rho, or the limit rho -> 0+ when none is.
+  const double at = rho ? *rho : r.rho_max.rho;
+  r.conditions = stability::evaluate_conditions(r.bounds, r.eig, at);
+  r.region = stability::region_of_attraction(r.bounds, r.eig, at);
+  r.initial_norm = stability::initial_norm(setup);
+  try {
+    r.lin = stability::linearise(setup);
+  } catch (const std::runtime_error& e) {
+    r.lin_error = e.what();
+  }
+  return r;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+void print_report(const Report& r, std::ostream& o) {
+  const auto& b = r.bounds;
+  const auto& g = r.eig;
+  o << "ofc check: " << r.scenario.name << " (" << r.scenario.file << ")\n"
+    << "Bounds from the controller's model over the commanded motion:\n"
+    << "  M_m = " << num(b.M_m) << ", M_M = " << num(b.M_M) << ", C_M = " << num(b.C_M) << ", v_dM = " << num(b.v_dM)
+    << "\n  method: " << b.method << "\n"
+    << "Gains: lambda_dM = " << num(g.lambda_dM) << ", k_pm = " << num(g.k_pm) << ", k_pM = " << num(g.k_pM)
+    << ", k_vm = " << num(g.k_vm) << ", k_vM = " << num(g.k_vM) << ", l_pm = " << num(g.l_pm)
+    << ", l_vm = " << num(g.l_vm) << "\n";
+  if (r.rho_max.exists)
+    o << "Largest rho in (0, 1) with (B11)-(B14): rho_max = " << std::setprecision(10) << r.rho_max.rho << " ("
+      << stability::condition_name(r.rho_max.binding) << " binds)\n";
+  else
+    o << "No rho in (0, 1) satisfies (B11)-(B14): " << stability::condition_name(r.rho_max.binding) << " fails even as rho -> 0+\n";
+  o << (r.rho_given ? "At the asked rho = " : r.rho_max.exists ? "At rho = rho_max = " : "In the limit rho -> 0+, rho = ") << num(r.conditions.rho) << ":\n"
+    << "  cond        lhs            rhs            margin         holds\n";
+  for (int i = 0; i < 4; ++i) {
+    const auto& B = r.conditions.B[i];
+    o << "  " << std::left << std::setw(6) << stability::condition_name(i) << std::right << std::setw(15) << num(B.lhs)
+      << std::setw(15) << num(B.rhs) << std::setw(15) << num(B.margin()) << "   " << (B.holds() ? "yes" : "NO") << "\n";
+  }
+  o << "Region of attraction estimate (B15)-(B16): c_m = " << num(r.region.c_m) << ", c_M = " << num(r.region.c_M)
+    << ", radius of Omega_rho = rho sqrt(c_m/c_M) = " << num(r.region.radius) << "\n"
+    << "Initial state: ||zeta(0)|| = " << num(r.initial_norm) << (r.initial_norm < r.region.radius ? " < " : " >= ")
+    << num(r.region.radius) << (r.inside() ? ": inside Omega_rho, Theorem 1 guarantees convergence from it\n"
+                                             : ": Theorem 1 does not guarantee convergence from it\n");
+  std::vector<std::string> departures;
+  if (r.scenario.period > 0) departures.push_back("sampled data (T = " + num(r.scenario.period) + " s)");
+  if (r.scenario.sensor.present) departures.push_back("sensor noise / quantisation");
+  if (r.scenario.controller_model) departures.push_back("a controller model that differs from the plant");
+  const auto& cm = r.scenario.controller_model;
+  const bool plant_friction = !(r.scenario.system.friction && r.scenario.system.friction->is_string());
+  if (r.scenario.system.type == "manipulator" && plant_friction && !(cm && cm->friction))
+    departures.push_back("plant friction the controller does not model");
+  if (!departures.empty()) {
+    o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";
+    for (std::size_t i = 0; i < departures.size(); ++i) o << (i ? ", " : "") << departures[i];
+    o << ")\n";
+  }
+  if (!r.ok())
+    o << "Note: (B11)-(B14) are sufficient, not necessary, conservative and not invariant under a change of units;\n"
+         "      failing them does not mean the loop is unstable: see the linearisation below.\n";
+  o << "Linearisation about the end of the motion (beyond the paper; the same model and controller code as simulate):\n";
+  if (!r.lin) {
+    o << "  not available: " << r.lin_error << "\n";
+    return;
+  }
+  const auto& L = *r.lin;
+  const std::complex<double> slowest = L.eigenvalues.front();
+  o << "  continuous time: max Re(eig) = " << num(L.max_real_part) << " 1/s, slowest eigenvalue " << num(slowest.real())
+    << (slowest.imag() != 0 ? " +/- " + num(std::abs(slowest.imag())) + "i" : "") << " ("
+    << (L.max_real_part < 0 ? "locally exponentially stable" : "NOT locally stable") << ", " << L.dimension << " states)\n";
+  if (L.sampled)
+    o << "  sampled at T = " << num(L.period) << " s (forward-Euler observer): spectral radius = " << std::setprecision(8)
+      << L.spectral_radius << ", ln(radius)/T = " << num(std::log(L.spectral_radius) / L.period) << " 1/s ("
+      << (L.spectral_radius < 1 ? "locally stable" : "NOT locally stable") << ")\n";
+}
+
+json to_json(const Report& r) {
+  json j;
+  j["scenario"] = r.scenario.name;
+  j["rho"] = r.conditions.rho;
+  j["rho_max"] = r.rho_max.exists ? json(r.rho_max.rho) : json(nullptr);
+  j["binding"] = stability::condition_name(r.rho_max.binding);
+  for (int i = 0; i < 4; ++i) {
+    const auto& B = r.conditions.B[i];
+    j["B1" + std::to_string(i + 1)] = {{"lhs", B.lhs}, {"rhs", B.rhs}, {"margin", B.margin()}, {"holds", B.holds()}};
+  }
+  j["conditions_hold"] = r.conditions.all_hold();
+  j["c_m"] = r.region.c_m;
+  j["c_M"] = r.region.c_M;
+  j["omega_radius"] = r.region.radius;
+  j["initial_norm"] = r.initial_norm;
+  j["initial_inside"] = r.inside();
+  const auto& b = r.bounds;
+  j["bounds"] = {{"M_m", b.M_m}, {"M_M", b.M_M}, {"C_M", b.C_M}, {"v_dM", b.v_dM}, {"poses", b.poses}, {"method", b.method}};
+  const auto& g = r.eig;
+  j["gain_eigenvalues"] = {{"lambda_dM", g.lambda_dM}, {"k_pm", g.k_pm}, {"k_pM", g.k_pM}, {"k_vm", g.k_vm},
+                           {"k_vM", g.k_vM}, {"l_pm", g.l_pm}, {"l_vm", g.l_vm}};
+  if (r.lin) {
+    const auto& L = *r.lin;
+    j["linearisation"] = {{"t_eq", L.t_eq}, {"dimension", L.dimension}, {"equilibrium_residual", L.residual},
+                          {"max_real_part", L.max_real_part}, {"continuous_stable", L.max_real_part < 0}};
+    if (L.sampled)
+      j["linearisation"]["sampled"] = {{"period", L.period}, {"spectral_radius", L.spectral_radius}, {"stable", L.spectral_radius < 1}};
+  } else {
+    j["linearisation"] = {{"error", r.lin_error}};
+  }
+  return j;
+}
+
+/// The synthesised scenario document: scaled gains, a new name, and paths inside it (robot
+/// model files) rewritten relative to the folder of the new file.
+json synthesised_document(const io::Scenario& sc, const stability::Synthesis& syn, const std::string& out) {
+  json doc = stability::scaled_document(sc.document, syn.factor);
+  doc["name"] = sc.name + "_synthesized";
+  std::ostringstream d;
+  d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
+    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3];
+  doc["description"] = d.str();
+  const fs::path out_dir = fs::absolute(fs::path(out)).parent_path();
+  auto rebase = [&](const char* block, const std::string& resolved) {
+    if (!resolved.empty() && doc.contains(block) && doc[block].contains("model"))
+      doc[block]["model"] = fs::relative(fs::absolute(resolved), out_dir).string();
+  };
+  rebase("system", sc.system.model_path);
+  if (sc.controller_model) rebase("controller_model", sc.controller_model->model_path);
+  return doc;
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& opt) {
+  const io::Scenario sc = io::load_scenario(opt.scenario);
+  for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
+  if (opt.rho_given && !(opt.rho > 0.0 && opt.rho < 1.0))
+    throw io::InputError("command line", "--rho", "expected a number in (0, 1), got " + num(opt.rho));
+  const Report r = make_report(sc, opt.rho_given ? std::optional<double>(opt.rho) : std::nullopt);
+  print_report(r, std::cout);
+  if (!opt.json.empty()) io::write_atomically(opt.json, [&](std::ostream& o) { o << to_json(r).dump(2) << "\n"; });
+  if (!opt.synthesize) return r.ok() ? 0 : 1;
+
+  simulation::Setup setup = simulation::build_setup(sc);
+  const stability::Synthesis syn = stability::synthesize(r.bounds, setup.gains, opt.rho);
+  const std::string out = opt.out.empty() ? "results/" + sc.name + "_synthesized.json" : opt.out;
+  const json doc = synthesised_document(sc, syn, out);
+  io::write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
+  const char* names[4] = {"K_p", "K_v", "L_p", "L_v"};
+  std::cout << "\nSynthesis at rho = " << num(opt.rho) << " (Lambda_d, Lambda_e kept; each of K_p, K_v, L_p, L_v scaled by one factor):\n";
+  for (int i = 0; i < 4; ++i)
+    std::cout << "  " << names[i] << " x " << num(syn.factor[i])
+              << (syn.minimal[i] ? "" : " (unconstrained by (B11)-(B14): kept as in the scenario)") << "\n";
+  std::cout << "These are the smallest gains of this form for which Theorem 1 applies at rho, not gains tuned for\n"
+               "performance: see the local rate of their linearisation below.\n"
+            << "Wrote " << out << "; its check:\n\n";
+  const Report s = make_report(io::parse_scenario(doc, out), opt.rho);
+  print_report(s, std::cout);
+  return s.ok() ? 0 : 1;
+}
+
+}  // namespace ofc::cli

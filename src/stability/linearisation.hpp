@@ -1,0 +1,52 @@
+#pragma once
+/// Local stability of the closed loop about the end of the commanded motion, beyond the paper:
+/// (B11)-(B14) are sufficient and conservative, the linearisation says what happens near the
+/// equilibrium.
+///
+/// Equilibrium: for t >= duration the desired motion rests at its end pose X_d(end). The plant
+/// sits there at rest (coordinates by inverse kinematics of the controller's model, tracked
+/// along the motion from the initial configuration; velocity zero), the observer is exact
+/// (x_e = x, Q_e = Q, z from (24) with v_e = 0, i.e. z = 0), a velocity filter at rest, each from
+/// the controller's own `init`. If the closed-loop right-hand side does not vanish there (model
+/// error in g), Newton's method on it finds the nearby equilibrium.
+///
+/// The closed loop is differentiated numerically from the very code `simulate` runs
+/// (simulation::continuous_closed_loop_rhs, simulation::sample_step), by central differences in a
+/// chart of the state manifold: each unit quaternion (plant attitudes, observer Q_e) is perturbed
+/// as Q * {cos(|d|/2), sin(|d|/2) d/|d|} and read back as the rotation vector of Q*^-1 * Q, so
+/// its norm direction does not appear as a spurious neutral eigenvalue.
+///  - continuous time: A = df/dw; the local exponential rate is max Re eig(A);
+///  - sampled data: Phi = dF/dw of the one-sample map at the scenario's T (u held, observer by
+///    forward Euler, plant integrated by SUNDIALS), stable locally iff its spectral radius < 1.
+#include <complex>
+#include <vector>
+
+#include "simulation/setup.hpp"
+
+namespace ofc::stability {
+
+struct LinearisationOptions {
+  double h = 1e-6;              ///< central-difference step in every chart coordinate
+  double sampled_rtol = 1e-12;  ///< integrator tolerances for the one-sample map: its error
+  double sampled_atol = 1e-14;  ///<   divided by h is the error of Phi's entries
+  int newton_iterations = 8;    ///< for the equilibrium when the nominal one has a residual
+};
+
+struct Linearisation {
+  double t_eq = 0;               ///< [s] the motion rests from here on
+  int dimension = 0;             ///< chart dimension of w = [s; xc]
+  double residual = 0;           ///< ||f(w*)|| in the chart at the equilibrium used
+  std::vector<std::complex<double>> eigenvalues;  ///< of A [1/s], by decreasing real part
+  double max_real_part = 0;      ///< [1/s] < 0: locally exponentially stable in continuous time
+  bool sampled = false;          ///< the scenario is sampled-data
+  double period = 0;             ///< [s] T
+  std::vector<std::complex<double>> multipliers;  ///< of Phi, by decreasing modulus
+  double spectral_radius = 0;    ///< < 1: locally stable when sampled at T
+};
+
+/// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of
+/// `setup`). Throws std::runtime_error when no equilibrium is found or the integrator fails, and
+/// std::logic_error for a controller without a continuous-time form (the `difference` estimator).
+Linearisation linearise(simulation::Setup& setup, const LinearisationOptions& options = {});
+
+}  // namespace ofc::stability

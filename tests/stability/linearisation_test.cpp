@@ -1,0 +1,130 @@
+// The numerical linearisation of the closed loop against linear models derived by hand.
+#include "stability/linearisation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "support/scenarios.hpp"
+
+namespace ofc::stability {
+namespace {
+
+using Complex = std::complex<double>;
+
+/// The paper's spacecraft with the exact model (the controller knows the inertia) and no sensor.
+nlohmann::json exact_spacecraft(double period) {
+  auto j = test::spacecraft_scenario();
+  j.erase("controller_model");
+  j.erase("sensor");
+  j["sampling"]["period"] = period;
+  return j;
+}
+
+Linearisation linearise_scenario(const nlohmann::json& j) {
+  simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+  return linearise(st);
+}
+
+/// Per principal axis of inertia m, about the rest motion with eps ~ theta/2, eps_dot = w~/2,
+/// eta ~ 1 and e_de ~ e_d - e_e, the error dynamics (31)-(32) become linear:
+///   2 e_d' = s_d - lambda_d (e_d - e_e),        2 e_e' = s_e - lambda_e e_e,
+///   m s_d' = -k_v s_d - k_p e_d + k_v s_e,      m s_e' = -(l_v/2 - k_v) s_e - l_p e_e - k_v s_d.
+/// (C(X, v) is quadratic in the velocities and drops out; A(eta~_e, eps~_e) ~ I/2 on attitudes.)
+std::vector<Complex> hand_eigenvalues(double m, double kp, double kv, double ld, double lp, double lv, double le) {
+  Eigen::Matrix4d A;
+  A << -ld / 2, ld / 2, 0.5, 0, 0, -le / 2, 0, 0.5, -kp / m, 0, -kv / m, kv / m, 0, -lp / m, -kv / m, -(lv / 2 - kv) / m;
+  const Eigen::Vector4cd ev = Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues();
+  return {ev.data(), ev.data() + 4};
+}
+
+/// Greedy matching distance between two spectra of equal size.
+double spectrum_distance(std::vector<Complex> a, std::vector<Complex> b) {
+  double worst = 0;
+  for (const Complex& x : a) {
+    auto it = std::min_element(b.begin(), b.end(), [&](const Complex& p, const Complex& q) { return std::abs(p - x) < std::abs(q - x); });
+    worst = std::max(worst, std::abs(*it - x));
+    b.erase(it);
+  }
+  return worst;
+}
+
+TEST(StabilityLinearisation, ContinuousSpectrumMatchesTheHandDerivedPerAxisModel) {
+  // 12 chart coordinates (plant 3 + 3, observer z 3 + Q_e 3): the four eigenvalues per axis of
+  // inertia {1, 0.63, 0.85}. Central differences with h = 1e-6 on gains of O(1e3): truncation
+  // O(h^2) and round-off O(1e-16 * 1e3 / h) = 1e-7 per entry; the eigenvalues (largest |lambda|
+  // about 80 1/s) agree to 1e-6 relative.
+  const Linearisation lin = linearise_scenario(exact_spacecraft(0.0));
+  ASSERT_EQ(lin.dimension, 12);
+  EXPECT_FALSE(lin.sampled);
+  EXPECT_LT(lin.residual, 1e-9);
+  std::vector<Complex> expected;
+  for (double m : {1.0, 0.63, 0.85}) {
+    const auto ev = hand_eigenvalues(m, 1600, 35, 0.01, 2400, 120, 0.01);
+    expected.insert(expected.end(), ev.begin(), ev.end());
+  }
+  double largest = 0;
+  for (const Complex& z : expected) largest = std::max(largest, std::abs(z));
+  EXPECT_LT(spectrum_distance(lin.eigenvalues, expected), 1e-6 * largest);
+  double max_re = -1e300;
+  for (const Complex& z : expected) max_re = std::max(max_re, z.real());
+  EXPECT_NEAR(lin.max_real_part, max_re, 1e-6 * largest);
+  // The chart leaves no neutral direction (a unit quaternion's norm would give eigenvalue 0).
+  for (const Complex& z : lin.eigenvalues) EXPECT_GT(std::abs(z), 1.0);
+}
+
+TEST(StabilityLinearisation, PassivityWithTrueVelocityMatchesItsLinearModel) {
+  // The same code path with another controller (state size 0): the law (37) with v^ = v and an
+  // exact model gives M sigma' + K_v sigma + K_p e_d = 0 and 2 e_d' = sigma - lambda_d e_d per axis.
+  auto j = exact_spacecraft(0.0);
+  j["controller"] = {{"type", "passivity"}, {"velocity", "true"}, {"Kp", 1600}, {"Kv", 35}, {"Lambda_d", 0.01}};
+  const Linearisation lin = linearise_scenario(j);
+  ASSERT_EQ(lin.dimension, 6);
+  std::vector<Complex> expected;
+  for (double m : {1.0, 0.63, 0.85}) {
+    Eigen::Matrix2d A;
+    A << -0.005, 0.5, -1600 / m, -35 / m;
+    const Eigen::Vector2cd ev = Eigen::EigenSolver<Eigen::Matrix2d>(A).eigenvalues();
+    expected.push_back(ev(0));
+    expected.push_back(ev(1));
+  }
+  EXPECT_LT(spectrum_distance(lin.eigenvalues, expected), 1e-6 * 60.0);
+}
+
+TEST(StabilityLinearisation, SampledMultipliersTendToTheExponentialOfTheContinuousRate) {
+  // The one-sample map at T: the plant is integrated exactly (ZOH) and the observer by forward
+  // Euler, whose multiplier 1 + lambda T + O(T^2) differs from exp(lambda T) by O((lambda T)^2).
+  // So ln(spectral radius) / T -> max Re(lambda) with an error below |lambda_s|^2 T, lambda_s the
+  // slowest eigenvalue (-7.79 +/- 15.8i here), and first order in T: dividing T by 10 divides it by ~10.
+  const Linearisation cont = linearise_scenario(exact_spacecraft(0.0));
+  const double lambda2 = std::norm(cont.eigenvalues.front());
+  double previous_error = 0;
+  for (double T : {1e-3, 1e-4}) {
+    const Linearisation lin = linearise_scenario(exact_spacecraft(T));
+    ASSERT_TRUE(lin.sampled);
+    EXPECT_EQ(lin.period, T);
+    ASSERT_EQ(lin.multipliers.size(), 12u);
+    const double error = std::abs(std::log(lin.spectral_radius) / T - cont.max_real_part);
+    EXPECT_LT(error, lambda2 * T) << "T = " << T;
+    if (previous_error > 0) EXPECT_NEAR(previous_error / error, 10.0, 2.0);
+    previous_error = error;
+  }
+}
+
+TEST(StabilityLinearisation, PaperSpacecraftIsLocallyStableAtFiveMillisecondsAndNotAtTwentyFive) {
+  // The paper's configuration (40% inertia error in the controller's model): the rest equilibrium
+  // is exact (g = 0), continuous time is stable, and so is sampling at T = 5 ms; forward Euler
+  // with the fast observer poles loses stability between 20 and 25 ms.
+  auto j = test::spacecraft_scenario();
+  const Linearisation paper = linearise_scenario(j);
+  EXPECT_LT(paper.residual, 1e-9);
+  EXPECT_LT(paper.max_real_part, 0.0);
+  EXPECT_LT(paper.spectral_radius, 1.0);
+  j["sampling"]["period"] = 0.025;
+  EXPECT_GT(linearise_scenario(j).spectral_radius, 1.0);
+}
+
+}  // namespace
+}  // namespace ofc::stability
