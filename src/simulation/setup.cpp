@@ -51,12 +51,15 @@ std::unique_ptr<sensors::Sensor> make_sensor(const io::Scenario& sc, const syste
     if (s.noise_power) ch[i].noise_std = std::sqrt(*s.noise_power / sc.period);  // PSD P: variance P / T
     else if (!s.noise_std.empty()) ch[i].noise_std = pick(s.noise_std);
     ch[i].bits = s.bits.empty() ? 0 : static_cast<int>(pick(s.bits));
+    // A quantised position needs its own full scale: there is no default, and a single [lo, hi]
+    // would be the quaternions' [-1, 1] in practice, silently clamping positions beyond 1 m.
+    const systems::ChannelRange r = plant.default_range(i);
+    if (!r.has_default && ch[i].bits > 0 && s.ranges.size() != static_cast<std::size_t>(nc))
+      throw InputError(sc.file, "sensor.range", "expected one range per channel (" + channels + "): channel " + std::to_string(i + 1) +
+                                                    " (a position) is quantised and has no default full scale");
     if (!s.ranges.empty()) {
       std::tie(ch[i].lo, ch[i].hi) = pick(s.ranges);
     } else {
-      const systems::ChannelRange r = plant.default_range(i);
-      if (!r.has_default && ch[i].bits > 0)
-        throw InputError(sc.file, "sensor.range", "expected one range per channel: channel " + std::to_string(i + 1) + " (a position) has no default full scale");
       ch[i].lo = r.lo;
       ch[i].hi = r.hi;
     }
