@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 
 #include "io/robot_file.hpp"
+#include "simulation/ode_integrator.hpp"
 #include "support/random.hpp"
 
 namespace ofc::systems {
@@ -121,6 +122,38 @@ TEST(Manipulator, PlantFrictionOpposesMotionAndControllerCompensatesIt) {
   EXPECT_LT((J.transpose() * Vector6d(f) - friction_torque(qdot, plant.friction())).norm(), 1e-9);
   bare.compensation(*pt, Vec(J * qdot), f);
   EXPECT_EQ(f.norm(), 0.0);
+}
+
+struct FreeArm {
+  const Manipulator* arm;
+  static void rhs(double t, const double* s, double* s_dot, void* self) {
+    const double zero[6] = {0, 0, 0, 0, 0, 0};
+    static_cast<FreeArm*>(self)->arm->rhs(t, s, zero, s_dot);
+  }
+};
+
+TEST(Manipulator, FreeMotionWithoutFrictionAndGravityConservesEnergy) {
+  // tau = 0, g = 0, no friction: T = 1/2 qdot' M_q(q) qdot is a first integral (Property 2 in
+  // joint space: Mdot_q - 2 C_q skew). CVODE at rtol 1e-11 over 2 s (~2e4 steps of local error
+  // below rtol |s|) keeps the drift below 1e-7 of T.
+  RobotModel m = io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json");
+  m.gravity.setZero();
+  const Manipulator arm(std::move(m), Friction{});
+  FreeArm fa{&arm};
+  simulation::IntegratorOptions opt;
+  opt.rtol = 1e-11;
+  opt.atol = 1e-13;
+  simulation::OdeIntegrator integ(12, &FreeArm::rhs, &fa, opt);
+  double s[12] = {0.1, -0.3, 0.2, 0.4, 1.4, -0.5, 0.8, -0.5, 0.6, 1.5, -1.2, 2.0};
+  auto energy = [&](const double* x) {
+    const Vector6d q = Eigen::Map<const Vector6d>(x), qd = Eigen::Map<const Vector6d>(x + 6);
+    return 0.5 * qd.dot(arm.dynamics().M_q(q) * qd);
+  };
+  const double T0 = energy(s);
+  integ.reset(0.0, s);
+  integ.advance_to(2.0, s);
+  EXPECT_NEAR(energy(s), T0, 1e-7 * T0);
+  EXPECT_GT(std::abs(s[0] - 0.1), 0.1);  // the arm did move
 }
 
 TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
