@@ -60,7 +60,9 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, bool is_co
     s.bodies.push_back({inertia(node["inertia"]), 1.0, false});
   } else if (s.type == "rigid_bodies") {
     node.only_keys({"type", "bodies", "translation"});
+    // A controller model may leave out `translation` and the masses: they are the plant's then.
     if (const auto t = node.get("translation")) s.translation = t->boolean();
+    else if (is_controller_model) s.translation_inherited = true;
     const JsonNode bodies = node["bodies"];
     if (bodies.size() == 0) bodies.fail("a non-empty array of bodies");
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -70,7 +72,7 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, bool is_co
       if (const auto m = b.get("mass")) {
         spec.mass = m->positive();
         spec.mass_given = true;
-      } else if (s.translation) {
+      } else if (s.translation && !is_controller_model) {
         b["mass"];  // throws: required with translation
       }
       s.bodies.push_back(spec);

@@ -22,6 +22,7 @@ struct SystemSpec {
   std::string type;                 ///< rigid_body | rigid_bodies | manipulator
   std::vector<BodySpec> bodies;     ///< free bodies
   bool translation = false;
+  bool translation_inherited = false;  ///< controller model without `translation`: the plant's
   std::string model_path;           ///< manipulator: robot model file, resolved
   std::optional<json> friction;     ///< manipulator: override ("none" or an object), raw
   std::string key;                  ///< key path of this block (`system`, `controller_model`)

@@ -19,17 +19,20 @@ const systems::RigidBodies* as_free_bodies(const systems::MechanicalSystem& s) {
 std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario& sc, const io::SystemSpec& spec,
                                                              const io::SystemSpec* plant_spec) {
   if (spec.type == "rigid_body" || spec.type == "rigid_bodies") {
-    if (plant_spec) {
-      const bool translation = spec.type == "rigid_bodies" ? spec.translation : false;
-      if (spec.bodies.size() != plant_spec->bodies.size() || translation != plant_spec->translation)
-        throw InputError(sc.file, spec.key, "expected the same bodies and `translation` as `system` (" +
-                                                std::to_string(plant_spec->bodies.size()) + " bodies)");
-    }
+    const bool translation = plant_spec && spec.translation_inherited ? plant_spec->translation : spec.translation;
+    if (plant_spec && (spec.bodies.size() != plant_spec->bodies.size() || translation != plant_spec->translation))
+      throw InputError(sc.file, spec.key, "expected the same bodies and `translation` as `system` (" +
+                                              std::to_string(plant_spec->bodies.size()) + " bodies)");
     std::vector<systems::RigidBodyParameters> bodies;
-    for (const auto& b : spec.bodies) bodies.push_back({b.inertia, b.mass});
-    if (static_cast<int>(bodies.size()) > (spec.translation ? kMaxP / 6 : kMaxL))
-      throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(spec.translation ? kMaxP / 6 : kMaxL) + " bodies");
-    return std::make_shared<systems::RigidBodies>(std::move(bodies), spec.translation);
+    for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
+      const io::BodySpec& b = spec.bodies[i];
+      // A controller model's missing mass is the plant's (it then knows the mass exactly).
+      const double mass = !b.mass_given && plant_spec ? plant_spec->bodies[i].mass : b.mass;
+      bodies.push_back({b.inertia, mass});
+    }
+    if (static_cast<int>(bodies.size()) > (translation ? kMaxP / 6 : kMaxL))
+      throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(translation ? kMaxP / 6 : kMaxL) + " bodies");
+    return std::make_shared<systems::RigidBodies>(std::move(bodies), translation);
   }
   // Manipulator. The controller model defaults to the plant's robot file and to no friction
   // (SPEC 1.1: the controller does not know the plant's friction unless told).

@@ -98,3 +98,30 @@ TEST(Scenario, InitialAttitudeErrorIsReproduced) {
 
 }  // namespace
 }  // namespace ofc::io
+
+namespace ofc::io {
+namespace {
+
+TEST(Scenario, ControllerModelInheritsTranslationAndMassesOfThePlant) {
+  nlohmann::json j = test::spacecraft_scenario();
+  j["system"] = nlohmann::json::parse(R"({"type": "rigid_bodies", "translation": true,
+      "bodies": [{"inertia": [1, 2, 3], "mass": 50}, {"inertia": [2, 2, 2], "mass": 80}]})");
+  j["controller_model"] = nlohmann::json::parse(R"({"type": "rigid_bodies",
+      "bodies": [{"inertia": [1.4, 2.8, 4.2]}, {"inertia": [2, 2, 2], "mass": 70}]})");
+  j["trajectory"]["attitude"].push_back(j["trajectory"]["attitude"][0]);
+  j.erase("initial");
+  j.erase("sensor");
+  const auto st = simulation::build_setup(test::scenario_from(j));
+  const auto point = st.model->make_point();
+  st.model->evaluate(st.s0.data(), *point);
+  EXPECT_EQ(st.model->layout().n, 6);               // translation inherited
+  EXPECT_DOUBLE_EQ(point->M(0, 0), 50.0);            // mass inherited
+  EXPECT_DOUBLE_EQ(point->M(3, 3), 70.0);            // mass given
+  EXPECT_DOUBLE_EQ(point->M(6, 6), 1.4);             // the model's own inertia
+  // Saying the opposite of the plant is still an error.
+  j["controller_model"]["translation"] = false;
+  EXPECT_THROW(simulation::build_setup(test::scenario_from(j)), InputError);
+}
+
+}  // namespace
+}  // namespace ofc::io
