@@ -166,7 +166,7 @@ class Runner {
     if (plant_.logs_actuator_command())
       for (int j = 0; j < na_; ++j) row.push_back(c_[j]);
     if (of_) {
-      plant_.evaluate(s, *point_);
+      plant_.evaluate_inertia(s, *point_);  // V needs M only, not the terms of C
       const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->terms().v_e, &point_->M};
       row.push_back(controllers::lyapunov_V(in));
     }

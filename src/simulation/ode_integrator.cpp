@@ -230,12 +230,20 @@ OdeIntegrator& OdeIntegrator::operator=(OdeIntegrator&&) noexcept = default;
 void OdeIntegrator::reset(double t0, const double* y0, double h0) {
   Impl& s = *impl_;
   std::copy_n(y0, s.n, N_VGetArrayPointer(s.y.get()));
-  s.done_steps += s.seg_steps;
-  s.done_rhs += s.seg_rhs;
-  s.seg_steps = s.seg_rhs = 0;
+  if (!s.erk()) {
+    // CVodeReInit zeroes CVODE's counters: bank the finished segment. ERKStepReset keeps
+    // ERKStep's counters running, so for ERK the segment simply is the cumulative count.
+    s.done_steps += s.seg_steps;
+    s.done_rhs += s.seg_rhs;
+    s.seg_steps = s.seg_rhs = 0;
+  }
   s.pending = nullptr;
   s.message[0] = '\0';
-  const int flag = s.erk() ? ERKStepReInit(s.mem.get(), &Impl::rhs, t0, s.y.get())
+  // ERKStepReset, not ERKStepReInit: the latter re-creates and re-checks the Butcher table and
+  // re-runs the whole first-time setup at every sample. Reset only moves the state to (t0, y0);
+  // the first RHS at (t0, y0) is still re-evaluated (the input jumped), but the step controller
+  // keeps its error history (see the header).
+  const int flag = s.erk() ? ERKStepReset(s.mem.get(), t0, s.y.get())
                            : CVodeReInit(s.mem.get(), t0, s.y.get());
   ++s.reinits;
   if (flag < 0) {

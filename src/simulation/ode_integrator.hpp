@@ -14,9 +14,16 @@
 /// sets the stop time to the jump, integrates exactly to it (f is never evaluated past t_stop),
 /// and re-initialises: call `reset(t_k, y_k)` after changing the input, then `advance_to(t_k+1)`.
 ///
-/// `reset` is a full re-initialisation (CVodeReInit / ERKStepReInit): the solution after it is
-/// bit-for-bit that of a freshly constructed integrator. SUNDIALS resets its counters there, so
-/// `stats()` accumulates them.
+/// `reset` is CVodeReInit for CVODE (a full re-initialisation) and ERKStepReset for ERK: the
+/// latter moves ERKStep to (t0, y0) and re-evaluates f there, but skips the first-time setup
+/// that ERKStepReInit repeats (re-creating and re-checking the Butcher table, re-allocating the
+/// fused-operation arrays), which cost more than the physics per sample of a small system.
+/// Options are retained; the step size is the one passed to reset (0: estimated afresh, as
+/// after a ReInit). With these SUNDIALS 6.4 semantics the solution after a reset is that of a
+/// freshly constructed integrator (ode_integrator_test checks it bit for bit, which holds for
+/// 6.4; a later SUNDIALS keeping more controller history across ERKStepReset would only agree
+/// to the tolerance). CVodeReInit zeroes CVODE's counters and ERKStepReset keeps ERKStep's
+/// running; `stats()` accumulates both across resets.
 #include <memory>
 #include <stdexcept>
 #include <string>

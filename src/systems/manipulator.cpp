@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cassert>
 #include <cmath>
 
 namespace ofc::systems {
@@ -52,8 +53,16 @@ double Manipulator::min_singular_value(const double* y) const {
 std::unique_ptr<ModelPoint> Manipulator::make_point() const { return std::make_unique<ManipulatorPoint>(); }
 
 void Manipulator::evaluate(const double* y, ModelPoint& point) const {
+  evaluate_at(y, point, DynamicsLevel::derivatives);
+}
+
+void Manipulator::evaluate_inertia(const double* y, ModelPoint& point) const {
+  evaluate_at(y, point, DynamicsLevel::mass_gravity);  // M_q, g_q and J are computed as by evaluate
+}
+
+void Manipulator::evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const {
   auto& pt = static_cast<ManipulatorPoint&>(point);
-  dynamics_.evaluate(joints(y), pt.dyn, DynamicsLevel::derivatives);
+  dynamics_.evaluate(joints(y), pt.dyn, level);
   // J^-1 by one LU solve against I (6x6, fixed size): M, g, every C(X, a) and the friction
   // compensation all need it, so it is formed once per configuration.
   pt.J_inv = pt.dyn.kin.J.partialPivLu().solve(Matrix6d::Identity());
@@ -65,6 +74,7 @@ void Manipulator::evaluate(const double* y, ModelPoint& point) const {
 
 void Manipulator::C(const ModelPoint& point, const Vec& a, Mat& C_out) const {
   const auto& pt = static_cast<const ManipulatorPoint&>(point);
+  assert(pt.dyn.level == DynamicsLevel::derivatives && "C after evaluate_inertia");
   const Matrix6d& Jinv = pt.J_inv;
   const Vector6d qa = Jinv * a;  // J^-1 a
   const Matrix6d inner = RobotDynamics::C_q(pt.dyn, qa) - pt.dyn.M_q * Jinv * RobotDynamics::Jdot(pt.dyn, qa);

@@ -32,6 +32,8 @@ class Manipulator final : public MechanicalSystem {
 
   std::unique_ptr<ModelPoint> make_point() const override;
   void evaluate(const double* y, ModelPoint& point) const override;
+  /// M and g only (DynamicsLevel::mass_gravity: no dM_q/dq); C(point, .) must not follow.
+  void evaluate_inertia(const double* y, ModelPoint& point) const override;
   void C(const ModelPoint& point, const Vec& a, Mat& C_out) const override;
   void compensation(const ModelPoint& point, const Vec& v, Vec& f) const override;
 
@@ -44,6 +46,8 @@ class Manipulator final : public MechanicalSystem {
   bool logs_actuator_command() const override { return true; }
 
  private:
+  void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;
+
   RobotDynamics dynamics_;
   Friction friction_;
   bool has_friction_;

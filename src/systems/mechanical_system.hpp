@@ -73,6 +73,10 @@ class MechanicalSystem {
   virtual std::unique_ptr<ModelPoint> make_point() const = 0;
   /// Fill M(X), g(X) and the cache at coordinates y.
   virtual void evaluate(const double* y, ModelPoint& point) const = 0;
+  /// Fill at least M(X) (and g(X)) at y, for callers that need no C(X, a) afterwards (logging V):
+  /// a system may skip the terms only C needs. `point` then serves only M and g, until the next
+  /// evaluate. M is the same as evaluate's, bit for bit.
+  virtual void evaluate_inertia(const double* y, ModelPoint& point) const { evaluate(y, point); }
   /// C(X, a) at the evaluated point (Property 3: linear in a; Property 2: Mdot - 2C skew).
   virtual void C(const ModelPoint& point, const Vec& a, Mat& C_out) const = 0;
   /// Forces the controller's model adds to u at the velocity estimate v (friction it knows of,

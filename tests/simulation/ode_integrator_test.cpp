@@ -120,9 +120,22 @@ TEST(OdeIntegrator, ResetRestartsExactlyLikeAFreshIntegrator) {
     Probe p1, p2;
     OdeIntegrator used(2, oscillator, &p1, {.method = c.method}), fresh(2, oscillator, &p2, {.method = c.method});
     solve(used, 3.0);
-    // A full re-initialisation keeps no step-size or order history, so the arithmetic after it
-    // is the same operation for operation: equal to the last bit.
+    // CVODE: a full re-initialisation (CVodeReInit) keeps no step-size or order history. ERK:
+    // reset is ERKStepReset, which skips ERKStepReInit's table set-up; in SUNDIALS 6.4 it
+    // restarts the step controller too (as ReInit does), so the arithmetic after it is the same
+    // operation for operation: equal to the last bit, with an estimated and with a given first
+    // step. (Should a later SUNDIALS keep controller history across ERKStepReset, relax the ERK
+    // case to agreement within bound(): the header documents the same.)
     EXPECT_EQ(solve(used, 2.5, 1.0, y1), solve(fresh, 2.5, 1.0, y1));
+    Probe p3;
+    OdeIntegrator fresh2(2, oscillator, &p3, {.method = c.method});
+    std::array<double, 2> a{}, b{};
+    used.reset(2.5, y1, 0.01);
+    fresh2.reset(2.5, y1, 0.01);
+    used.advance_to(4.0, a.data());
+    fresh2.advance_to(4.0, b.data());
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(used.next_step(), fresh2.next_step());
   }
 }
 
