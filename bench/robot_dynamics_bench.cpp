@@ -49,146 +49,118 @@ const Inputs& inputs() {
   return in;
 }
 
-// Plant RHS: M_q, g_q and C_q(q, qd) qd by RNEA (no dM/dq).
-void BM_PlantTerms(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
+/// Runs `body(q, qdot)` once per iteration, cycling through the input pool.
+template <class Body>
+void cycle(benchmark::State& state, Body&& body) {
   const Inputs& in = inputs();
-  DynamicTerms terms;
   int k = 0;
   for (auto _ : state) {
-    dyn.evaluate(in.q[k], terms, DynamicsLevel::mass_gravity);
-    Vector6d h = dyn.C_q_qdot(terms, in.qdot[k]) + terms.g_q;
-    benchmark::DoNotOptimize(h);
-    benchmark::DoNotOptimize(terms.M_q);
+    body(in.q[k], in.qdot[k]);
     k = (k + 1) % Inputs::kCount;
   }
+}
+
+// Plant RHS: M_q, g_q and C_q(q, qd) qd by RNEA (no dM/dq).
+void BM_PlantTerms(benchmark::State& state) {
+  DynamicTerms terms;
+  cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
+    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
+    Vector6d h = arm().C_q_qdot(terms, qd) + terms.g_q;
+    benchmark::DoNotOptimize(h);
+    benchmark::DoNotOptimize(terms.M_q);
+  });
 }
 BENCHMARK(BM_PlantTerms);
 
 // The same through the exact Christoffel matrix: evaluate with dM/dq, then C_q(q, qd) qd + g_q.
 void BM_EvaluateChristoffelCqd(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  int k = 0;
-  for (auto _ : state) {
-    dyn.evaluate(in.q[k], terms);
-    Vector6d h = RobotDynamics::C_q(terms, in.qdot[k]) * in.qdot[k] + terms.g_q;
+  cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
+    arm().evaluate(q, terms);
+    Vector6d h = RobotDynamics::C_q(terms, qd) * qd + terms.g_q;
     benchmark::DoNotOptimize(h);
     benchmark::DoNotOptimize(terms.M_q);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_EvaluateChristoffelCqd);
 
 // Controller: everything at q (M_q, dM/dq, g_q, J) plus C_q(q, a) and Jdot(q, a).
 void BM_ControllerTerms(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  int k = 0;
-  for (auto _ : state) {
-    dyn.evaluate(in.q[k], terms);
-    Matrix6d C = RobotDynamics::C_q(terms, in.qdot[k]);
-    Matrix6d Jd = RobotDynamics::Jdot(terms, in.qdot[k]);
+  cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
+    arm().evaluate(q, terms);
+    Matrix6d C = RobotDynamics::C_q(terms, qd);
+    Matrix6d Jd = RobotDynamics::Jdot(terms, qd);
     benchmark::DoNotOptimize(C);
     benchmark::DoNotOptimize(Jd);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_ControllerTerms);
 
 void BM_EvaluateFull(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  int k = 0;
-  for (auto _ : state) {
-    dyn.evaluate(in.q[k], terms);
+  cycle(state, [&](const Vector6d& q, const Vector6d&) {
+    arm().evaluate(q, terms);
     benchmark::DoNotOptimize(terms.dM_q);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_EvaluateFull);
 
 void BM_EvaluateMassGravity(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  int k = 0;
-  for (auto _ : state) {
-    dyn.evaluate(in.q[k], terms, DynamicsLevel::mass_gravity);
+  cycle(state, [&](const Vector6d& q, const Vector6d&) {
+    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
     benchmark::DoNotOptimize(terms.M_q);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_EvaluateMassGravity);
 
+// Follow-ups at one fixed configuration: the velocity-dependent parts alone.
 void BM_RneaCqd(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  dyn.evaluate(in.q[0], terms, DynamicsLevel::mass_gravity);
-  int k = 0;
-  for (auto _ : state) {
-    Vector6d h = dyn.C_q_qdot(terms, in.qdot[k]);
+  arm().evaluate(inputs().q[0], terms, DynamicsLevel::mass_gravity);
+  cycle(state, [&](const Vector6d&, const Vector6d& qd) {
+    Vector6d h = arm().C_q_qdot(terms, qd);
     benchmark::DoNotOptimize(h);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_RneaCqd);
 
 void BM_ChristoffelMatrix(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   DynamicTerms terms;
-  dyn.evaluate(in.q[0], terms);
-  int k = 0;
-  for (auto _ : state) {
-    Matrix6d C = RobotDynamics::C_q(terms, in.qdot[k]);
+  arm().evaluate(inputs().q[0], terms);
+  cycle(state, [&](const Vector6d&, const Vector6d& qd) {
+    Matrix6d C = RobotDynamics::C_q(terms, qd);
     benchmark::DoNotOptimize(C);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_ChristoffelMatrix);
 
 // Forward kinematics and both Jacobians.
 void BM_KinematicsFkJ(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   KinematicTerms kin;
-  int k = 0;
-  for (auto _ : state) {
-    dyn.kinematics().evaluate(in.q[k], kin);
+  cycle(state, [&](const Vector6d& q, const Vector6d&) {
+    arm().kinematics().evaluate(q, kin);
     benchmark::DoNotOptimize(kin.J);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_KinematicsFkJ);
 
 void BM_Jdot(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
   KinematicTerms kin;
-  dyn.kinematics().evaluate(in.q[0], kin);
-  int k = 0;
-  for (auto _ : state) {
-    Matrix6d Jd = ofc::systems::RobotKinematics::Jdot(kin, in.qdot[k]);
+  arm().kinematics().evaluate(inputs().q[0], kin);
+  cycle(state, [&](const Vector6d&, const Vector6d& qd) {
+    Matrix6d Jd = ofc::systems::RobotKinematics::Jdot(kin, qd);
     benchmark::DoNotOptimize(Jd);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_Jdot);
 
 void BM_FrictionTorque(benchmark::State& state) {
-  const RobotDynamics& dyn = arm();
-  const Inputs& in = inputs();
-  int k = 0;
-  for (auto _ : state) {
-    Vector6d tau = dyn.tau_f(in.qdot[k]);
+  cycle(state, [&](const Vector6d&, const Vector6d& qd) {
+    Vector6d tau = arm().tau_f(qd);
     benchmark::DoNotOptimize(tau);
-    k = (k + 1) % Inputs::kCount;
-  }
+  });
 }
 BENCHMARK(BM_FrictionTorque);
 

@@ -13,23 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class CheckCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ofc_check_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write_scenario(const json& j, const std::string& name = "s.json") {
-    test::write_text(path(name), j.dump(2));
-    return path(name);
-  }
-  json read_json(const std::string& name) const { return json::parse(test::read_text(path(name))); }
-  fs::path dir_;
-};
+using CheckCli = test::CliTest;
 
 const std::string kPaper = OFC_SOURCE_DIR "/configs/spacecraft_output_feedback.json";
 

@@ -11,22 +11,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class SimulateCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ofc_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write_scenario(const nlohmann::json& j, const std::string& name = "s.json") {
-    const std::string p = (dir_ / name).string();
-    test::write_text(p, j.dump(2));
-    return p;
-  }
-  fs::path dir_;
-};
+using SimulateCli = test::CliTest;
 
 TEST_F(SimulateCli, SameScenarioAndSeedGiveIdenticalCsv) {
   const auto s = write_scenario(test::spacecraft_scenario());

@@ -1,7 +1,12 @@
 #pragma once
 /// Run the built `ofc` binary as a user would, capturing its output and exit status.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -37,5 +42,25 @@ inline std::string read_text(const std::string& path) {
 inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
+
+/// A fresh, empty temporary folder per test, removed afterwards; files are named inside it.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("ofc_" + std::string(info->test_suite_name()) + "_" + std::to_string(::getpid()) + "_" + info->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write_scenario(const nlohmann::json& j, const std::string& name = "s.json") {
+    write_text(path(name), j.dump(2));
+    return path(name);
+  }
+  nlohmann::json read_json(const std::string& name) const { return nlohmann::json::parse(read_text(path(name))); }
+  std::filesystem::path dir_;
+};
 
 }  // namespace ofc::test
