@@ -19,11 +19,27 @@ std::string at_time(const std::string& what, double t) {
   return os.str();
 }
 
+/// Exact measurement: the plant's coordinates with its quaternions re-normalised (normalise
+/// touches only the quaternion blocks, which lie in the coordinate part).
+void exact_measurement(const systems::MechanicalSystem& plant, const double* s, double* y) {
+  for (int j = 0; j < plant.coordinate_count(); ++j) y[j] = s[j];
+  plant.normalise(y);
+}
+
+/// One control sample at t from the measurement y and the plant state s (true velocity for the
+/// `true` estimate): u_k, the controller state for t + T, and the actuator command c.
+void control_sample(ClosedLoop& loop, double t, double T, const double* y, const double* s, const double* xc, Vec& v,
+                    Vec& u, double* xc_next, double* c) {
+  loop.plant->velocity(s, v);
+  loop.controller->sample(t, T, y, v, xc, u, xc_next);
+  loop.plant->actuator_command(y, u, c);
+}
+
 /// Everything the logger and the RHS share for one run. Allocated once.
 class Runner {
  public:
   Runner(ClosedLoop& loop, const LoopOptions& opt)
-      : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()), nc_(plant_.coordinate_count()),
+      : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()),
         ns_(plant_.state_size()), na_(plant_.actuator_count()), nx_(loop.controller->state_size()),
         of_(dynamic_cast<controllers::OutputFeedback*>(loop.controller)), point_(plant_.make_point()),
         metrics_(L_.n > 0) {
@@ -61,22 +77,20 @@ class Runner {
     loop_.controller->init(0.0, y, xc);
     Vec u;
     double h_next = 0.0;
+    // Restart with the step the solver would have taken next (capped at T): the RHS is smooth
+    // within a sample, so the previous sample's step is a better first guess than SUNDIALS'
+    // estimate from scratch, which costs RHS calls and starts small at every jump.
+    // (CVODE restarts at order 1 after a re-initialisation, where its own estimate is better.)
+    const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;
       if (k > 0) measure(s, y);
-      plant_.velocity(s, v_);
-      loop_.controller->sample(t, T, y, v_, xc, u, xc_next);
-      plant_.actuator_command(y, u, c_);
+      control_sample(loop_, t, T, y, s, xc, v_, u, xc_next, c_);
       ++result_.samples;
       if (!check(t, s, y, u)) return;
       metrics_.add_command(c_, na_);
       if (k % opt_.log_every == 0) log_row(t, s, xc, u);
       if (k == K) break;
-      // Restart with the step the solver would have taken next (capped at T): the RHS is smooth
-      // within a sample, so the previous sample's step is a better first guess than SUNDIALS'
-      // estimate from scratch, which costs RHS calls and starts small at every jump.
-      // (CVODE restarts at order 1 after a re-initialisation, where its own estimate is better.)
-      const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
       integrator.reset(t, s, reuse ? std::min(h_next, T) : 0.0);
       integrator.advance_to(static_cast<double>(k + 1) * T, s);
       plant_.normalise(s);
@@ -100,14 +114,14 @@ class Runner {
     double w[3 * kMaxState], y[kMaxState], xc_dot[2 * kMaxState];
     for (int j = 0; j < ns_; ++j) w[j] = loop_.s0(j);
     plant_.normalise(w);
-    exact_measurement(w, y);
+    exact_measurement(plant_, w, y);
     loop_.controller->init(0.0, y, w + ns_);
     integrator.reset(0.0, w);
     Vec u;
     for (long j = 0; j <= J; ++j) {
       const double t = static_cast<double>(j) * dt;
       if (j > 0) integrator.advance_to(t, w);
-      exact_measurement(w, y);
+      exact_measurement(plant_, w, y);
       plant_.velocity(w, v_);
       loop_.controller->derivative(t, y, v_, w + ns_, u, xc_dot);
       plant_.actuator_command(y, u, c_);
@@ -120,13 +134,8 @@ class Runner {
   }
 
   // -- shared ---------------------------------------------------------------------------------
-  void exact_measurement(const double* s, double* y) const {
-    for (int j = 0; j < nc_; ++j) y[j] = s[j];
-    plant_.normalise(y);  // touches only the quaternion blocks, which lie in the coordinate part
-  }
-
   void measure(const double* s, double* y) {
-    if (!loop_.sensor) return exact_measurement(s, y);
+    if (!loop_.sensor) return exact_measurement(plant_, s, y);
     loop_.sensor->measure(s, y);
     plant_.normalise(y);  // the measured quaternion is re-normalised (SPEC 3)
   }
@@ -177,7 +186,7 @@ class Runner {
   const LoopOptions& opt_;
   const systems::MechanicalSystem& plant_;
   systems::Layout L_;
-  int nc_, ns_, na_, nx_;
+  int ns_, na_, nx_;
   controllers::OutputFeedback* of_;
   std::unique_ptr<systems::ModelPoint> point_;
   MetricsAccumulator metrics_;
@@ -202,10 +211,9 @@ struct HeldCommand {
 
 void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, double* w_dot) {
   const systems::MechanicalSystem& plant = *loop.plant;
-  const int nc = plant.coordinate_count(), ns = plant.state_size();
+  const int ns = plant.state_size();
   double y[kMaxState], c[kMaxP];
-  for (int j = 0; j < nc; ++j) y[j] = w[j];
-  plant.normalise(y);  // exact measurement: touches only the quaternion blocks
+  exact_measurement(plant, w, y);
   Vec v, u;
   plant.velocity(w, v);
   loop.controller->derivative(t, y, v, w + ns, u, w_dot + ns);
@@ -215,15 +223,12 @@ void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, dou
 
 void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, double* s, double* xc) {
   const systems::MechanicalSystem& plant = *loop.plant;
-  const int nc = plant.coordinate_count(), ns = plant.state_size(), nx = loop.controller->state_size();
+  const int ns = plant.state_size(), nx = loop.controller->state_size();
   double y[kMaxState], xc_next[2 * kMaxState];
-  for (int j = 0; j < nc; ++j) y[j] = s[j];
-  plant.normalise(y);
+  exact_measurement(plant, s, y);
   Vec v, u;
-  plant.velocity(s, v);
-  loop.controller->sample(t, T, y, v, xc, u, xc_next);
   HeldCommand held{&plant, {}};
-  plant.actuator_command(y, u, held.c);
+  control_sample(loop, t, T, y, s, xc, v, u, xc_next, held.c);
   OdeIntegrator integrator(ns, &HeldCommand::rhs, &held, options);
   integrator.reset(t, s);
   integrator.advance_to(t + T, s);
