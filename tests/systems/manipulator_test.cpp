@@ -164,17 +164,27 @@ TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
   q(4) = 0.0;
   EXPECT_LT(arm.min_singular_value(q.data()), 1e-12);
   // Elsewhere the measure lies in [sigma_min / sqrt(6), sigma_min] (a cheap lower bound far from
-  // singularities) and is exact within 0.05 of one.
+  // singularities) and is exact where sigma_min < 0.05 (the band where a threshold of ~1e-3 could
+  // be decided wrongly by the bound). Half the samples put q5 within 0.06 rad of the singularity,
+  // where sigma_min ~ 0.3 |sin q5| falls inside that band; the count below shows they do.
   test::Random rnd(33);
-  for (int k = 0; k < 50; ++k) {
+  int in_band = 0, outside = 0;
+  for (int k = 0; k < 60; ++k) {
     q = random_q(rnd);
-    q(4) = rnd.uniform(-0.3, 0.3);  // towards the wrist singularity too
+    q(4) = k % 2 ? rnd.uniform(-0.06, 0.06) : rnd.uniform(-0.3, 0.3);
     const double exact = Eigen::JacobiSVD<Matrix6d>(arm.dynamics().kinematics().J(q)).singularValues()(5);
     const double m = arm.min_singular_value(q.data());
     EXPECT_LE(m, exact * (1 + 1e-12));
     EXPECT_GE(m, exact / std::sqrt(6.0) * (1 - 1e-12));
-    if (m < 0.05) EXPECT_NEAR(m, exact, 1e-12);
+    if (exact < 0.05) {
+      ++in_band;
+      EXPECT_NEAR(m, exact, 1e-12) << "q5 = " << q(4);  // two SVDs of the same matrix
+    } else {
+      ++outside;
+    }
   }
+  EXPECT_GE(in_band, 15) << "samples inside the exact band";
+  EXPECT_GE(outside, 15) << "samples where the bound may be used";
 }
 
 }  // namespace

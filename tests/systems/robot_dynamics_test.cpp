@@ -11,6 +11,8 @@
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <vector>
 
@@ -211,14 +213,43 @@ TEST_F(RobotDynamicsTest, GravityTorqueMatchesKdl) {
   }
 }
 
-// M_q is symmetric by construction (exactly) and positive definite: kinetic energy > 0 for
-// qdot != 0, and at least the smallest rotor inertia since links only add.
+// The code fills M_q's lower triangle by copying the upper one, so symmetry of its output
+// proves nothing. Instead M is assembled here independently, entry by entry and in full, from
+// the definition of kinetic energy, T = 1/2 qd^T M qd = 1/2 sum_l (m_l |Jv_l qd|^2 +
+// (Jw_l qd)^T I_l^0 (Jw_l qd)), with the link COM Jacobians built from KDL's segment frames:
+// M = sum_l (m_l Jv_l^T Jv_l + Jw_l^T R_l I_l R_l^T Jw_l) + diag(rotor). That assembly is
+// symmetric only if the inertia data and the Jacobians are right, and every entry of the code's M
+// (both triangles) must equal it. Round-off: sums of ~20 products of size <= max|M|, 1e-12
+// relative for symmetry and 1e-10 for the comparison (as with KDL above). Positive definiteness:
+// the links' part is a sum of Gram matrices (PSD), so the lowest eigenvalue is at least the
+// smallest rotor inertia.
 TEST_F(RobotDynamicsTest, MassMatrixIsSymmetricPositiveDefinite) {
+  const RobotModel& model = proxy();
   for (const Case& c : cases(7)) {
+    Matrix6d M_ref = Matrix6d(model.rotor_inertia.asDiagonal());
+    std::array<KDL::Frame, 7> F;  // F[j] = frame j (DH frame j; F[0] the base)
+    for (int j = 1; j <= 6; ++j) ASSERT_GE(fk_.JntToCart(jnt(c.q), F[j], j), 0);
+    for (int l = 0; l < 6; ++l) {
+      const LinkInertial& li = model.links[l];
+      const KDL::Vector com = F[l + 1] * KDL::Vector(li.com.x(), li.com.y(), li.com.z());
+      Eigen::Matrix<double, 3, 6> Jv = Eigen::Matrix<double, 3, 6>::Zero(), Jw = Jv;
+      for (int j = 0; j <= l; ++j) {  // joint j+1 turns about z of frame j, through its origin
+        const KDL::Vector z = F[j].M.UnitZ(), r = com - F[j].p, v = z * r;
+        Jw.col(j) << z.x(), z.y(), z.z();
+        Jv.col(j) << v.x(), v.y(), v.z();
+      }
+      Matrix3d R;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) R(a, b) = F[l + 1].M(a, b);
+      const Matrix3d I0 = R * li.I * R.transpose();
+      M_ref += li.m * Jv.transpose() * Jv + Jw.transpose() * I0 * Jw;
+    }
+    const double scale = max_abs(M_ref);
+    EXPECT_LE(max_abs(M_ref - M_ref.transpose()), 1e-12 * scale);
     const Matrix6d M = at(c.q).M_q;
-    EXPECT_EQ(M, M.transpose());
+    EXPECT_LE(max_abs(M - M_ref), 1e-10 * scale);  // upper and lower triangle alike
     const double lowest = Eigen::SelfAdjointEigenSolver<Matrix6d>(M).eigenvalues()[0];
-    EXPECT_GE(lowest, proxy().rotor_inertia.minCoeff() * (1 - 1e-12));
+    EXPECT_GE(lowest, model.rotor_inertia.minCoeff() * (1 - 1e-12));
     EXPECT_EQ(Eigen::LLT<Matrix6d>(M).info(), Eigen::Success);
   }
 }
@@ -305,7 +336,8 @@ TEST_F(RobotDynamicsTest, JdotMatchesCentralDifferences) {
     const DynamicTerms d = at(c.q);
     EXPECT_LE(max_abs(RobotDynamics::Jdot(d, c.qdot) - fd), 1e-8);
     EXPECT_LE(max_abs(RobotKinematics::Jdot_geometric(d.kin, c.qdot) - fd_geometric), 1e-8);
-    EXPECT_EQ(kin.Jdot(c.q, c.qdot), RobotDynamics::Jdot(d, c.qdot));
+    // The one-shot convenience against the differences too (not against the other wrapper).
+    EXPECT_LE(max_abs(kin.Jdot(c.q, c.qdot) - fd), 1e-8);
   }
 }
 
@@ -325,22 +357,37 @@ TEST_F(RobotDynamicsTest, EvaluationLevelsAndConveniencesAgree) {
   }
 }
 
-// Friction is odd in qdot, zero at rest, equals Fv qd + Fs tanh(qd/eps) near 0 (Stribeck factor
-// exp(-(qd/vs)^2) -> 1) and Fv qd + Fc for qd >> vs, eps; one value by the written formula.
+// SPEC 1.1's law, written out here from the robot file's own numbers (read as raw JSON, not
+// through the loader): tau_f = Fv qd + (Fc + (Fs - Fc) exp(-(qd/vs)^2)) tanh(qd/eps), joint by
+// joint, at rates across the Stribeck band (vs = 0.02), both signs and zero. The same formula in
+// double precision: 1e-13 relative to the value plus 1e-15 N m absolute allows for a different
+// order of the few operations. The Stribeck peak shows (Fs > Fc on joints 4-6), so a law that
+// dropped it would fail by ~1-10 N m.
 TEST(RobotFrictionTorque, FollowsTheSpecifiedLaw) {
-  const Friction& f = proxy().friction;
-  EXPECT_EQ(friction_torque(Vector6d::Zero(), f), Vector6d::Zero());
-  const Vector6d fast = Vector6d::Constant(1.0);  // 50 vs, 100 eps: exp and tanh saturated to 1e-16
-  EXPECT_LE((friction_torque(fast, f) - (f.Fv + f.Fc)).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(friction_torque(-fast, f), -friction_torque(fast, f));
-  const double qd = 0.015;
-  const Vector6d tau = friction_torque(Vector6d::Constant(qd), f);
-  for (int j = 0; j < 6; ++j) {
-    const double s = std::exp(-(qd / f.vs[j]) * (qd / f.vs[j]));
-    const double expected = f.Fv[j] * qd + (f.Fc[j] + (f.Fs[j] - f.Fc[j]) * s) * std::tanh(qd / f.eps[j]);
-    EXPECT_NEAR(tau[j], expected, 1e-14 * std::abs(expected));
+  const nlohmann::json file = nlohmann::json::parse(
+      std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
+  const nlohmann::json& fj = file.at("friction");
+  const double vs = fj.at("vs").get<double>(), eps = fj.at("eps").get<double>();
+  const RobotDynamics dynamics(proxy());
+  for (double qd : {0.0, 1e-3, 0.005, 0.015, 0.02, 0.04, 0.3, 2.0}) {
+    for (double sign : {1.0, -1.0}) {
+      const Vector6d tau = dynamics.tau_f(Vector6d::Constant(sign * qd));
+      const Vector6d tau_free = friction_torque(Vector6d::Constant(sign * qd), proxy().friction);
+      for (int j = 0; j < 6; ++j) {
+        const double Fv = fj.at("Fv")[j].get<double>(), Fc = fj.at("Fc")[j].get<double>(), Fs = fj.at("Fs")[j].get<double>();
+        const double v = sign * qd;
+        const double expected = Fv * v + (Fc + (Fs - Fc) * std::exp(-(v / vs) * (v / vs))) * std::tanh(v / eps);
+        const double tol = 1e-13 * std::abs(expected) + 1e-15;
+        EXPECT_NEAR(tau[j], expected, tol) << "joint " << j + 1 << " qdot " << v;
+        EXPECT_NEAR(tau_free[j], expected, tol) << "joint " << j + 1 << " qdot " << v;
+      }
+    }
   }
-  EXPECT_EQ(RobotDynamics(proxy()).tau_f(fast), friction_torque(fast, f));
+  // Joints move independently: the torque of joint j depends on qdot_j only.
+  Vector6d mixed;
+  mixed << 0.01, -0.5, 0.0, 0.02, -0.03, 1.0;
+  const Vector6d tau = dynamics.tau_f(mixed);
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(tau[j], dynamics.tau_f(Vector6d::Constant(mixed[j]))[j]);
 }
 
 }  // namespace
