@@ -13,7 +13,7 @@ using namespace ofc;
 io::Scenario scenario(const std::string& config, const char* integrator, bool friction = true) {
   io::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/" + config);
   sc.simulation.integrator = integrator;
-  if (!friction) sc.system.friction = nlohmann::json("none");
+  if (!friction) sc.system.friction = systems::Friction{};  // as `"friction": "none"`
   return sc;
 }
 

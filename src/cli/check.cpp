@@ -112,8 +112,8 @@ void print_report(const Report& r, std::ostream& o) {
   if (r.scenario.sensor.present) departures.push_back("sensor noise / quantisation");
   if (r.scenario.controller_model) departures.push_back("a controller model that differs from the plant");
   const auto& cm = r.scenario.controller_model;
-  const bool plant_friction = !(r.scenario.system.friction && r.scenario.system.friction->is_string());
-  if (r.scenario.system.type == "manipulator" && plant_friction && !(cm && cm->friction))
+  auto any = [](const systems::Friction& f) { return f.Fv.any() || f.Fc.any() || f.Fs.any(); };
+  if (r.scenario.system.type == "manipulator" && any(r.scenario.system.friction) && !(cm && any(cm->friction)))
     departures.push_back("plant friction the controller does not model");
   if (!departures.empty()) {
     o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";

@@ -5,6 +5,9 @@
 
 #include <Eigen/Cholesky>
 
+#include "io/robot_file.hpp"
+#include "io/robot_library.hpp"
+
 namespace ofc::io {
 
 namespace {
@@ -50,7 +53,9 @@ auto per_body(const JsonNode& node, F&& one) -> std::vector<decltype(one(node))>
   return out;
 }
 
-SystemSpec parse_system(const JsonNode& node, const std::string& dir, bool is_controller_model, const std::string& type_hint) {
+SystemSpec parse_system(const JsonNode& node, const std::string& dir, const SystemSpec* plant, RobotLibrary& robots) {
+  const bool is_controller_model = plant != nullptr;
+  const std::string type_hint = plant ? plant->type : "";
   SystemSpec s;
   s.key = node.path();
   s.type = is_controller_model && !node.has("type") ? type_hint : node["type"].one_of({"rigid_body", "rigid_bodies", "manipulator"});
@@ -80,13 +85,18 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, bool is_co
   } else {
     node.only_keys({"type", "model", "friction"});
     if (is_controller_model && !node.has("model")) {
-      s.model_path.clear();  // same model file as the plant
+      s.model_path = plant->model_path;  // same model file as the plant
+      s.robot = plant->robot;
     } else {
       s.model_path = resolve(dir, node["model"].string());
+      s.robot = robots.get(s.model_path);
     }
+    // SPEC 1.1: the plant has its robot file's friction; a controller model knows none unless told.
+    if (!is_controller_model) s.friction = s.robot->friction;
     if (const auto f = node.get("friction")) {
       if (!(f->is_string() && f->string() == "none") && !f->is_object()) f->fail("\"none\" or a friction object");
-      s.friction = f->raw();
+      s.friction = parse_friction(f->raw(), s.robot->friction, node.file(), f->path());
+      s.friction_given = true;
     }
   }
   return s;
@@ -248,7 +258,9 @@ SimulationSpec parse_simulation(const JsonNode& node) {
 
 }  // namespace
 
-Scenario parse_scenario(const json& document, const std::string& file) {
+Scenario parse_scenario(const json& document, const std::string& file, RobotLibrary* robots) {
+  RobotLibrary own;
+  RobotLibrary& lib = robots ? *robots : own;
   Scenario sc;
   sc.file = file;
   sc.dir = std::filesystem::path(file).parent_path().string();
@@ -259,8 +271,8 @@ Scenario parse_scenario(const json& document, const std::string& file) {
   sc.name = root["name"].string();
   if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) sc.description = d->string();
-  sc.system = parse_system(root["system"], sc.dir, false, "");
-  if (const auto cm = root.get("controller_model")) sc.controller_model = parse_system(*cm, sc.dir, true, sc.system.type);
+  sc.system = parse_system(root["system"], sc.dir, nullptr, lib);
+  if (const auto cm = root.get("controller_model")) sc.controller_model = parse_system(*cm, sc.dir, &sc.system, lib);
   sc.trajectory = parse_trajectory(root["trajectory"]);
   const bool manipulator = sc.system.type == "manipulator";
   if (const auto init = root.get("initial")) sc.initial = parse_initial(*init, manipulator);

@@ -7,8 +7,11 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "io/json_reader.hpp"
 #include "math/quaternion.hpp"
+#include "systems/robot_model.hpp"
 
 namespace ofc::io {
 
@@ -23,8 +26,13 @@ struct SystemSpec {
   std::vector<BodySpec> bodies;     ///< free bodies
   bool translation = false;
   bool translation_inherited = false;  ///< controller model without `translation`: the plant's
-  std::string model_path;           ///< manipulator: robot model file, resolved
-  std::optional<json> friction;     ///< manipulator: override ("none" or an object), raw
+  std::string model_path;           ///< manipulator: robot model file, resolved (controller model: the plant's if not given)
+  std::shared_ptr<const systems::RobotModel> robot;  ///< manipulator: the loaded robot file
+  /// manipulator: the friction this system applies (plant) or compensates (controller model),
+  /// resolved: the robot file's for the plant, none for a controller model, unless `friction`
+  /// overrides it ("none", or an object whose missing keys keep the robot file's values).
+  systems::Friction friction;
+  bool friction_given = false;      ///< manipulator: a `friction` key was written
   std::string key;                  ///< key path of this block (`system`, `controller_model`)
 };
 
@@ -105,10 +113,13 @@ struct Scenario {
   json document;  ///< the file as read
 };
 
-/// Read and check a scenario file. Throws InputError.
+class RobotLibrary;
+
+/// Read and check a scenario file, and the robot files it names. Throws InputError.
 Scenario load_scenario(const std::string& path);
 /// Parse a scenario from a JSON document that came from `file` (relative paths resolve against
-/// the folder of `file`). Throws InputError.
-Scenario parse_scenario(const json& document, const std::string& file);
+/// the folder of `file`). Robot files come from `robots` (loaded there once; a private library
+/// when null). Throws InputError.
+Scenario parse_scenario(const json& document, const std::string& file, RobotLibrary* robots = nullptr);
 
 }  // namespace ofc::io

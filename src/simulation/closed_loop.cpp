@@ -44,6 +44,7 @@ class Runner {
         of_(dynamic_cast<controllers::OutputFeedback*>(loop.controller)), point_(plant_.make_point()),
         metrics_(L_.n > 0) {
     result_.columns = csv_columns(plant_, of_ != nullptr);
+    row_.reserve(result_.columns.size());  // the one allocation of the logger
   }
 
   RunResult run() {
@@ -68,7 +69,7 @@ class Runner {
   void run_sampled() {
     const double T = opt_.T;
     const long K = static_cast<long>(std::floor(opt_.t_final / T * (1.0 + 1e-9)));
-    result_.data.reserve(static_cast<std::size_t>(K / opt_.log_every + 1) * result_.columns.size());
+    if (keeps_rows()) result_.data.reserve(static_cast<std::size_t>(K / opt_.log_every + 1) * result_.columns.size());
     OdeIntegrator integrator(ns_, &Runner::sampled_rhs, this, opt_.integrator);
     double s[kMaxState], xc[2 * kMaxState], xc_next[2 * kMaxState], y[kMaxState];
     for (int j = 0; j < ns_; ++j) s[j] = loop_.s0(j);
@@ -108,7 +109,7 @@ class Runner {
   void run_continuous() {
     const double dt = opt_.log_period;
     const long J = static_cast<long>(std::floor(opt_.t_final / dt * (1.0 + 1e-9)));
-    result_.data.reserve(static_cast<std::size_t>(J + 1) * result_.columns.size());
+    if (keeps_rows()) result_.data.reserve(static_cast<std::size_t>(J + 1) * result_.columns.size());
     const int nw = ns_ + nx_;
     OdeIntegrator integrator(nw, &Runner::continuous_rhs, this, opt_.integrator);
     double w[3 * kMaxState], y[kMaxState], xc_dot[2 * kMaxState];
@@ -134,6 +135,8 @@ class Runner {
   }
 
   // -- shared ---------------------------------------------------------------------------------
+  bool keeps_rows() const { return !loop_.sink && opt_.keep_rows; }
+
   void measure(const double* s, double* y) {
     if (!loop_.sensor) return exact_measurement(plant_, s, y);
     loop_.sensor->measure(s, y);
@@ -163,7 +166,8 @@ class Runner {
     for (int i = 0; i < L_.l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
     controllers::ErrorTerms e_d, e_e;
     controllers::error_between(X_, d_.X_d, L_, e_d);
-    auto& row = result_.data;
+    row_.clear();
+    auto& row = row_;
     row.push_back(t);
     for (int j = 0; j < L_.p(); ++j) row.push_back(e_d.e(j));
     if (of_) {
@@ -179,6 +183,9 @@ class Runner {
       const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->terms().v_e, &point_->M};
       row.push_back(controllers::lyapunov_V(in));
     }
+    ++result_.rows;
+    if (loop_.sink) loop_.sink->row(row.data(), row.size());
+    else if (opt_.keep_rows) result_.data.insert(result_.data.end(), row.begin(), row.end());
     metrics_.add_tracking(e_d.e.head(L_.n).norm(), e_d.e.tail(3 * L_.l).norm());
   }
 
@@ -191,6 +198,7 @@ class Runner {
   std::unique_ptr<systems::ModelPoint> point_;
   MetricsAccumulator metrics_;
   RunResult result_;
+  std::vector<double> row_;
   trajectory::DesiredState d_;
   systems::Configuration X_, X_e_;
   Vec v_;

@@ -27,6 +27,15 @@ struct LoopOptions {
   double min_singular_value = 0.0;  ///< end the run when the measured J gets closer to a singularity
   double divergence_limit = 1e6;    ///< end the run when |any plant state| exceeds this
   bool reuse_step = true;           ///< sampled data: restart each sample with the previous step size
+  bool keep_rows = true;            ///< store the rows in RunResult::data (false: metrics only)
+};
+
+/// Receives the logged rows of a run as they are produced (streamed to a file, say), so that a
+/// run need not hold its history. `row` gets the values of one row in the order of csv_columns.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void row(const double* values, std::size_t count) = 0;
 };
 
 struct ClosedLoop {
@@ -35,18 +44,20 @@ struct ClosedLoop {
   controllers::Controller* controller = nullptr;
   sensors::Sensor* sensor = nullptr;  ///< nullptr: exact measurements
   StateVec s0;                        ///< initial plant state [y; nu]
+  RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
 };
 
 struct RunResult {
   std::vector<std::string> columns;
-  std::vector<double> data;  ///< row-major, columns.size() per row
+  std::vector<double> data;  ///< row-major, columns.size() per row (empty when streamed or not kept)
+  long rows = 0;             ///< rows logged (stored, streamed or dropped)
   Metrics metrics;
   std::string status = "ok";  ///< `ok` or why the run ended early
   IntegratorStats stats;
   long samples = 0;           ///< control samples computed
   double seconds = 0.0;       ///< in-process wall time of the run
   bool ok() const { return status == "ok"; }
-  std::size_t row_count() const { return columns.empty() ? 0 : data.size() / columns.size(); }
+  std::size_t row_count() const { return static_cast<std::size_t>(rows); }
 };
 
 /// Column names of SPEC 5 for this loop.

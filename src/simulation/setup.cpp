@@ -33,9 +33,8 @@ Vec resolve_gain(const io::GainSpec& g, const systems::Layout& L, const std::str
 
 namespace {
 
-std::unique_ptr<sensors::Sensor> make_sensor(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
+std::vector<sensors::ChannelSpec> sensor_channels(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
   const io::SensorSpec& s = sc.sensor;
-  if (!s.present) return nullptr;
   const int nc = plant.coordinate_count();
   auto count_ok = [nc](std::size_t size) { return size == 1 || size == static_cast<std::size_t>(nc); };
   const std::string channels = std::to_string(nc) + " channels";
@@ -64,7 +63,7 @@ std::unique_ptr<sensors::Sensor> make_sensor(const io::Scenario& sc, const syste
       ch[i].hi = r.hi;
     }
   }
-  return std::make_unique<sensors::Sensor>(std::move(ch), s.seed);
+  return ch;
 }
 
 IntegratorOptions integrator_options(const io::SimulationSpec& s) {
@@ -79,39 +78,63 @@ IntegratorOptions integrator_options(const io::SimulationSpec& s) {
 
 }  // namespace
 
-Setup build_setup(const io::Scenario& sc) {
-  Setup st;
-  st.plant = make_system(sc, sc.system, nullptr);
-  st.model = sc.controller_model ? make_system(sc, *sc.controller_model, &sc.system) : st.plant;
-  const systems::Layout L = st.plant->layout();
+std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scenario& sc,
+                                                                  std::shared_ptr<const systems::MechanicalSystem> plant) {
+  if (sc.controller_model) return make_system(sc, *sc.controller_model, &sc.system);
+  // No `controller_model`: the controller knows the plant exactly, except for what SPEC 1.1 says
+  // it never knows unless told: the arm's joint friction. Handing it the plant object would make
+  // Manipulator::compensation cancel the plant's own friction, so the arm gets a model of its
+  // own: the plant's robot file, no friction (as `"controller_model": {"type": "manipulator"}`).
+  if (sc.system.type == "manipulator") {
+    io::SystemSpec spec;
+    spec.type = "manipulator";
+    spec.key = "controller_model";
+    spec.model_path = sc.system.model_path;
+    spec.robot = sc.system.robot;  // spec.friction stays zero
+    return make_system(sc, spec, &sc.system);
+  }
+  return plant;  // free bodies: every parameter of the plant is one the controller may know
+}
 
-  st.motion = make_motion(sc, *st.plant);
-  st.s0 = initial_state(sc, *st.plant, *st.motion);
+Problem build_problem(const io::Scenario& sc) {
+  Problem p;
+  auto plant = make_system(sc, sc.system, nullptr);
+  p.model = controller_model(sc, plant);
+  p.plant = std::move(plant);
+  p.motion = make_motion(sc, *p.plant);
+  return p;
+}
+
+Instance build_instance(const io::Scenario& sc, const Problem& p) {
+  Instance in;
+  const systems::Layout L = p.plant->layout();
+  in.s0 = initial_state(sc, *p.plant, *p.motion);
 
   const io::ControllerSpec& c = sc.controller;
-  st.gains.Kp = resolve_gain(c.Kp, L, sc.file);
-  st.gains.Kv = resolve_gain(c.Kv, L, sc.file);
-  st.gains.Lambda_d = resolve_gain(c.Lambda_d, L, sc.file);
-  if (c.type == "output_feedback") {
-    st.gains.Lp = resolve_gain(c.Lp, L, sc.file);
-    st.gains.Lv = resolve_gain(c.Lv, L, sc.file);
-    st.gains.Lambda_e = resolve_gain(c.Lambda_e, L, sc.file);
-    Vec v_e0;
+  in.gains.Kp = resolve_gain(c.Kp, L, sc.file);
+  in.gains.Kv = resolve_gain(c.Kv, L, sc.file);
+  in.gains.Lambda_d = resolve_gain(c.Lambda_d, L, sc.file);
+  in.controller.output_feedback = c.type == "output_feedback";
+  if (in.controller.output_feedback) {
+    in.gains.Lp = resolve_gain(c.Lp, L, sc.file);
+    in.gains.Lv = resolve_gain(c.Lv, L, sc.file);
+    in.gains.Lambda_e = resolve_gain(c.Lambda_e, L, sc.file);
     if (!c.initial_velocity_estimate.empty()) {
       if (c.initial_velocity_estimate.size() != static_cast<std::size_t>(L.p()))
         throw InputError(sc.file, "controller.initial_velocity_estimate", "expected " + std::to_string(L.p()) + " numbers (p = n + 3l)");
-      v_e0 = Eigen::Map<const Eigen::VectorXd>(c.initial_velocity_estimate.data(), L.p());
+      in.controller.v_e0 = Eigen::Map<const Eigen::VectorXd>(c.initial_velocity_estimate.data(), L.p());
     }
-    st.controller = std::make_unique<controllers::OutputFeedback>(*st.model, *st.motion, st.gains, v_e0);
   } else {
-    const auto source = c.velocity == "true" ? controllers::VelocitySource::true_velocity
-                        : c.velocity == "difference" ? controllers::VelocitySource::difference
-                                                     : controllers::VelocitySource::quaternion_filter;
-    st.controller = std::make_unique<controllers::Passivity>(*st.model, *st.motion, st.gains, source, c.filter_tau);
+    in.controller.velocity = c.velocity == "true" ? controllers::VelocitySource::true_velocity
+                             : c.velocity == "difference" ? controllers::VelocitySource::difference
+                                                          : controllers::VelocitySource::quaternion_filter;
+    in.controller.filter_tau = c.filter_tau;
   }
-  st.sensor = make_sensor(sc, *st.plant);
+  in.has_sensor = sc.sensor.present;
+  if (in.has_sensor) in.channels = sensor_channels(sc, *p.plant);
+  in.seed = sc.sensor.seed;
 
-  LoopOptions& o = st.options;
+  LoopOptions& o = in.options;
   o.T = sc.period;
   o.t_final = sc.simulation.t_final.value_or(sc.trajectory.duration + 1.0);
   o.log_every = sc.simulation.log_every;
@@ -119,13 +142,41 @@ Setup build_setup(const io::Scenario& sc) {
   o.integrator = integrator_options(sc.simulation);
   o.min_singular_value = sc.simulation.min_singular_value;
   if (o.T > o.t_final) throw InputError(sc.file, "sampling.period", "expected a period not longer than simulation.t_final");
+  return in;
+}
+
+Setup make_setup(const Problem& p, const Instance& in) {
+  Setup st;
+  st.plant = p.plant;
+  st.model = p.model;
+  st.motion = p.motion;
+  st.gains = in.gains;
+  st.s0 = in.s0;
+  st.options = in.options;
+  if (in.controller.output_feedback)
+    st.controller = std::make_unique<controllers::OutputFeedback>(*p.model, *p.motion, in.gains, in.controller.v_e0);
+  else
+    st.controller = std::make_unique<controllers::Passivity>(*p.model, *p.motion, in.gains, in.controller.velocity,
+                                                             in.controller.filter_tau);
+  if (in.has_sensor) st.sensor = std::make_unique<sensors::Sensor>(in.channels, in.seed);
   return st;
 }
 
-RunResult simulate(const io::Scenario& scenario) {
-  Setup st = build_setup(scenario);
+Setup build_setup(const io::Scenario& sc) {
+  const Problem p = build_problem(sc);
+  return make_setup(p, build_instance(sc, p));
+}
+
+RunResult run(const Problem& problem, const Instance& instance, RowSink* sink) {
+  Setup st = make_setup(problem, instance);
   ClosedLoop loop = st.loop();
+  loop.sink = sink;
   return run(loop, st.options);
+}
+
+RunResult simulate(const io::Scenario& scenario) {
+  const Problem p = build_problem(scenario);
+  return run(p, build_instance(scenario, p));
 }
 
 }  // namespace ofc::simulation

@@ -1,6 +1,5 @@
 #include "simulation/system_factory.hpp"
 
-#include "io/robot_file.hpp"
 #include "systems/manipulator.hpp"
 #include "systems/rigid_bodies.hpp"
 
@@ -34,15 +33,11 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario&
       throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(translation ? kMaxP / 6 : kMaxL) + " bodies");
     return std::make_shared<systems::RigidBodies>(std::move(bodies), translation);
   }
-  // Manipulator. The controller model defaults to the plant's robot file and to no friction
-  // (SPEC 1.1: the controller does not know the plant's friction unless told).
-  const std::string path = spec.model_path.empty() && plant_spec ? plant_spec->model_path : spec.model_path;
-  systems::RobotModel model = io::load_robot_model(path);
-  systems::Friction friction = plant_spec ? systems::Friction{} : model.friction;
-  if (spec.friction) {
-    if (spec.friction->is_string()) friction = systems::Friction{};  // "none"
-    else friction = io::parse_friction(*spec.friction, model.friction, sc.file, spec.key + ".friction");
-  }
+  // Manipulator: io/ has loaded the robot file and resolved the friction this instance applies
+  // (plant) or compensates (controller model); nothing here reads a file.
+  if (!spec.robot) throw InputError(sc.file, spec.key + ".model", "a robot model file");
+  systems::RobotModel model = *spec.robot;
+  systems::Friction friction = spec.friction;
   return std::make_shared<systems::Manipulator>(std::move(model), std::move(friction));
 }
 

@@ -1,0 +1,241 @@
+#!/usr/bin/env python3
+"""Regenerates every measured number of the README from the shipped configs.
+
+Each README table names the section of this script that prints it, e.g.
+
+    python3 scripts/readme_numbers.py comparison --case spacecraft
+    python3 scripts/readme_numbers.py check
+    python3 scripts/readme_numbers.py formation
+
+Scenario variants (sensor models, seeds, periods) are written under --out, never into configs/;
+relative paths inside them (robot files) are rewritten relative to that folder. Runs go in
+parallel on all cores (each run is an independent `ofc` process).
+"""
+import argparse
+import concurrent.futures
+import copy
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+CASES = {
+    "spacecraft": ("spacecraft_output_feedback", "spacecraft_passivity_filter"),
+    "manipulator": ("manipulator_output_feedback", "manipulator_passivity_difference"),
+}
+SENSOR_KINDS = ("quantised_noisy", "noise_only", "exact")
+LABEL = {
+    "spacecraft_output_feedback": "output feedback (22)+(24)",
+    "spacecraft_passivity_filter": "passivity + quaternion filter (tau = 5 ms)",
+    "manipulator_output_feedback": "output feedback (22)+(24)",
+    "manipulator_passivity_difference": "passivity + difference",
+    "quantised_noisy": "quantised + noisy (paper)",
+    "noise_only": "noise only",
+    "exact": "exact",
+}
+
+
+def load(name, configs):
+    with open(os.path.join(configs, name + ".json")) as f:
+        return json.load(f)
+
+
+def rebase_paths(doc, configs, out):
+    """Robot files are relative to the config folder: make them relative to `out`."""
+    for block in ("system", "controller_model"):
+        if isinstance(doc.get(block), dict) and "model" in doc[block]:
+            src = os.path.join(configs, doc[block]["model"])
+            doc[block]["model"] = os.path.relpath(src, out)
+    return doc
+
+
+def sensor_variant(doc, kind, seed):
+    j = copy.deepcopy(doc)
+    if kind == "exact":
+        j.pop("sensor", None)
+    else:
+        if kind == "noise_only":
+            j["sensor"] = {k: v for k, v in j["sensor"].items() if k not in ("bits", "range")}
+        j["sensor"]["seed"] = seed
+    return j
+
+
+class Runner:
+    def __init__(self, ofc, configs, out, jobs):
+        self.ofc, self.configs, self.out, self.jobs = ofc, configs, out, jobs
+        os.makedirs(out, exist_ok=True)
+
+    def write(self, doc, name):
+        doc = rebase_paths(copy.deepcopy(doc), self.configs, self.out)
+        doc["name"] = name
+        path = os.path.join(self.out, name + ".json")
+        with open(path, "w") as f:
+            json.dump(doc, f, indent=2)
+        return path
+
+    def simulate(self, doc, name):
+        path = self.write(doc, name)
+        metrics = os.path.join(self.out, name + ".metrics.json")
+        r = subprocess.run([self.ofc, "simulate", path, "--csv", os.path.join(self.out, name + ".csv"),
+                            "--metrics", metrics, "-q"], capture_output=True, text=True)
+        if r.returncode == 2:
+            raise SystemExit(f"{name}: {r.stderr.strip()}")
+        with open(metrics) as f:
+            return json.load(f)
+
+    def check(self, doc, name):
+        path = self.write(doc, name)
+        out = os.path.join(self.out, name + ".check.json")
+        r = subprocess.run([self.ofc, "check", path, "--json", out], capture_output=True, text=True)
+        if r.returncode == 2:
+            raise SystemExit(f"{name}: {r.stderr.strip()}")
+        with open(out) as f:
+            return json.load(f)
+
+    def map(self, fn, items):
+        with concurrent.futures.ThreadPoolExecutor(self.jobs) as ex:
+            return list(ex.map(lambda a: fn(*a), items))
+
+
+def fmt(x, digits=3):
+    if x is None:
+        return "-"
+    if isinstance(x, str):
+        return x
+    return f"{x:.{digits}g}"
+
+
+def comparison(run, case, seeds):
+    """Both schemes under three sensor models; noisy ones over `seeds` (mean, and the spread)."""
+    jobs = []
+    for name in CASES[case]:
+        base = load(name, run.configs)
+        for kind in SENSOR_KINDS:
+            for seed in (seeds if kind != "exact" else seeds[:1]):
+                jobs.append((name, kind, seed, base))
+    results = run.map(lambda name, kind, seed, base: (name, kind, seed, run.simulate(
+        sensor_variant(base, kind, seed), f"{name}__{kind}__seed{seed}")), jobs)
+    by = {}
+    for name, kind, seed, m in results:
+        by.setdefault((name, kind), []).append(m)
+    keys = [k for k in ("rms_pos", "max_pos", "rms_att", "max_att", "final_att", "chatter") if k in results[0][3]]
+    print(f"\n{case}: mean over seeds {seeds[0]}-{seeds[-1]} for the noisy sensors (one run for exact sensors)\n")
+    print("| controller | sensor | " + " | ".join(keys) + " | chatter min-max | status |")
+    print("|---|---|" + "---|" * len(keys) + "---|---|")
+    mean = {}
+    for name in CASES[case]:
+        for kind in SENSOR_KINDS:
+            ms = by[(name, kind)]
+            row = {k: statistics.fmean(m[k] for m in ms) for k in keys}
+            mean[(name, kind)] = row
+            ch = [m["chatter"] for m in ms]
+            statuses = sorted({m["status"] for m in ms})
+            print(f"| {LABEL[name]} | {LABEL[kind]} | " + " | ".join(fmt(row[k]) for k in keys) +
+                  f" | {fmt(min(ch))}-{fmt(max(ch))} | {', '.join(statuses)} |")
+    of, baseline = CASES[case]
+    print()
+    for kind in SENSOR_KINDS:
+        a, b = mean[(of, kind)], mean[(baseline, kind)]
+        line = f"- {LABEL[kind]}: chatter baseline / output feedback = {b['chatter'] / a['chatter']:.3g}"
+        for k in ("rms_pos", "rms_att"):
+            if k in a:
+                line += f", {k} baseline / output feedback = {b[k] / a[k]:.3g}"
+        print(line)
+    if len(seeds) > 1:
+        ratios = [by[(baseline, "quantised_noisy")][i]["chatter"] / by[(of, "quantised_noisy")][i]["chatter"]
+                  for i in range(len(seeds))]
+        print(f"- per-seed chatter ratio with the paper's sensor: {min(ratios):.3g} to {max(ratios):.3g}")
+
+
+def radius_at(run, doc, name, T):
+    j = copy.deepcopy(doc)
+    j["sampling"]["period"] = T
+    r = run.check(j, f"{name}__T{T * 1e3:.4f}ms")
+    return r["linearisation"]["sampled"]["spectral_radius"]
+
+
+def check(run):
+    """`ofc check` on the output-feedback configs, and the sampling period where the sampled
+    spectral radius crosses 1 (bisection on T, 0.05 ms resolution)."""
+    print("\n| scenario | rho_max | binding | Omega radius / norm zeta(0) | linearised rate [1/s] | spectral radius at T |")
+    print("|---|---|---|---|---|---|")
+    for name in ("spacecraft_output_feedback", "manipulator_output_feedback"):
+        r = run.check(load(name, run.configs), name + "__check")
+        lin = r["linearisation"]
+        rho = r["rho_max"]
+        inside = "inside" if r["initial_inside"] else "outside"
+        region = (f"{fmt(r['omega_radius'])} / {fmt(r['initial_norm'])}: {inside}" if rho is not None else "-")
+        print(f"| `{name}` | {fmt(rho, 7) if rho is not None else 'none'} | {r['binding']} | {region} | "
+              f"{fmt(lin['max_real_part'])} | {lin['sampled']['spectral_radius']:.6g} "
+              f"(T = {lin['sampled']['period'] * 1e3:g} ms) |")
+    doc = load("spacecraft_output_feedback", run.configs)
+    print("\nspacecraft_output_feedback, sampled spectral radius against T:")
+    periods = [0.005, 0.010, 0.015, 0.020, 0.025]
+    radii = run.map(lambda T: radius_at(run, doc, "spacecraft_output_feedback", T), [(T,) for T in periods])
+    for T, rad in zip(periods, radii):
+        print(f"- T = {T * 1e3:g} ms: {rad:.7g} ({'stable' if rad < 1 else 'NOT stable'})")
+    lo, hi = 0.010, 0.025
+    while hi - lo > 5e-5:
+        mid = 0.5 * (lo + hi)
+        if radius_at(run, doc, "spacecraft_output_feedback", mid) < 1:
+            lo = mid
+        else:
+            hi = mid
+    print(f"- the radius crosses 1 between T = {lo * 1e3:.2f} and {hi * 1e3:.2f} ms")
+    exact = copy.deepcopy(doc)
+    exact.pop("controller_model")
+    lo, hi = 0.010, 0.040
+    while hi - lo > 5e-5:
+        mid = 0.5 * (lo + hi)
+        if radius_at(run, exact, "spacecraft_exact_model", mid) < 1:
+            lo = mid
+        else:
+            hi = mid
+    print(f"- with an exact controller model instead: crosses 1 between {lo * 1e3:.2f} and {hi * 1e3:.2f} ms")
+    slow = copy.deepcopy(doc)
+    slow["sampling"]["period"] = 0.020
+    slow["simulation"]["t_final"] = 10.0
+    m = run.simulate(slow, "spacecraft_output_feedback__T20ms_10s")
+    print(f"- a 10 s run at T = 20 ms: status {m['status']}, final_att {fmt(m.get('final_att'))}, "
+          f"max_att {fmt(m['max_att'])}")
+
+
+def formation(run):
+    print("\n| scenario | rms_pos [m] | rms_att | chatter | status |\n|---|---|---|---|---|")
+    names = ("formation_two_spacecraft", "formation_two_spacecraft_passivity_filter")
+    res = run.map(lambda n: run.simulate(load(n, run.configs), n), [(n,) for n in names])
+    for n, m in zip(names, res):
+        print(f"| `{n}` | {fmt(m['rms_pos'])} | {fmt(m['rms_att'])} | {fmt(m['chatter'])} | {m['status']} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("section", choices=("comparison", "check", "formation", "all"))
+    ap.add_argument("--case", choices=sorted(CASES), action="append")
+    ap.add_argument("--seeds", default="1-8", help="noise seeds of the comparison, e.g. 1-8 or 1,3")
+    ap.add_argument("--ofc", default=os.path.join(ROOT, "build", "ofc"))
+    ap.add_argument("--configs", default=os.path.join(ROOT, "configs"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "readme"))
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    args = ap.parse_args()
+    if "-" in args.seeds:
+        a, b = args.seeds.split("-")
+        seeds = list(range(int(a), int(b) + 1))
+    else:
+        seeds = [int(s) for s in args.seeds.split(",")]
+    run = Runner(args.ofc, args.configs, args.out, args.jobs)
+    if args.section in ("comparison", "all"):
+        for case in args.case or ("spacecraft", "manipulator"):
+            comparison(run, case, seeds)
+    if args.section in ("check", "all"):
+        check(run)
+    if args.section in ("formation", "all"):
+        formation(run)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
