@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "io/input_error.hpp"
+#include "io/output_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
@@ -21,6 +22,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("simulate")) return ofc::cli::run_simulate(simulate);
     if (app.got_subcommand("check")) return ofc::cli::run_check(check);
   } catch (const ofc::io::InputError& e) {
+    std::cerr << "ofc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const ofc::io::OutputError& e) {  // a result file named on the command line cannot be written
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -23,9 +23,11 @@ nlohmann::json metrics_json(const simulation::RunResult& r) {
   if (m.has_position) {
     j["rms_pos"] = m.rms_pos;
     j["max_pos"] = m.max_pos;
+    j["final_pos"] = m.final_pos;
   }
   j["rms_att"] = m.rms_att;
   j["max_att"] = m.max_att;
+  j["final_att"] = m.final_att;
   j["chatter"] = m.chatter;
   j["status"] = r.status;
   return j;
@@ -35,8 +37,12 @@ nlohmann::json metrics_json(const simulation::RunResult& r) {
 int run_simulate(const SimulateOptions& opt) {
   const io::Scenario sc = io::load_scenario(opt.scenario);
   for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
-  const simulation::RunResult r = simulation::simulate(sc);
   const std::string csv = opt.csv.empty() ? "results/" + sc.name + ".csv" : opt.csv;
+  // Before the run: a target that cannot be written fails now, not after a long simulation,
+  // and not after the other result file has been replaced.
+  io::check_writable(csv);
+  if (!opt.metrics.empty()) io::check_writable(opt.metrics);
+  const simulation::RunResult r = simulation::simulate(sc);
   io::write_csv(csv, r.columns, r.data);
   const nlohmann::json m = metrics_json(r);
   if (!opt.metrics.empty()) io::write_atomically(opt.metrics, [&](std::ostream& o) { o << m.dump(2) << "\n"; });

@@ -12,25 +12,48 @@ namespace ofc::io {
 
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   namespace fs = std::filesystem;
+  check_writable(path);
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw OutputError(path + ": cannot create its folder (" + ec.message() + ")");
+  }
   const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write (" + tmp.string() + ")");
-    write(out);
+    if (!out) throw OutputError(path + ": cannot write (" + tmp.string() + ")");
+    try {
+      write(out);
+    } catch (...) {  // the writer failed half way: no partial file may stay behind
+      out.close();
+      fs::remove(tmp, ec);
+      throw;
+    }
     out.flush();
     if (!out) {
       out.close();
-      fs::remove(tmp);
-      throw std::runtime_error(path + ": write failed");
+      fs::remove(tmp, ec);
+      throw OutputError(path + ": write failed");
     }
   }
-  std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp);
-    throw std::runtime_error(path + ": cannot rename into place (" + ec.message() + ")");
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw OutputError(path + ": cannot rename into place (" + ec.message() + ")");
+  }
+}
+
+void check_writable(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(path);
+  if (fs::is_directory(p, ec)) throw OutputError(path + ": is a folder, expected a file name");
+  for (p = p.parent_path(); !p.empty(); p = p.parent_path()) {
+    if (!fs::exists(p, ec)) continue;
+    if (!fs::is_directory(p, ec)) throw OutputError(path + ": cannot write: " + p.string() + " is not a folder");
+    return;
   }
 }
 

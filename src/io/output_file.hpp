@@ -4,14 +4,27 @@
 /// renamed into place (rename is atomic within a file system).
 #include <functional>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace ofc::io {
 
+/// A result file that cannot be written (a folder in its place, a parent that is a file, a full
+/// disk). The command line named the file, so the CLI treats it as invalid input (exit 2).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Write `path` atomically with the content produced by `write`. Creates missing parent folders.
-/// Throws std::runtime_error naming the path on failure (the target is then untouched).
+/// Throws OutputError naming the path on failure, and rethrows what `write` throws; either way
+/// the target is untouched and the temporary file removed.
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// Throws OutputError when `path` can certainly not be written as a file: it is a folder, or an
+/// existing ancestor of it is not a folder. No side effects (checked before a long run).
+void check_writable(const std::string& path);
 
 /// Shortest text that reads back as the same double (std::to_chars), "nan"/"inf" spelled out.
 std::string format_double(double v);

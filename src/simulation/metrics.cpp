@@ -9,6 +9,8 @@ void MetricsAccumulator::add_tracking(double pos, double att) {
   sum_att2_ += att * att;
   m_.max_pos = std::max(m_.max_pos, pos);
   m_.max_att = std::max(m_.max_att, att);
+  m_.final_pos = pos;  // the last call is the last logged instant
+  m_.final_att = att;
   ++n_rows_;
 }
 

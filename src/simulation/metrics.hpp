@@ -1,7 +1,8 @@
 #pragma once
 /// Run metrics of SPEC 5: RMS and maximum of ||x~_d|| and of the stacked eps~_d over the logged
 /// instants, and `chatter` = sqrt(mean over successive control samples of ||c_k - c_k-1||^2) of
-/// the actuator command c.
+/// the actuator command c; `final_pos`, `final_att` = ||x~_d|| and ||eps~_d|| at the last logged
+/// instant (whether the run settled).
 #include <cmath>
 #include <limits>
 
@@ -14,6 +15,7 @@ struct Metrics {
   double rms_pos = 0.0, max_pos = 0.0;
   double rms_att = 0.0, max_att = 0.0;
   double chatter = 0.0;
+  double final_pos = 0.0, final_att = 0.0;
 };
 
 /// Accumulates the metrics sample by sample (no storage).
