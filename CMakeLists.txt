@@ -23,15 +23,17 @@ find_package(NLopt REQUIRED)
 # The library: every concept under src/, the CLI a thin layer over it.
 file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/systems/*.cpp src/trajectory/*.cpp src/controllers/*.cpp
-  src/sensors/*.cpp src/simulation/*.cpp src/stability/*.cpp src/tuning/*.cpp src/io/*.cpp)
+  src/sensors/*.cpp src/simulation/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp)
 add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
 target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(ofc_core PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(ofc_core PUBLIC OFC_VERSION="${PROJECT_VERSION}")
+find_package(Threads REQUIRED)
 target_link_libraries(ofc_core PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  nlohmann_json::nlohmann_json NLopt::nlopt)
+  nlohmann_json::nlohmann_json NLopt::nlopt Threads::Threads)
 
 file(GLOB OFC_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(ofc ${OFC_CLI_SOURCES})

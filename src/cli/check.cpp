@@ -10,8 +10,7 @@
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
 #include "simulation/setup.hpp"
-#include "stability/conditions.hpp"
-#include "stability/linearisation.hpp"
+#include "stability/analysis.hpp"
 #include "stability/synthesis.hpp"
 
 namespace ofc::cli {
@@ -35,42 +34,15 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Report {
+/// What `check` prints: the analysis and the scenario it is of.
+struct Report : stability::Analysis {
   io::Scenario scenario;
-  stability::ModelBounds bounds;
-  stability::GainEigenvalues eig;
-  stability::RhoMax rho_max;
-  bool rho_given = false;
-  stability::Conditions conditions;
-  stability::Region region;
-  double initial_norm = 0;
-  std::optional<stability::Linearisation> lin;
-  std::string lin_error;
-  bool ok() const { return rho_given ? conditions.all_hold() : rho_max.exists; }
-  bool inside() const { return conditions.all_hold() && initial_norm < region.radius; }
 };
 
 Report make_report(const io::Scenario& sc, std::optional<double> rho) {
-  if (sc.controller.type != "output_feedback")
-    throw io::InputError(sc.file, "controller.type", "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
-  simulation::Setup setup = simulation::build_setup(sc);
-  Report r{sc, {}, {}, {}, rho.has_value(), {}, {}, 0, std::nullopt, ""};
-  double y0[kMaxState];
-  for (int j = 0; j < setup.plant->coordinate_count(); ++j) y0[j] = setup.s0(j);
-  setup.plant->normalise(y0);
-  r.bounds = stability::model_bounds(*setup.model, *setup.motion, y0);
-  r.eig = stability::gain_eigenvalues(setup.gains);
-  r.rho_max = stability::largest_rho(r.bounds, r.eig);
-  // Without --rho: the largest admissible rho, or the limit rho -> 0+ when none is.
-  const double at = rho ? *rho : r.rho_max.rho;
-  r.conditions = stability::evaluate_conditions(r.bounds, r.eig, at);
-  r.region = stability::region_of_attraction(r.bounds, r.eig, at);
-  r.initial_norm = stability::initial_norm(setup);
-  try {
-    r.lin = stability::linearise(setup);
-  } catch (const std::runtime_error& e) {
-    r.lin_error = e.what();
-  }
+  Report r;
+  static_cast<stability::Analysis&>(r) = stability::analyse(sc, {rho, true});
+  r.scenario = sc;
   return r;
 }
 
@@ -107,14 +79,7 @@ void print_report(const Report& r, std::ostream& o) {
     << "Initial state: ||zeta(0)|| = " << num(r.initial_norm) << (r.initial_norm < r.region.radius ? " < " : " >= ")
     << num(r.region.radius) << (r.inside() ? ": inside Omega_rho, Theorem 1 guarantees convergence from it\n"
                                              : ": Theorem 1 does not guarantee convergence from it\n");
-  std::vector<std::string> departures;
-  if (r.scenario.period > 0) departures.push_back("sampled data (T = " + num(r.scenario.period) + " s)");
-  if (r.scenario.sensor.present) departures.push_back("sensor noise / quantisation");
-  if (r.scenario.controller_model) departures.push_back("a controller model that differs from the plant");
-  const auto& cm = r.scenario.controller_model;
-  auto any = [](const systems::Friction& f) { return f.Fv.any() || f.Fc.any() || f.Fs.any(); };
-  if (r.scenario.system.type == "manipulator" && any(r.scenario.system.friction) && !(cm && any(cm->friction)))
-    departures.push_back("plant friction the controller does not model");
+  const std::vector<std::string>& departures = r.departures;
   if (!departures.empty()) {
     o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";
     for (std::size_t i = 0; i < departures.size(); ++i) o << (i ? ", " : "") << departures[i];

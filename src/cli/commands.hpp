@@ -2,6 +2,7 @@
 /// One function per subcommand; `main` wires them to CLI11 and is the one place that prints an
 /// error and chooses the exit status (0 success, 1 negative answer or failed run, 2 bad input).
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -29,5 +30,28 @@ struct CheckOptions {
 
 void add_check(CLI::App& app, CheckOptions& opt);
 int run_check(const CheckOptions& opt);
+
+struct SweepOptions {
+  std::string sweep;
+  std::string csv;       ///< default results/<name>.csv
+  std::string summary;   ///< default <csv stem>.summary.csv
+  int jobs = 0;          ///< 0: all cores
+  std::string shard;     ///< "K/N"
+  bool resume = false;
+  bool check = false;
+  bool quiet = false;
+};
+
+void add_sweep(CLI::App& app, SweepOptions& opt);
+int run_sweep(const SweepOptions& opt);
+
+struct MergeOptions {
+  std::vector<std::string> shards;
+  std::string csv;
+  std::string summary;
+};
+
+void add_merge(CLI::App& app, MergeOptions& opt);
+int run_merge(const MergeOptions& opt);
 
 }  // namespace ofc::cli

@@ -12,6 +12,10 @@ int main(int argc, char** argv) {
   ofc::cli::add_simulate(app, simulate);
   ofc::cli::CheckOptions check;
   ofc::cli::add_check(app, check);
+  ofc::cli::SweepOptions sweep;
+  ofc::cli::add_sweep(app, sweep);
+  ofc::cli::MergeOptions merge;
+  ofc::cli::add_merge(app, merge);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,6 +25,8 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("simulate")) return ofc::cli::run_simulate(simulate);
     if (app.got_subcommand("check")) return ofc::cli::run_check(check);
+    if (app.got_subcommand("sweep")) return ofc::cli::run_sweep(sweep);
+    if (app.got_subcommand("merge")) return ofc::cli::run_merge(merge);
   } catch (const ofc::io::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;

@@ -52,6 +52,7 @@ class Runner {
     try {
       if (opt_.T > 0.0) run_sampled(); else run_continuous();
     } catch (const IntegrationError& e) {
+      result_.outcome = Outcome::integrator_failure;
       result_.status = at_time(std::string("integrator failure (") + e.what() + ")", e.t());
     }
     result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -146,14 +147,17 @@ class Runner {
   bool check(double t, const double* s, const double* y, const Vec& u) {
     for (int j = 0; j < ns_; ++j)
       if (!std::isfinite(s[j]) || std::abs(s[j]) > opt_.divergence_limit) {
+        result_.outcome = Outcome::diverged;
         result_.status = at_time("diverged (plant state beyond " + std::to_string(opt_.divergence_limit) + ")", t);
         return false;
       }
     if (!u.allFinite()) {
+      result_.outcome = Outcome::diverged;
       result_.status = at_time("diverged (non-finite command)", t);
       return false;
     }
     if (opt_.min_singular_value > 0.0 && plant_.min_singular_value(y) < opt_.min_singular_value) {
+      result_.outcome = Outcome::singularity;
       result_.status = at_time("singularity", t);
       return false;
     }
@@ -255,6 +259,16 @@ std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, boo
     for (int j = 1; j <= plant.actuator_count(); ++j) cols.push_back("tau_" + std::to_string(j));
   if (has_observer) cols.push_back("V");
   return cols;
+}
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::ok: return "ok";
+    case Outcome::diverged: return "diverged";
+    case Outcome::integrator_failure: return "integrator failure";
+    case Outcome::singularity: return "singularity";
+  }
+  return "?";
 }
 
 RunResult run(ClosedLoop& loop, const LoopOptions& options) { return Runner(loop, options).run(); }

@@ -47,16 +47,26 @@ struct ClosedLoop {
   RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
 };
 
+/// How a run ended (SPEC 5 `status`): the kind, for code to branch on, and the text users read.
+enum class Outcome {
+  ok,                  ///< reached t_final
+  diverged,            ///< a plant state beyond the divergence limit, or a non-finite command
+  integrator_failure,  ///< SUNDIALS returned an error (flag name and time in the text)
+  singularity,         ///< the measured J came closer to a singularity than allowed
+};
+const char* outcome_name(Outcome o);
+
 struct RunResult {
   std::vector<std::string> columns;
   std::vector<double> data;  ///< row-major, columns.size() per row (empty when streamed or not kept)
   long rows = 0;             ///< rows logged (stored, streamed or dropped)
   Metrics metrics;
-  std::string status = "ok";  ///< `ok` or why the run ended early
+  Outcome outcome = Outcome::ok;
+  std::string status = "ok";  ///< the text of SPEC 5: `ok` or why the run ended early, with the time
   IntegratorStats stats;
   long samples = 0;           ///< control samples computed
   double seconds = 0.0;       ///< in-process wall time of the run
-  bool ok() const { return status == "ok"; }
+  bool ok() const { return outcome == Outcome::ok; }
   std::size_t row_count() const { return static_cast<std::size_t>(rows); }
 };
 

@@ -1,0 +1,78 @@
+#include "campaign/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "campaign/sweep.hpp"
+#include "io/output_file.hpp"
+
+namespace ofc::campaign {
+
+SummaryBuilder::SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point)
+    : in_columns_(columns), per_point_(std::max(1L, seeds_per_point)) {
+  const auto& mc = metric_columns();
+  for (std::size_t j = 1; j < columns.size(); ++j) {
+    if (std::find(mc.begin(), mc.end(), columns[j]) != mc.end()) metrics_.push_back(j);
+    else if (columns[j] == "status") { status_ = j; break; }
+    else if (columns[j] != "sensor.seed" || per_point_ == 1) varied_.push_back(j);
+  }
+  values_.resize(metrics_.size());
+}
+
+std::vector<std::string> SummaryBuilder::columns() const {
+  std::vector<std::string> c{"point"};
+  for (std::size_t j : varied_) c.push_back(in_columns_[j]);
+  c.insert(c.end(), {"runs", "failed"});
+  for (std::size_t j : metrics_)
+    for (const char* s : {"_mean", "_p95", "_max"}) c.push_back(in_columns_[j] + s);
+  return c;
+}
+
+void SummaryBuilder::add(const std::vector<std::string>& f) {
+  const long point = std::stol(f[0]) / per_point_;
+  if (point != group_) {
+    close_group();
+    group_ = point;
+    group_values_.clear();
+    for (std::size_t j : varied_) group_values_.push_back(f[j]);
+  }
+  ++runs_;
+  if (f[status_] != "ok") {
+    ++failed_;
+    return;
+  }
+  for (std::size_t k = 0; k < metrics_.size(); ++k)
+    if (!f[metrics_[k]].empty()) values_[k].push_back(std::stod(f[metrics_[k]]));
+}
+
+void SummaryBuilder::close_group() {
+  if (group_ < 0) return;
+  std::vector<std::string> row{std::to_string(group_)};
+  row.insert(row.end(), group_values_.begin(), group_values_.end());
+  row.push_back(std::to_string(runs_));
+  row.push_back(std::to_string(failed_));
+  for (auto& v : values_) {
+    if (v.empty()) {
+      row.insert(row.end(), 3, "");
+      continue;
+    }
+    std::sort(v.begin(), v.end());
+    double sum = 0;
+    for (double x : v) sum += x;
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
+    row.push_back(io::format_double(sum / static_cast<double>(v.size())));
+    row.push_back(io::format_double(v[std::max<std::size_t>(rank, 1) - 1]));
+    row.push_back(io::format_double(v.back()));
+    v.clear();
+  }
+  runs_ = failed_ = 0;
+  rows_.push_back(std::move(row));
+}
+
+std::vector<std::vector<std::string>> SummaryBuilder::finish() {
+  close_group();
+  group_ = -1;
+  return std::move(rows_);
+}
+
+}  // namespace ofc::campaign

@@ -1,0 +1,257 @@
+#include "io/sweep_csv.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+#include "io/input_error.hpp"
+#include "io/output_file.hpp"
+
+namespace ofc::io {
+
+namespace fs = std::filesystem;
+
+std::string SweepFileHeader::first_line() const {
+  std::string s = "# ofc " + version + " sweep " + fingerprint + " runs " + std::to_string(runs) + " per_point " + std::to_string(per_point);
+  if (shards > 0) s += " shard " + std::to_string(shard) + "/" + std::to_string(shards);
+  return s + "\n";
+}
+
+std::string SweepFileHeader::header_row() const { return csv_line(columns); }
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string out;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i) out += ',';
+    const std::string& f = fields[i];
+    if (f.find_first_of(",\"\n\r") == std::string::npos) {
+      out += f;
+      continue;
+    }
+    out += '"';
+    for (char c : f) {
+      if (c == '"') out += '"';
+      out += c;
+    }
+    out += '"';
+  }
+  return out + "\n";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+      else if (c == '"') quoted = false;
+      else out.back() += c;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+long shard_run_count(long runs, int shard, int shards) {
+  if (shards <= 0) return runs;
+  const long k = shard - 1;
+  return runs > k ? (runs - k + shards - 1) / shards : 0;
+}
+
+long shard_run_index(long k, int shard, int shards) { return shards <= 0 ? k : k * shards + (shard - 1); }
+
+namespace {
+
+/// Reads whole lines; `complete` is false for a last line without '\n' (cut by a kill).
+struct LineReader {
+  std::ifstream in;
+  explicit LineReader(const std::string& path) : in(path, std::ios::binary) {}
+  bool next(std::string& line, bool& complete) {
+    line.clear();
+    if (!std::getline(in, line)) return false;
+    complete = !in.eof();
+    return true;
+  }
+};
+
+long parse_index(const std::string& line) {
+  const std::size_t comma = line.find(',');
+  const std::string f = line.substr(0, comma);
+  if (f.empty() || f.find_first_not_of("0123456789") != std::string::npos) return -1;
+  return std::stol(f);
+}
+
+SweepFileHeader parse_first_line(const std::string& path, const std::string& line) {
+  SweepFileHeader h;
+  std::istringstream is(line);
+  std::string hash, ofc, sweep, runs_word, per_word;
+  is >> hash >> ofc >> h.version >> sweep >> h.fingerprint >> runs_word >> h.runs >> per_word >> h.per_point;
+  if (hash != "#" || ofc != "ofc" || sweep != "sweep" || runs_word != "runs" || per_word != "per_point" || !is)
+    throw InputError(path, "line 1", "expected `# ofc VERSION sweep FINGERPRINT runs M per_point S [shard K/N]` (not an ofc sweep file)");
+  std::string shard_word, kn;
+  if (is >> shard_word >> kn) {
+    const std::size_t slash = kn.find('/');
+    if (shard_word != "shard" || slash == std::string::npos)
+      throw InputError(path, "line 1", "expected ` shard K/N` after the run count");
+    h.shard = std::stoi(kn.substr(0, slash));
+    h.shards = std::stoi(kn.substr(slash + 1));
+  }
+  return h;
+}
+
+}  // namespace
+
+SweepJournal::SweepJournal(const std::string& final_path, const SweepFileHeader& header, bool resume)
+    : final_(final_path), partial_(final_path + ".partial") {
+  check_writable(final_path);
+  const fs::path target(final_path);
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  const std::string want1 = header.first_line(), want2 = header.header_row();
+  std::uintmax_t keep_bytes = 0;
+  if (resume && fs::exists(partial_)) {
+    LineReader r(partial_);
+    std::string line;
+    bool complete = false;
+    if (r.next(line, complete) && complete && line + "\n" == want1 && r.next(line, complete) && complete && line + "\n" == want2) {
+      keep_bytes = want1.size() + want2.size();
+      for (;;) {
+        if (!r.next(line, complete) || !complete) break;
+        if (parse_index(line) != shard_run_index(kept_, header.shard, header.shards)) break;
+        keep_bytes += line.size() + 1;
+        ++kept_;
+      }
+    } else {
+      throw InputError(partial_, "line 1", "a partial file of another sweep (or of another shard, or corrupt): remove it or run without --resume");
+    }
+  }
+  if (keep_bytes > 0) {
+    fs::resize_file(partial_, keep_bytes, ec);  // drop a cut last line
+    if (ec) throw OutputError(partial_ + ": cannot truncate (" + ec.message() + ")");
+    f_ = std::fopen(partial_.c_str(), "ab");
+  } else {
+    f_ = std::fopen(partial_.c_str(), "wb");
+    if (f_) {
+      std::fputs(want1.c_str(), f_);
+      std::fputs(want2.c_str(), f_);
+      std::fflush(f_);
+    }
+  }
+  if (!f_) throw OutputError(partial_ + ": cannot write");
+}
+
+SweepJournal::~SweepJournal() {
+  if (f_) std::fclose(f_);
+}
+
+void SweepJournal::append(const std::string& line) {
+  if (std::fputs(line.c_str(), f_) < 0 || std::fflush(f_) != 0) throw OutputError(partial_ + ": write failed");
+}
+
+void SweepJournal::commit() {
+  if (std::fflush(f_) != 0 || ::fsync(fileno(f_)) != 0) throw OutputError(partial_ + ": write failed");
+  std::fclose(f_);
+  f_ = nullptr;
+  std::error_code ec;
+  fs::rename(partial_, final_, ec);
+  if (ec) throw OutputError(final_ + ": cannot rename into place (" + ec.message() + ")");
+}
+
+SweepFileHeader read_sweep_file(const std::string& path,
+                                const std::function<void(const std::vector<std::string>&, const std::string&)>& row) {
+  LineReader r(path);
+  if (!r.in) throw InputError(path, "", "cannot open the file");
+  std::string line;
+  bool complete = false;
+  if (!r.next(line, complete) || !complete) throw InputError(path, "line 1", "expected an ofc sweep file, found it empty or cut");
+  SweepFileHeader h = parse_first_line(path, line);
+  if (!r.next(line, complete) || !complete || line.rfind("index,", 0) != 0)
+    throw InputError(path, "line 2", "expected the header row `index,...`");
+  h.columns = split_csv_line(line);
+  long n = 2;
+  while (r.next(line, complete)) {
+    ++n;
+    if (!complete) throw InputError(path, "line " + std::to_string(n), "a cut last line (an interrupted write): not a complete sweep file");
+    const std::vector<std::string> f = split_csv_line(line);
+    if (f.size() != h.columns.size() || parse_index(line) < 0)
+      throw InputError(path, "line " + std::to_string(n), "expected " + std::to_string(h.columns.size()) + " fields starting with the run index");
+    row(f, line);
+  }
+  return h;
+}
+
+bool sweep_file_complete(const std::string& path, const SweepFileHeader& header) {
+  if (!fs::exists(path)) return false;
+  try {
+    long rows = 0;
+    const SweepFileHeader h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string&) { ++rows; });
+    return h.first_line() == header.first_line() && h.header_row() == header.header_row() &&
+           rows == shard_run_count(header.runs, header.shard, header.shards);
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const std::string& out) {
+  if (shards.empty()) throw InputError("command line", "SHARD.csv", "expected at least one shard file");
+  SweepFileHeader first;
+  std::map<int, std::string> seen;
+  std::map<long, std::string> rows;
+  for (const std::string& path : shards) {
+    long k = 0;
+    SweepFileHeader h;
+    h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string& line) {
+      const long idx = parse_index(line);
+      rows.emplace(idx, line);
+      (void)k;
+    });
+    if (h.shards == 0) throw InputError(path, "line 1", "expected a shard file (`shard K/N` in its first line), got a whole sweep");
+    if (seen.empty()) first = h;
+    if (h.fingerprint != first.fingerprint || h.runs != first.runs)
+      throw InputError(path, "line 1", "a shard of another sweep (fingerprint " + h.fingerprint + ", " + std::to_string(h.runs) +
+                                           " runs) than " + seen.begin()->second + " (fingerprint " + first.fingerprint + ", " +
+                                           std::to_string(first.runs) + " runs)");
+    if (h.shards != first.shards)
+      throw InputError(path, "line 1", "a shard of " + std::to_string(h.shards) + " where " + seen.begin()->second + " is one of " +
+                                           std::to_string(first.shards));
+    if (h.columns != first.columns) throw InputError(path, "line 2", "other columns than " + seen.begin()->second);
+    if (!seen.emplace(h.shard, path).second)
+      throw InputError(path, "line 1", "shard " + std::to_string(h.shard) + "/" + std::to_string(h.shards) + " given twice (also " +
+                                           seen[h.shard] + ")");
+  }
+  for (int k = 1; k <= first.shards; ++k)
+    if (!seen.count(k))
+      throw InputError(shards.front(), "line 1", "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing");
+  // Every index exactly once, each from the shard that owns it.
+  for (const auto& [k, path] : seen) {
+    long count = 0;
+    read_sweep_file(path, [&, k = k, path = path](const std::vector<std::string>& f, const std::string&) {
+      const long idx = std::stol(f[0]);
+      if (idx % first.shards != k - 1)
+        throw InputError(path, "index " + f[0], "a run of another shard (shard " + std::to_string(k) + "/" + std::to_string(first.shards) + ")");
+      ++count;
+    });
+    if (count != shard_run_count(first.runs, k, first.shards))
+      throw InputError(path, "", "holds " + std::to_string(count) + " of its " + std::to_string(shard_run_count(first.runs, k, first.shards)) +
+                                     " runs: an unfinished shard (resume it with --resume)");
+  }
+  if (static_cast<long>(rows.size()) != first.runs)
+    throw InputError(shards.front(), "", "the shards hold " + std::to_string(rows.size()) + " distinct runs of " + std::to_string(first.runs));
+  SweepFileHeader whole = first;
+  whole.shard = whole.shards = 0;
+  write_atomically(out, [&](std::ostream& o) {
+    o << whole.first_line() << whole.header_row();
+    for (const auto& [idx, line] : rows) o << line << '\n';
+  });
+  return whole;
+}
+
+}  // namespace ofc::io

@@ -1,0 +1,78 @@
+#include "stability/analysis.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace ofc::stability {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+bool any_friction(const systems::Friction& f) { return f.Fv.any() || f.Fc.any() || f.Fs.any(); }
+
+std::vector<std::string> departures(const io::Scenario& sc) {
+  std::vector<std::string> d;
+  if (sc.period > 0) d.push_back("sampled data (T = " + num(sc.period) + " s)");
+  if (sc.sensor.present) d.push_back("sensor noise / quantisation");
+  if (sc.controller_model) d.push_back("a controller model that differs from the plant");
+  const auto& cm = sc.controller_model;
+  if (sc.system.type == "manipulator" && any_friction(sc.system.friction) && !(cm && any_friction(cm->friction)))
+    d.push_back("plant friction the controller does not model");
+  return d;
+}
+
+}  // namespace
+
+std::vector<double> initial_coordinates(const simulation::Problem& p, const simulation::Instance& in) {
+  std::vector<double> y0(in.s0.data(), in.s0.data() + p.plant->coordinate_count());
+  p.plant->normalise(y0.data());
+  return y0;
+}
+
+RhoMax verdict(const ModelBounds& bounds, const controllers::Gains& gains) {
+  return largest_rho(bounds, gain_eigenvalues(gains));
+}
+
+Analysis analyse(const io::Scenario& sc, const simulation::Problem& p, const simulation::Instance& in,
+                 const AnalysisOptions& opt, const ModelBounds* known) {
+  if (!in.controller.output_feedback)
+    throw io::InputError(sc.file, "controller.type",
+                         "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
+  Analysis a;
+  const std::vector<double> y0 = initial_coordinates(p, in);
+  a.bounds = known ? *known : model_bounds(*p.model, *p.motion, y0.data());
+  a.eig = gain_eigenvalues(in.gains);
+  a.rho_max = largest_rho(a.bounds, a.eig);
+  a.rho_given = opt.rho.has_value();
+  // Without a rho: the largest admissible one, or the limit rho -> 0+ when none is.
+  const double at = opt.rho ? *opt.rho : a.rho_max.rho;
+  a.conditions = evaluate_conditions(a.bounds, a.eig, at);
+  a.region = region_of_attraction(a.bounds, a.eig, at);
+  simulation::Setup setup = simulation::make_setup(p, in);
+  a.initial_norm = initial_norm(setup);
+  a.departures = departures(sc);
+  if (opt.linearise) {
+    try {
+      a.lin = linearise(setup);
+    } catch (const std::runtime_error& e) {
+      a.lin_error = e.what();
+    }
+  }
+  return a;
+}
+
+Analysis analyse(const io::Scenario& sc, const AnalysisOptions& opt) {
+  if (sc.controller.type != "output_feedback")
+    throw io::InputError(sc.file, "controller.type",
+                         "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
+  const simulation::Problem p = simulation::build_problem(sc);
+  return analyse(sc, p, simulation::build_instance(sc, p), opt);
+}
+
+}  // namespace ofc::stability
