@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "io/csv_stream.hpp"
 #include "io/output_file.hpp"
 #include "simulation/setup.hpp"
 
@@ -42,8 +43,17 @@ int run_simulate(const SimulateOptions& opt) {
   // and not after the other result file has been replaced.
   io::check_writable(csv);
   if (!opt.metrics.empty()) io::check_writable(opt.metrics);
-  const simulation::RunResult r = simulation::simulate(sc);
-  io::write_csv(csv, r.columns, r.data);
+  // Rows stream to the CSV as the run produces them (nothing is held in memory); the file is
+  // renamed into place only once the run has ended, whatever its status.
+  const simulation::Problem problem = simulation::build_problem(sc);
+  const simulation::Instance instance = simulation::build_instance(sc, problem);
+  struct Sink : simulation::RowSink {
+    io::CsvStreamWriter out;
+    Sink(const std::string& path, const std::vector<std::string>& columns) : out(path, columns) {}
+    void row(const double* v, std::size_t n) override { out.row(v, n); }
+  } sink(csv, simulation::csv_columns(*problem.plant, instance.controller.output_feedback));
+  const simulation::RunResult r = simulation::run(problem, instance, &sink);
+  sink.out.commit();
   const nlohmann::json m = metrics_json(r);
   if (!opt.metrics.empty()) io::write_atomically(opt.metrics, [&](std::ostream& o) { o << m.dump(2) << "\n"; });
   if (!opt.quiet) {

@@ -1,0 +1,62 @@
+#include "io/csv_stream.hpp"
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "io/output_file.hpp"
+
+namespace ofc::io {
+
+namespace fs = std::filesystem;
+
+CsvStreamWriter::CsvStreamWriter(const std::string& path, const std::vector<std::string>& columns, const std::string& comment)
+    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
+  check_writable(path);
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw OutputError(path + ": cannot create its folder (" + ec.message() + ")");
+  }
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_) throw OutputError(path + ": cannot write (" + tmp_ + ")");
+  if (!comment.empty()) std::fprintf(f_, "# %s\n", comment.c_str());
+  for (std::size_t j = 0; j < columns.size(); ++j) std::fprintf(f_, "%s%s", j ? "," : "", columns[j].c_str());
+  std::fputc('\n', f_);
+}
+
+CsvStreamWriter::~CsvStreamWriter() {
+  if (!f_) return;
+  std::fclose(f_);
+  std::error_code ec;
+  fs::remove(tmp_, ec);  // not committed: no partial file stays behind
+}
+
+void CsvStreamWriter::row(const double* v, std::size_t n) {
+  line_.clear();
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j) line_ += ',';
+    line_ += format_double(v[j]);
+  }
+  line_ += '\n';
+  if (std::fwrite(line_.data(), 1, line_.size(), f_) != line_.size()) throw OutputError(path_ + ": write failed");
+}
+
+void CsvStreamWriter::commit() {
+  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
+  std::fclose(f_);
+  f_ = nullptr;
+  std::error_code ec;
+  if (!ok) {
+    fs::remove(tmp_, ec);
+    throw OutputError(path_ + ": write failed");
+  }
+  fs::rename(tmp_, path_, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp_, ignored);
+    throw OutputError(path_ + ": cannot rename into place (" + ec.message() + ")");
+  }
+}
+
+}  // namespace ofc::io
