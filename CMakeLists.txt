@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(OFC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OFC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(OFC_SLURM_TEST "Add the SlurmSweep ctest (starts munged and a one-node Slurm as root; scripts/test_slurm.sh)" OFF)
 
 # Debian 12 packages only (scripts/install_deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -55,6 +56,12 @@ if(OFC_BUILD_TESTS)
   add_dependencies(ofc_tests ofc)
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+if(OFC_SLURM_TEST)
+  enable_testing()
+  add_test(NAME SlurmSweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_slurm.sh $<TARGET_FILE:ofc>)
+  set_tests_properties(SlurmSweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 if(OFC_BUILD_BENCHMARKS)

@@ -12,7 +12,9 @@ packages=(
   liborocos-kdl-dev      # Orocos KDL: independent robot cross-check, tests only
   libgtest-dev           # GoogleTest
   libbenchmark-dev       # Google Benchmark
-  python3-matplotlib     # plots (scripts/plot_results.py)
+  python3-matplotlib     # plots (scripts/plot_results.py, scripts/plot_sweep.py)
+  parallel               # GNU parallel: the shard test runs sweep shards as separate processes
+  time                   # /usr/bin/time -v: peak memory of a sweep (scripts/sweep_memory.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
