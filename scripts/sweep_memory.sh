@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Peak memory of `ofc sweep` against the number of runs: a spacecraft Monte Carlo (the paper's
+# case, Kp and Lv log-uniform over a quarter to four times the paper's gains, 0.5 s runs) with
+# 1 000 and 10 000 runs (or the counts given), on all cores. Rows stream to the file in order
+# through a bounded reorder window, so the peak resident set should not grow with the run count.
+#
+#   bash scripts/sweep_memory.sh [RUNS ...]      (default: 1000 10000; OFC: the binary, default build/ofc)
+#
+# Peak RSS is GNU time's "Maximum resident set size" (/usr/bin/time -v, Debian package `time`).
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ofc="${OFC:-$repo/build/ofc}"
+[ -x "$ofc" ] || { echo "sweep_memory: $ofc is not an executable (build ofc, or set OFC)" >&2; exit 2; }
+[ -x /usr/bin/time ] || { echo "sweep_memory: /usr/bin/time is missing (apt-get install time)" >&2; exit 2; }
+counts=("$@"); [ ${#counts[@]} -gt 0 ] || counts=(1000 10000)
+
+tmp="$(mktemp -d /tmp/ofc_sweep_memory.XXXXXX)"
+trap 'rm -rf "$tmp"' EXIT
+python3 - "$repo/configs/spacecraft_output_feedback.json" "$tmp/base.json" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["simulation"]["t_final"] = 0.5
+json.dump(s, open(sys.argv[2], "w"), indent=2)
+EOF
+
+echo "ofc: $ofc, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%8s %10s %9s %14s %12s\n' runs wall_s runs_per_s peak_rss_MiB csv_KiB
+for n in "${counts[@]}"; do
+  cat >"$tmp/mc_$n.json" <<EOF
+{ "name": "memory_mc_$n", "base": "base.json",
+  "monte_carlo": { "runs": $n, "seed": 11, "parameters": {
+      "controller.Kp": {"log_uniform": [400, 6400]}, "controller.Lv": {"log_uniform": [30, 480]} } } }
+EOF
+  start=$(date +%s.%N)
+  /usr/bin/time -v -o "$tmp/time_$n.txt" "$ofc" sweep "$tmp/mc_$n.json" -q --csv "$tmp/mc_$n.csv"
+  end=$(date +%s.%N)
+  rss_kib=$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$tmp/time_$n.txt")
+  rows=$(($(wc -l <"$tmp/mc_$n.csv") - 2))
+  [ "$rows" -eq "$n" ] || { echo "sweep_memory: $n runs asked, $rows rows written" >&2; exit 1; }
+  awk -v n="$n" -v s="$start" -v e="$end" -v r="$rss_kib" -v c="$(stat -c %s "$tmp/mc_$n.csv")" \
+    'BEGIN { printf "%8d %10.1f %9.0f %14.1f %12.0f\n", n, e - s, n / (e - s), r / 1024, c / 1024 }'
+done
