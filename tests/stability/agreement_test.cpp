@@ -7,6 +7,7 @@
 
 #include "stability/conditions.hpp"
 #include "stability/linearisation.hpp"
+#include "support/hand_axis_model.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::stability {
@@ -91,21 +92,31 @@ TEST(StabilityAgreement, LinearlyUnstableContinuousLoopDoesNotConverge) {
 }
 
 TEST(StabilityAgreement, SampledLoopDivergesWhereTheSpectralRadiusExceedsOne) {
-  // The paper's gains sampled at T = 25 ms: spectral radius above 1 at the rest equilibrium; the
-  // noise-free sampled simulation leaves the neighbourhood (final error above the initial one, or
-  // a divergence). At T = 20 ms (radius below 1) the same run converges.
-  for (double T : {0.025, 0.02}) {
+  // The exact-model spacecraft sampled on either side of the period T* where the hand-derived
+  // per-axis map (support/hand_axis_model.hpp) loses stability, found by bisection: 20% below
+  // and 20% above. The code's linearisation agrees with the hand model on which side it is; the
+  // noise-free sampled simulation converges below (error down by 1e-2 in 4 s) and leaves the
+  // neighbourhood above (final error beyond the initial one, or a divergence). The hand radius
+  // over the 4 s is checked to make these outcomes unambiguous: rho^K < 1e-4 below (two decades
+  // beyond the asserted 1e-2 for the transient's constant and the 2 s of motion), rho^K > 1e4 above.
+  const double T_star = test::critical_period(1.0);
+  for (const double f : {0.8, 1.2}) {
+    const double T = f * T_star;
+    SCOPED_TRACE("T = " + std::to_string(T) + " s, T* = " + std::to_string(T_star) + " s");
+    const double growth = std::pow(test::hand_spectral_radius(1.0, T), 4.0 / T);
     const auto j = exact_spacecraft(T, 4.0);
     simulation::Setup st = simulation::build_setup(test::scenario_from(j));
     const Linearisation lin = linearise(st);
     const History h = simulate(j);
     const double final_error = h.run.ok() ? h.error(h.run.row_count() - 1) : INFINITY;
-    if (lin.spectral_radius > 1.0) {
-      EXPECT_EQ(T, 0.025);
-      EXPECT_GT(final_error, h.error(0)) << h.run.status;
-    } else {
-      EXPECT_EQ(T, 0.02);
+    if (f < 1) {
+      ASSERT_LT(growth, 1e-4);
+      EXPECT_LT(lin.spectral_radius, 1.0);
       EXPECT_LT(final_error, 1e-2 * h.error(0)) << h.run.status;
+    } else {
+      ASSERT_GT(growth, 1e4);
+      EXPECT_GT(lin.spectral_radius, 1.0);
+      EXPECT_GT(final_error, h.error(0)) << h.run.status;
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support/hand_axis_model.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::stability {
@@ -113,17 +114,72 @@ TEST(StabilityLinearisation, SampledMultipliersTendToTheExponentialOfTheContinuo
   }
 }
 
-TEST(StabilityLinearisation, PaperSpacecraftIsLocallyStableAtFiveMillisecondsAndNotAtTwentyFive) {
-  // The paper's configuration (40% inertia error in the controller's model): the rest equilibrium
-  // is exact (g = 0), continuous time is stable, and so is sampling at T = 5 ms; forward Euler
-  // with the fast observer poles loses stability between 20 and 25 ms.
+TEST(StabilityLinearisation, HandSampledModelIsTheContinuousHandModelAsTGoesToZero) {
+  // The derivation check of the sampled per-axis model below: its continuous-time counterpart
+  // (same rows, without the sampling) has the spectrum of the (31)-(32) model above, which was
+  // derived from the error equations instead of the control law. Both are 4x4 eigenproblems of
+  // O(1e3) entries: 1e-9 relative.
+  for (double m : {1.0, 0.63, 0.85}) {
+    const test::AxisGains g{1600, 35, 0.01, 2400, 120, 0.01};
+    const Eigen::Matrix4d A = test::hand_axis_continuous(m, m, g);
+    const Eigen::Vector4cd ev = Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues();
+    const auto expected = hand_eigenvalues(m, 1600, 35, 0.01, 2400, 120, 0.01);
+    EXPECT_LT(spectrum_distance({ev.data(), ev.data() + 4}, expected), 1e-9 * 100.0) << "m = " << m;
+  }
+}
+
+TEST(StabilityLinearisation, SampledMultipliersMatchTheHandDerivedPerAxisMap) {
+  // The one-sample map of the code (finite differences of the SUNDIALS-integrated loop) against
+  // the per-axis map built by hand (test::hand_axis_sampled: exact ZOH plant, forward-Euler
+  // observer), for the exact model and for the paper's 40% inertia error (which keeps the axes
+  // decoupled: the model inertia is 1.4 times the plant's on each principal axis), on both sides
+  // of the stability boundary. Phi's entries carry the integrator's error divided by the
+  // difference step (1e-12 / 1e-6 = 1e-6, LinearisationOptions); multipliers of a non-normal
+  // matrix can amplify that, so 1e-5 on each multiplier, against radii that differ from 1 by
+  // > 1e-3 where the sign of (radius - 1) is asserted below.
+  for (const double factor : {1.0, 1.4}) {
+    for (const double T : {0.005, 0.02, 0.025}) {
+      SCOPED_TRACE("model/plant inertia " + std::to_string(factor) + ", T = " + std::to_string(T));
+      auto j = exact_spacecraft(T);
+      if (factor != 1.0) j["controller_model"] = test::spacecraft_scenario()["controller_model"];
+      const Linearisation lin = linearise_scenario(j);
+      ASSERT_EQ(lin.multipliers.size(), 12u);
+      std::vector<Complex> expected;
+      for (double m : {1.0, 0.63, 0.85}) {
+        const Eigen::Vector4cd mu = Eigen::EigenSolver<Eigen::Matrix4d>(
+            test::hand_axis_sampled(m, factor * m, {1600, 35, 0.01, 2400, 120, 0.01}, T)).eigenvalues();
+        expected.insert(expected.end(), mu.data(), mu.data() + 4);
+      }
+      EXPECT_LT(spectrum_distance(lin.multipliers, expected), 1e-5);
+      EXPECT_NEAR(lin.spectral_radius, test::hand_spectral_radius(factor, T), 1e-5);
+    }
+  }
+}
+
+TEST(StabilityLinearisation, PaperSpacecraftLosesStabilityWhereTheHandModelSays) {
+  // The paper's configuration (40% inertia error in the controller's model): the period T* at
+  // which the hand model's spectral radius crosses 1 is found by bisection here (to 1e-9 s); the
+  // code's linearisation must be stable 5% below T* and unstable 5% above it (where the hand
+  // radius differs from 1 by > 1e-3, see the check, far beyond the 1e-5 agreement above). The
+  // paper's own T = 5 ms lies well inside. The residual at the equilibrium is round-off.
+  // (Hand values: T* = 17.58 ms; radius 0.977 at 0.95 T*, 1.025 at 1.05 T*; with the exact model
+  // T* = 20.40 ms, so the model error lowers the usable period.)
+  const double T_star = test::critical_period(1.4);
+  EXPECT_GT(T_star, 0.005);
   auto j = test::spacecraft_scenario();
   const Linearisation paper = linearise_scenario(j);
   EXPECT_LT(paper.residual, 1e-9);
   EXPECT_LT(paper.max_real_part, 0.0);
   EXPECT_LT(paper.spectral_radius, 1.0);
-  j["sampling"]["period"] = 0.025;
-  EXPECT_GT(linearise_scenario(j).spectral_radius, 1.0);
+  for (const double f : {0.95, 1.05}) {
+    const double T = f * T_star;
+    const double hand = test::hand_spectral_radius(1.4, T);
+    EXPECT_GT(std::abs(hand - 1.0), 1e-3) << "T = " << T;
+    j["sampling"]["period"] = T;
+    const Linearisation lin = linearise_scenario(j);
+    if (f < 1) EXPECT_LT(lin.spectral_radius, 1.0) << "T = " << T;
+    else EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T;
+  }
 }
 
 }  // namespace

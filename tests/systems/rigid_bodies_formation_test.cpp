@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -391,13 +392,87 @@ TEST(Formation, PositionsAreQuantisedWithTheirOwnStep) {
 }
 
 
+/// The translational loop of one position coordinate of a rigid_bodies scenario, sampled, by
+/// hand from SPEC 2.1 and 3 (positions: C = 0, g = 0, A(.) = I): plant mass m, model mass m_c,
+/// desired x_d(t) = start + disp s(t / D) with the quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+/// At t_k, from the exact measurement x_k (x~_d = x_d - x, x~_e = x_e - x, x~_de = x_d - x_e):
+///   v_e = (z - l_v x~_e) / m_c - l_e x~_e,  v_r = xdot_d + l_d x~_de,  v_o = v_e + l_e x~_e,
+///   a_r = xddot_d + l_d (xdot_d - v_e),  u = m_c a_r + k_v (v_r - v_o) + k_p x~_d,
+///   z' = m_c a_r - (l_p + l_v l_e) x~_e + k_p x~_d;
+/// then u is held: x+ = x + T xdot + T^2 u / (2 m), xdot+ = xdot + T u / m (exact), and the
+/// observer steps by forward Euler: x_e+ = x_e + T v_e, z+ = z + T z'. Started at rest with
+/// x_e(0) = x(0) and v_e(0) = 0, so z(0) = 0. Returns x~_d at t_0 .. t_K.
+std::vector<double> hand_translation(double m, double m_c, const std::map<std::string, double>& g, double start,
+                                     double disp, double x0, double D, double T, long K) {
+  double x = x0, xdot = 0.0, x_e = x0, z = 0.0;
+  std::vector<double> e;
+  for (long k = 0; k <= K; ++k) {
+    const double t = k * T, tau = std::min(t / D, 1.0);
+    const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+    const double s_dot = t < D ? 30 * tau * tau * (1 - tau) * (1 - tau) / D : 0.0;
+    const double s_ddot = t < D ? 60 * tau * (1 - 3 * tau + 2 * tau * tau) / (D * D) : 0.0;
+    const double x_d = start + disp * s, xdot_d = disp * s_dot, xddot_d = disp * s_ddot;
+    const double ed = x_d - x, ee = x_e - x, ede = x_d - x_e;
+    const double v_e = (z - g.at("Lv") * ee) / m_c - g.at("Lambda_e") * ee;
+    const double v_r = xdot_d + g.at("Lambda_d") * ede, v_o = v_e + g.at("Lambda_e") * ee;
+    const double a_r = xddot_d + g.at("Lambda_d") * (xdot_d - v_e);
+    const double u = m_c * a_r + g.at("Kv") * (v_r - v_o) + g.at("Kp") * ed;
+    const double z_dot = m_c * a_r - (g.at("Lp") + g.at("Lv") * g.at("Lambda_e")) * ee + g.at("Kp") * ed;
+    e.push_back(ed);
+    x += T * xdot + T * T * u / (2 * m);
+    xdot += T * u / m;
+    x_e += T * v_e;
+    z += T * z_dot;
+  }
+  return e;
+}
+
 TEST(Formation, ConfigShowsThePapersComparisonForTwoSpacecraft) {
   // configs/formation_two_spacecraft.json and its passivity baseline: the paper's Sec. IV.A
   // finding carried to R^6 x SO(3)^2. Both track alike (the same K_p, K_v, Lambda_d, and the same
-  // initial errors dominate the RMS: positions within 10%, attitudes within 15%; measured 2% and
-  // 11%), while the filtered-derivative baseline chatters several times more (measured 4.7x).
-  // Regression values (seeded noise; recorded with this build) to 1%: a quantiser level that
-  // flips on round-off moves the metrics by less than that.
+  // initial errors dominate the RMS: positions within 10%, attitudes within 15%), while the
+  // filtered-derivative baseline chatters several times more (asserted: > 3.3x).
+  //
+  // The position errors are checked against the hand-built sampled translational loop above, with
+  // the config's own masses (10% model error), gains, motion and initial positions. Without the
+  // sensor the code's loop is that linear system exactly, up to CVODE's error (rtol 1e-8 on
+  // positions of ~2 m: ~1e-8 m per sample, damped by the stable error dynamics): every logged
+  // x~_d within 1e-6 m of the hand values (errors are ~3e-2 m) and rms_pos within 1e-5 relative.
+  // With the config's sensor (16 bits over 10 m: step 1.5e-4 m; noise 1e-4 m), the measurement
+  // errors of ~1e-4 m move an RMS of ~1.8e-2 m by < 1e-4 / 1.8e-2 = 0.6% even if they acted
+  // coherently: 1% asserted.
+  const std::string file = std::string(OFC_SOURCE_DIR) + "/configs/formation_two_spacecraft.json";
+  const json cfg = json::parse(std::ifstream(file));
+  const double T = cfg["sampling"]["period"], t_final = cfg["simulation"]["t_final"], D = cfg["trajectory"]["duration"];
+  const long K = std::lround(t_final / T);
+  std::vector<std::vector<double>> hand(6);
+  for (int c = 0; c < 6; ++c) {
+    const int b = c / 3;
+    std::map<std::string, double> g;
+    for (const char* name : {"Kp", "Kv", "Lp", "Lv"}) g[name] = cfg["controller"][name]["position"][c];
+    for (const char* name : {"Lambda_d", "Lambda_e"}) g[name] = cfg["controller"][name]["position"];
+    hand[c] = hand_translation(cfg["system"]["bodies"][b]["mass"], cfg["controller_model"]["bodies"][b]["mass"], g,
+                               cfg["trajectory"]["position"]["start"][c], cfg["trajectory"]["position"]["displacement"][c],
+                               cfg["initial"]["position"][b][c % 3], D, T, K);
+  }
+  double sum = 0.0;
+  for (long k = 0; k <= K; ++k)
+    for (int c = 0; c < 6; ++c) sum += hand[c][k] * hand[c][k];
+  const double rms_pos_hand = std::sqrt(sum / (K + 1));
+
+  json exact = cfg;
+  exact.erase("sensor");
+  const RunResult ex = simulate(test::scenario_from(exact, file));
+  ASSERT_TRUE(ex.ok()) << ex.status;
+  ASSERT_EQ(ex.row_count(), static_cast<std::size_t>(K + 1));
+  double worst = 0.0;
+  for (int c = 0; c < 6; ++c) {
+    const std::size_t j = column(ex, "ed_" + std::to_string(c + 1));
+    for (long k = 0; k <= K; ++k) worst = std::max(worst, std::abs(ex.data[k * ex.columns.size() + j] - hand[c][k]));
+  }
+  EXPECT_LT(worst, 1e-6) << "largest |x~_d - hand| [m]";
+  EXPECT_NEAR(ex.metrics.rms_pos, rms_pos_hand, 1e-5 * rms_pos_hand);
+
   const auto load = [](const char* name) {
     RunResult r = simulate(io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/" + name));
     EXPECT_TRUE(r.ok()) << name << ": " << r.status;
@@ -405,13 +480,10 @@ TEST(Formation, ConfigShowsThePapersComparisonForTwoSpacecraft) {
   };
   const RunResult of = load("formation_two_spacecraft.json");
   const RunResult pf = load("formation_two_spacecraft_passivity_filter.json");
+  EXPECT_NEAR(of.metrics.rms_pos, rms_pos_hand, 0.01 * rms_pos_hand);
   EXPECT_NEAR(of.metrics.rms_pos, pf.metrics.rms_pos, 0.1 * pf.metrics.rms_pos);
   EXPECT_NEAR(of.metrics.rms_att, pf.metrics.rms_att, 0.15 * pf.metrics.rms_att);
   EXPECT_LT(of.metrics.chatter, 0.3 * pf.metrics.chatter);
-  EXPECT_NEAR(of.metrics.rms_pos, 0.017633, 0.01 * 0.017633);
-  EXPECT_NEAR(of.metrics.rms_att, 0.0015012, 0.01 * 0.0015012);
-  EXPECT_NEAR(of.metrics.chatter, 7.8245, 0.01 * 7.8245);
-  EXPECT_NEAR(pf.metrics.chatter, 36.860, 0.01 * 36.860);
 }
 
 }  // namespace
