@@ -1,11 +1,14 @@
 // Throughput of a sweep through the campaign API as `ofc sweep` drives it (campaign::Sweep +
 // campaign::ordered_parallel, every row formatted as its CSV line), without file output, on 1
 // and 2 threads. Counters: runs_per_s (wall clock), and on the multi-thread rows the parallel
-// efficiency rate_N / (N rate_1) against the 1-thread row of the same sweep measured just before.
+// efficiency rate_N / (N rate_1) against the 1-thread row of the same sweep measured just before;
+// cores_used (process CPU time / wall time) and runs_per_cpu_s tell how much of the machine the
+// threads actually got when others share it.
 //
 //   gains:  configs/sweep_spacecraft_gains.json, 392 runs of the paper's 3 s spacecraft case
 //   short:  a 400-run Monte Carlo over the paper's gains with 0.5 s runs (per-run overhead shows)
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
@@ -39,6 +42,13 @@ std::string write_short_sweep() {
   return (dir / "short_mc.json").string();
 }
 
+/// CPU seconds of the whole process (every thread), user + system.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 std::map<std::string, double>& one_thread_rate() {
   static std::map<std::string, double> r;
   return r;
@@ -58,6 +68,7 @@ void BM_Sweep(benchmark::State& state, const std::string& name, const std::strin
     failed += row.outcome != simulation::Outcome::ok;
   };
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     failed = bytes = 0;
     const long done = campaign::ordered_parallel<campaign::SweepRow>(runs, jobs, stop, work, emit);
@@ -65,7 +76,12 @@ void BM_Sweep(benchmark::State& state, const std::string& name, const std::strin
     benchmark::DoNotOptimize(bytes);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = process_cpu_seconds() - cpu0;
   const double rate = static_cast<double>(runs) * static_cast<double>(state.iterations()) / wall;
+  // On a shared machine the threads may not get their cores: cores_used = CPU time / wall time
+  // says how many they had, runs_per_cpu_s is the throughput per core actually received.
+  state.counters["cores_used"] = cpu / wall;
+  state.counters["runs_per_cpu_s"] = static_cast<double>(runs) * static_cast<double>(state.iterations()) / cpu;
   state.counters["runs"] = static_cast<double>(runs);
   state.counters["failed"] = static_cast<double>(failed);
   state.counters["runs_per_s"] = rate;
