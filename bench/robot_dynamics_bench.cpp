@@ -2,6 +2,8 @@
 // terms (dM/dq, Christoffel C_q(q, a), J, Jdot) and kinematics alone. Times are ns per call.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Cholesky>
+
 #include <array>
 #include <cstdint>
 #include <random>
@@ -71,6 +73,28 @@ void BM_PlantTerms(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_PlantTerms);
+
+// Plant forward dynamics, the two routes: M_q formed and solved by Cholesky (the RHS before the
+// articulated-body algorithm) against the ABA that the plant RHS now uses. Same torques.
+void BM_ForwardDynamicsMassMatrixSolve(benchmark::State& state) {
+  DynamicTerms terms;
+  const Vector6d tau = Vector6d::Constant(10.0);
+  cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
+    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
+    Vector6d qdd = terms.M_q.llt().solve(tau - arm().C_q_qdot(terms, qd) - terms.g_q);
+    benchmark::DoNotOptimize(qdd);
+  });
+}
+BENCHMARK(BM_ForwardDynamicsMassMatrixSolve);
+
+void BM_ForwardDynamicsAba(benchmark::State& state) {
+  const Vector6d tau = Vector6d::Constant(10.0);
+  cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
+    Vector6d qdd = arm().forward_dynamics(q, qd, tau - arm().tau_f(qd));
+    benchmark::DoNotOptimize(qdd);
+  });
+}
+BENCHMARK(BM_ForwardDynamicsAba);
 
 // The same through the exact Christoffel matrix: evaluate with dM/dq, then C_q(q, qd) qd + g_q.
 void BM_EvaluateChristoffelCqd(benchmark::State& state) {

@@ -38,6 +38,16 @@ void BM_SpacecraftPassivityFilter(benchmark::State& st, const char* integ) {
 void BM_ArmOutputFeedback(benchmark::State& st, const char* integ, bool friction) {
   run_scenario(st, scenario("manipulator_output_feedback.json", integ, friction));
 }
+/// The arm with other integrator settings than the config's (docs/arm_speed.md): `table` empty
+/// for ARKODE's default table of `order`.
+void BM_ArmOutputFeedbackWith(benchmark::State& st, const char* table, int order, double rtol, double atol) {
+  io::Scenario sc = scenario("manipulator_output_feedback.json", "arkode_erk");
+  sc.simulation.table = table;
+  sc.simulation.order = order;
+  sc.simulation.rtol = rtol;
+  sc.simulation.atol = atol;
+  run_scenario(st, sc);
+}
 
 BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, arkode_erk, "arkode_erk")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, cvode, "cvode")->Unit(benchmark::kMillisecond);
@@ -45,5 +55,9 @@ BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, arkode_erk, "arkode_erk")->Unit(
 BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, cvode, "cvode")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_no_friction, "arkode_erk", false)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_friction, "arkode_erk", true)->Unit(benchmark::kMillisecond)->Iterations(1);
+// Same-tolerance figure (rtol 1e-8, atol 1e-10, default order-4 table) and the tight reference
+// (rtol 1e-10, atol 1e-12, order 5) the shipped setting is checked against.
+BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk4_rtol1e-8, "", 4, 1e-8, 1e-10)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk5_rtol1e-10_reference, "", 5, 1e-10, 1e-12)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -232,7 +232,7 @@ SensorSpec parse_sensor(const JsonNode& node) {
 }
 
 SimulationSpec parse_simulation(const JsonNode& node) {
-  node.only_keys({"integrator", "method", "order", "t_final", "rtol", "atol", "log_every", "log_period",
+  node.only_keys({"integrator", "method", "order", "table", "t_final", "rtol", "atol", "log_every", "log_period",
                   "min_singular_value", "max_step"});
   SimulationSpec s;
   if (const auto v = node.get("integrator")) s.integrator = v->one_of({"cvode", "arkode_erk"});
@@ -241,6 +241,16 @@ SimulationSpec parse_simulation(const JsonNode& node) {
     const long o = v->integer();
     if (o < 2 || o > 8) v->fail("an explicit Runge-Kutta order between 2 and 8");
     s.order = static_cast<int>(o);
+  }
+  // ARKODE 6.4's embedded ERK tables (ARKODE_ERKTableID without KNOTH_WOLKE_3_3, which has no
+  // embedding for adaptive steps); the integrator checks the same list.
+  if (const auto v = node.get("table")) {
+    if (s.integrator != "arkode_erk") v->fail("no table: it applies to \"integrator\": \"arkode_erk\" only");
+    s.table = v->one_of({"ARKODE_HEUN_EULER_2_1_2", "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+                         "ARKODE_ZONNEVELD_5_3_4", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_SAYFY_ABURUB_6_3_4",
+                         "ARKODE_CASH_KARP_6_4_5", "ARKODE_FEHLBERG_6_4_5", "ARKODE_DORMAND_PRINCE_7_4_5",
+                         "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6", "ARKODE_FEHLBERG_13_7_8",
+                         "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK548L2SAb_ERK_8_4_5"});
   }
   if (const auto v = node.get("t_final")) s.t_final = v->positive();
   if (const auto v = node.get("rtol")) s.rtol = v->positive();

@@ -89,6 +89,7 @@ struct SimulationSpec {
   std::string integrator = "cvode";  ///< cvode | arkode_erk
   std::string method = "adams";      ///< cvode: adams | bdf
   int order = 4;
+  std::string table;                 ///< arkode_erk: a named ARKODE ERK table (overrides order); empty = default
   std::optional<double> t_final;
   double rtol = 1e-8, atol = 1e-10;
   int log_every = 1;

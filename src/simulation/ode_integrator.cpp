@@ -69,8 +69,16 @@ void validate(int size, RhsFn f, const IntegratorOptions& o) {
     fail("rtol and atol must be positive and finite");
   if (o.max_steps <= 0) fail("max_steps must be positive");  // SUNDIALS reads 0 as 500, < 0 as unlimited
   if (!(o.max_step >= 0.0)) fail("max_step must be >= 0");
-  if (o.method == Method::arkode_erk && !erk_order_has_default_table(o.erk_order))
+  if (o.method == Method::arkode_erk && o.erk_table.empty() && !erk_order_has_default_table(o.erk_order))
     fail("erk_order must be 2, 3, 4, 5, 6 or 8 (orders with a default ARKODE ERK table)");
+  const auto& names = erk_table_names();
+  if (o.method == Method::arkode_erk && !o.erk_table.empty() &&
+      std::find(names.begin(), names.end(), o.erk_table) == names.end())
+    fail(("unknown ERK table \"" + o.erk_table + "\"").c_str());
+  // ERKStep steps adaptively, which needs an embedding; this table has none (arkInitialSetup
+  // would fail with ARK_ILL_INPUT).
+  if (o.method == Method::arkode_erk && o.erk_table == "ARKODE_KNOTH_WOLKE_3_3")
+    fail("ERK table ARKODE_KNOTH_WOLKE_3_3 has no embedded error estimate (adaptive steps need one)");
 }
 
 // SUNDIALS 6.4 mallocs the returned name; the caller frees it.
@@ -88,6 +96,17 @@ std::string format_time(double t) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& erk_table_names() {
+  // ARKODE_MIN_ERK_NUM .. ARKODE_MAX_ERK_NUM of SUNDIALS 6.4 (arkode_butcher_erk.h).
+  static const std::vector<std::string> names{
+      "ARKODE_HEUN_EULER_2_1_2",      "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+      "ARKODE_ZONNEVELD_5_3_4",       "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
+      "ARKODE_CASH_KARP_6_4_5",       "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
+      "ARKODE_ARK548L2SA_ERK_8_4_5",  "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8",
+      "ARKODE_KNOTH_WOLKE_3_3",       "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
+  return names;
+}
 
 IntegrationError::IntegrationError(int flag, std::string name, double t, std::string solver_message)
     : std::runtime_error("OdeIntegrator: " + name + " (" + std::to_string(flag) + ") at t = " + format_time(t) +
@@ -175,7 +194,14 @@ void OdeIntegrator::Impl::setup_erk() {
   void* m = mem.get();
   check(ERKStepSetErrHandlerFn(m, &Impl::on_error, this), "ERKStepSetErrHandlerFn");
   check(ERKStepSetUserData(m, this), "ERKStepSetUserData");
-  check(ERKStepSetOrder(m, opt.erk_order), "ERKStepSetOrder");
+  if (opt.erk_table.empty()) {
+    check(ERKStepSetOrder(m, opt.erk_order), "ERKStepSetOrder");
+  } else {
+    // The table number is the name's position in ARKODE_ERKTableID (validated above).
+    const auto& names = erk_table_names();
+    const auto id = static_cast<int>(std::find(names.begin(), names.end(), opt.erk_table) - names.begin());
+    check(ERKStepSetTableNum(m, static_cast<ARKODE_ERKTableID>(ARKODE_MIN_ERK_NUM + id)), "ERKStepSetTableNum");
+  }
   check(ERKStepSStolerances(m, opt.rtol, opt.atol), "ERKStepSStolerances");
   check(ERKStepSetMaxNumSteps(m, opt.max_steps), "ERKStepSetMaxNumSteps");
   check(ERKStepSetMaxStep(m, opt.max_step), "ERKStepSetMaxStep");

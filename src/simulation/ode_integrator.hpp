@@ -27,6 +27,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ofc::simulation {
 
@@ -40,11 +41,18 @@ enum class Method {
 struct IntegratorOptions {
   Method method = Method::cvode_adams;
   int erk_order = 4;           ///< ERK order with a default ARKODE table: 2, 3, 4, 5, 6 or 8 (only for arkode_erk)
+  /// A named ARKODE ERK table (arkode_butcher_erk.h, e.g. "ARKODE_DORMAND_PRINCE_7_4_5"); it
+  /// replaces the default table of erk_order. Empty: the default table.
+  std::string erk_table;
   double rtol = 1e-8;          ///< scalar relative tolerance (> 0)
   double atol = 1e-10;         ///< scalar absolute tolerance (> 0)
   long max_steps = 500000;     ///< internal steps allowed per advance_to call (> 0)
   double max_step = 0.0;       ///< largest internal step; 0 = no limit
 };
+
+/// The names of ARKODE 6.4's ERK tables (ARKODE_ERKTableID), in table-number order. All but
+/// ARKODE_KNOTH_WOLKE_3_3 (no embedding, so no adaptive steps) are accepted as `erk_table`.
+const std::vector<std::string>& erk_table_names();
 
 /// Cumulative counters since construction, summed across resets.
 struct IntegratorStats {
@@ -78,7 +86,8 @@ class IntegrationError : public std::runtime_error {
 class OdeIntegrator {
  public:
   /// Creates every SUNDIALS object. Throws std::invalid_argument on a bad size, null f, or bad
-  /// options (tolerances, max_steps, max_step, or an ERK order without a default table).
+  /// options (tolerances, max_steps, max_step, an ERK order without a default table, an unknown
+  /// ERK table name).
   OdeIntegrator(int size, RhsFn f, void* user, const IntegratorOptions& opt);
   ~OdeIntegrator();
   OdeIntegrator(OdeIntegrator&&) noexcept;

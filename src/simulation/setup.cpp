@@ -70,6 +70,7 @@ IntegratorOptions integrator_options(const io::SimulationSpec& s) {
   IntegratorOptions o;
   o.method = s.integrator == "arkode_erk" ? Method::arkode_erk : s.method == "bdf" ? Method::cvode_bdf : Method::cvode_adams;
   o.erk_order = s.order;
+  o.erk_table = s.table;
   o.rtol = s.rtol;
   o.atol = s.atol;
   o.max_step = s.max_step;

@@ -92,12 +92,11 @@ void Manipulator::compensation(const ModelPoint& point, const Vec& v, Vec& f) co
 
 void Manipulator::rhs(double /*t*/, const double* s, const double* c, double* s_dot) const {
   const Vector6d q = joints(s), qdot = Eigen::Map<const Vector6d>(s + kArmJoints);
-  DynamicTerms dyn;
-  dynamics_.evaluate(q, dyn, DynamicsLevel::mass_gravity);
-  Vector6d rhs = Eigen::Map<const Vector6d>(c) - dynamics_.C_q_qdot(dyn, qdot) - dyn.g_q;
-  if (has_friction_) rhs -= friction_torque(qdot, friction_);
+  Vector6d tau = Eigen::Map<const Vector6d>(c);
+  if (has_friction_) tau -= friction_torque(qdot, friction_);
   Eigen::Map<Vector6d>{s_dot} = qdot;
-  Eigen::Map<Vector6d>(s_dot + kArmJoints) = dyn.M_q.llt().solve(rhs);  // M_q qddot = tau - C_q qdot - g_q - tau_f
+  // M_q qddot = tau - tau_f - C_q qdot - g_q, by the articulated-body algorithm (no M_q formed).
+  Eigen::Map<Vector6d>(s_dot + kArmJoints) = dynamics_.forward_dynamics(q, qdot, tau);
 }
 
 void Manipulator::velocity(const double* s, Vec& v) const {

@@ -60,7 +60,83 @@ Vector6d friction_torque(const Vector6d& qdot, const Friction& f) {
 }
 
 RobotDynamics::RobotDynamics(RobotModel model)
-    : model_(std::move(model)), kinematics_(model_.dh) {}
+    : model_(std::move(model)), kinematics_(model_.dh) {
+  for (int i = 0; i < kArmJoints; ++i) {
+    cos_alpha_[i] = std::cos(model_.dh[i].alpha);
+    sin_alpha_[i] = std::sin(model_.dh[i].alpha);
+  }
+}
+
+Vector6d RobotDynamics::forward_dynamics(const Vector6d& q, const Vector6d& qdot, const Vector6d& tau) const {
+  // Articulated-body algorithm in the same base-frame Plücker coordinates as evaluate: every
+  // quantity is about the base origin, so the spatial transforms between bodies are identities
+  // and the recursions are plain sums. Link inertias are rotated into the base frame once per call.
+  // Pass 1 (base to tip): frames, joint axes S_i, body velocities v_i, velocity-product
+  // accelerations c_i = v_i x S_i qd_i, bias forces pA_i = v_i x* I_i v_i.
+  std::array<Vector6d, kArmJoints> S, c, pA, U;
+  std::array<Matrix6d, kArmJoints> IA;
+  std::array<double, kArmJoints> D, u;
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d o = Vector3d::Zero();
+  Vector6d v = Vector6d::Zero();
+  for (int i = 0; i < kArmJoints; ++i) {
+    const Vector3d z = R.col(2);  // joint i+1 turns about z_i through o_i
+    S[i] = spatial(z, o.cross(z));
+    // DH row i+1, Rz(theta) Tz(d) Tx(a) Rx(alpha), as in RobotKinematics::evaluate.
+    const DHRow& dh = model_.dh[i];
+    const double theta = q[i] + dh.theta0;
+    const double ct = std::cos(theta), st = std::sin(theta);
+    const double ca = cos_alpha_[i], sa = sin_alpha_[i];
+    Matrix3d A;
+    A << ct, -st * ca, st * sa,
+         st, ct * ca, -ct * sa,
+         0.0, sa, ca;
+    o += R * Vector3d(dh.a * ct, dh.a * st, dh.d);
+    R = (R * A).eval();
+
+    // Spatial inertia of link i+1 (rigid with DH frame i+1) about the base origin, as a 6x6
+    // matrix acting on [w; v]: [Ibar, S(h); S(h)^T, m I] (apply() above, written out).
+    const LinkInertial& li = model_.links[i];
+    const Vector3d cm = o + R * li.com;
+    const Vector3d h = li.m * cm;
+    Matrix3d Ibar;
+    Ibar.noalias() = R * li.I * R.transpose();
+    Ibar += li.m * (cm.squaredNorm() * Matrix3d::Identity() - cm * cm.transpose());
+    Matrix3d Sh;
+    Sh << 0.0, -h.z(), h.y(),
+          h.z(), 0.0, -h.x(),
+          -h.y(), h.x(), 0.0;
+    Matrix6d& I = IA[i];
+    I.topLeftCorner<3, 3>() = Ibar;
+    I.topRightCorner<3, 3>() = Sh;
+    I.bottomLeftCorner<3, 3>() = Sh.transpose();
+    I.bottomRightCorner<3, 3>() = li.m * Matrix3d::Identity();
+
+    v += S[i] * qdot[i];
+    c[i] = cross_motion(v, S[i]) * qdot[i];
+    pA[i] = cross_force(v, I * v);
+  }
+  // Pass 2 (tip to base): articulated inertias IA_i and bias forces pA_i. The reflected rotor
+  // inertia acts on qddot_i alone, so it adds to D_i = S_i . IA_i S_i (Featherstone's armature).
+  for (int i = kArmJoints - 1; i >= 0; --i) {
+    U[i].noalias() = IA[i] * S[i];
+    D[i] = S[i].dot(U[i]) + model_.rotor_inertia[i];
+    u[i] = tau[i] - S[i].dot(pA[i]);
+    if (i == 0) break;
+    const Matrix6d Ia = IA[i] - U[i] * U[i].transpose() / D[i];
+    IA[i - 1] += Ia;
+    pA[i - 1] += pA[i] + Ia * c[i] + U[i] * (u[i] / D[i]);
+  }
+  // Pass 3 (base to tip): accelerations. Gravity enters as the base accelerating at -g.
+  Vector6d a = spatial(Vector3d::Zero(), -model_.gravity);
+  Vector6d qddot;
+  for (int i = 0; i < kArmJoints; ++i) {
+    a += c[i];
+    qddot[i] = (u[i] - U[i].dot(a)) / D[i];
+    a += S[i] * qddot[i];
+  }
+  return qddot;
+}
 
 void RobotDynamics::evaluate(const Vector6d& q, DynamicTerms& dyn, DynamicsLevel level) const {
   KinematicTerms& kin = dyn.kin;

@@ -58,6 +58,12 @@ class RobotDynamics {
   void evaluate(const Vector6d& q, DynamicTerms& dyn,
                 DynamicsLevel level = DynamicsLevel::derivatives) const;
 
+  /// Forward dynamics qddot = M_q^-1 (tau - C_q(q, qdot) qdot - g_q(q)) [rad/s^2] by the
+  /// articulated-body algorithm (Featherstone, Rigid Body Dynamics Algorithms, 2008, Table 7.1),
+  /// without forming or factorising M_q: the plant's RHS. Friction is the caller's: pass
+  /// tau - tau_f(qdot) as `tau` [N m].
+  Vector6d forward_dynamics(const Vector6d& q, const Vector6d& qdot, const Vector6d& tau) const;
+
   /// C_q(q, qdot) qdot by recursive Newton-Euler (any level) [N m].
   Vector6d C_q_qdot(const DynamicTerms& dyn, const Vector6d& qdot) const;
   /// The Christoffel matrix C_q(q, a) (needs level derivatives) [kg m^2/rad, so that C_q(q, a) b
@@ -84,6 +90,7 @@ class RobotDynamics {
  private:
   RobotModel model_;
   RobotKinematics kinematics_;
+  std::array<double, kArmJoints> cos_alpha_{}, sin_alpha_{};  // constant DH twists, for forward_dynamics
 };
 
 }  // namespace ofc::systems

@@ -1,5 +1,6 @@
 #include "simulation/ode_integrator.hpp"
 
+#include <arkode/arkode_butcher_erk.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -202,6 +203,44 @@ TEST(OdeIntegrator, HigherErkOrderNeedsFewerRhsEvaluations) {
   };
   const long order2 = evals_over_10(2), order4 = evals_over_10(4);
   EXPECT_LT(order4, order2) << "order 4: " << order4 << ", order 2: " << order2;
+}
+
+// Every named ARKODE table with an embedding is tolerance proportional: at rtol 1e-8 its error is
+// below that at rtol 1e-5 by orders of magnitude, and within 1e4 (2 rtol + atol). The bound is
+// looser than bound() above: tables whose embedding is of order 2 (ARK324L2SA, 1.3e3 tol measured)
+// exceed 100 tol on this 10-unit run. The name
+// selects that table: at rtol 1e-6 the order-2 Heun-Euler pair needs many more RHS calls than the
+// order-5 Dormand-Prince pair (as in the test above), and the order-4 default gives another count.
+TEST(OdeIntegrator, NamedErkTablesAreToleranceProportionalAndAreTheOnesUsed) {
+  struct Run {
+    double error;
+    long rhs;
+  };
+  auto run = [](const std::string& table, double rtol) {
+    const IntegratorOptions o{.method = Method::arkode_erk, .erk_table = table, .rtol = rtol, .atol = rtol * 1e-2};
+    Probe p;
+    OdeIntegrator ode(2, oscillator, &p, o);
+    return Run{max_error(solve(ode, 10.0), exact(10.0)), ode.stats().rhs_evals};
+  };
+  for (const std::string& name : erk_table_names()) {
+    if (name == "ARKODE_KNOTH_WOLKE_3_3") continue;  // no embedding: rejected below
+    // Measured with SUNDIALS 6.4: its error does not fall with rtol here (3.9e-5 at 1e-8 against
+    // 1.2e-5 at 1e-5); accepted as ARKODE ships it, not recommended (docs/arm_speed.md).
+    if (name == "ARKODE_SAYFY_ABURUB_6_3_4") continue;
+    SCOPED_TRACE(name);
+    const Run tight = run(name, 1e-8), loose = run(name, 1e-5);
+    EXPECT_LE(tight.error, 1e4 * (2.0 * 1e-8 + 1e-10));
+    EXPECT_LT(tight.error, 1e-2 * loose.error);
+  }
+  const long heun = run("ARKODE_HEUN_EULER_2_1_2", 1e-6).rhs, dp = run("ARKODE_DORMAND_PRINCE_7_4_5", 1e-6).rhs;
+  EXPECT_GT(heun, 3 * dp) << "Heun-Euler " << heun << ", Dormand-Prince " << dp;
+  EXPECT_NE(dp, run("", 1e-6).rhs);  // "" = the order-4 default (Zonneveld)
+  Probe p;
+  for (const char* bad : {"ARKODE_RK4", "ARKODE_KNOTH_WOLKE_3_3"})
+    EXPECT_THROW(OdeIntegrator(2, oscillator, &p, {.method = Method::arkode_erk, .erk_table = bad}),
+                 std::invalid_argument) << bad;
+  // The list is ARKODE_ERKTableID in order (the integrator maps a name to its position).
+  EXPECT_EQ(erk_table_names().size(), static_cast<std::size_t>(ARKODE_MAX_ERK_NUM - ARKODE_MIN_ERK_NUM + 1));
 }
 
 TEST(OdeIntegrator, RethrowsTheRhsExceptionUnchanged) {

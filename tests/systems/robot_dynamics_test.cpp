@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cmath>
 #include <cstdint>
 #include <kdl/chain.hpp>
@@ -363,6 +364,38 @@ TEST_F(RobotDynamicsTest, EvaluationLevelsAndConveniencesAgree) {
 // double precision: 1e-13 relative to the value plus 1e-15 N m absolute allows for a different
 // order of the few operations. The Stribeck peak shows (Fs > Fc on joints 4-6), so a law that
 // dropped it would fail by ~1-10 N m.
+// The articulated-body algorithm against the composite-rigid-body route it replaces in the plant
+// RHS: qddot = M_q^-1 (tau - C_q qdot - g_q) with M_q by Cholesky. Both are exact; they differ by
+// round-off only, amplified by cond(M_q) (~1e3 here, rotor inertias 0.4-57 kg m^2) times the
+// ~1e-16 relative error of each side: 1e-12 relative to the largest qddot is well above that and
+// orders below any wrong term (a missing rotor inertia or velocity product changes qddot by > 1%).
+// Torques up to 200 N m and rates up to 2 rad/s make all three terms comparable.
+TEST_F(RobotDynamicsTest, ArticulatedBodyForwardDynamicsEqualsMassMatrixSolve) {
+  Sampler s(21);
+  for (const Case& c : cases(20)) {
+    const Vector6d tau = s.vector(-200.0, 200.0);
+    const DynamicTerms d = at(c.q);
+    const Vector6d ref = d.M_q.llt().solve(tau - dynamics_.C_q_qdot(d, c.qdot) - d.g_q);
+    const Vector6d aba = dynamics_.forward_dynamics(c.q, c.qdot, tau);
+    EXPECT_LE((aba - ref).cwiseAbs().maxCoeff(), 1e-12 * ref.cwiseAbs().maxCoeff());
+  }
+}
+
+// At rest with the gravity torque applied, the arm does not accelerate; a unit torque on joint j
+// alone gives the j-th column of M_q^-1 (the definition of the inverse inertia).
+TEST_F(RobotDynamicsTest, ArticulatedBodyForwardDynamicsHoldsAndInvertsM) {
+  for (const Case& c : cases(22)) {
+    const DynamicTerms d = at(c.q);
+    const Vector6d zero = Vector6d::Zero();
+    EXPECT_LE(dynamics_.forward_dynamics(c.q, zero, d.g_q).cwiseAbs().maxCoeff(), 1e-12);
+    const Matrix6d Minv = d.M_q.inverse();
+    for (int j = 0; j < 6; ++j) {
+      const Vector6d col = dynamics_.forward_dynamics(c.q, zero, d.g_q + Vector6d::Unit(j));
+      EXPECT_LE((col - Minv.col(j)).cwiseAbs().maxCoeff(), 1e-12 * Minv.cwiseAbs().maxCoeff());
+    }
+  }
+}
+
 TEST(RobotFrictionTorque, FollowsTheSpecifiedLaw) {
   const nlohmann::json file = nlohmann::json::parse(
       std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
