@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
+#include "io/scenario_edit.hpp"
 #include "simulation/setup.hpp"
 #include "stability/analysis.hpp"
 #include "stability/synthesis.hpp"
@@ -140,7 +141,7 @@ json to_json(const Report& r) {
 /// The synthesised scenario document: scaled gains, a new name, and paths inside it (robot
 /// model files) rewritten relative to the folder of the new file.
 json synthesised_document(const io::Scenario& sc, const stability::Synthesis& syn, const std::string& out) {
-  json doc = stability::scaled_document(sc.document, syn.factor);
+  json doc = io::scaled_gains_document(sc.document, syn.factor);
   doc["name"] = sc.name + "_synthesized";
   std::ostringstream d;
   d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]

@@ -5,21 +5,6 @@
 
 namespace ofc::stability {
 
-namespace {
-
-constexpr const char* kScaled[4] = {"Kp", "Kv", "Lp", "Lv"};
-
-/// x * factor for a number, or each number of an array / object (a gain as written, SPEC 6).
-nlohmann::json scaled(const nlohmann::json& x, double factor) {
-  if (x.is_number()) return x.get<double>() * factor;
-  nlohmann::json out = x;
-  if (x.is_array() || x.is_object())
-    for (auto it = out.begin(); it != out.end(); ++it) *it = scaled(*it, factor);
-  return out;
-}
-
-}  // namespace
-
 controllers::Gains scaled_gains(const controllers::Gains& base, const std::array<double, 4>& f) {
   controllers::Gains g = base;
   g.Kp *= f[0];
@@ -49,12 +34,6 @@ Synthesis synthesize(const ModelBounds& b, const controllers::Gains& base, doubl
   pick(3, 2.0 / s * (bb * g.k_vM + b.C_M * (alpha + rho)) / g.l_vm);                       // (B14)
   out.gains = scaled_gains(base, out.factor);
   return out;
-}
-
-nlohmann::json scaled_document(const nlohmann::json& document, const std::array<double, 4>& factor) {
-  nlohmann::json doc = document;
-  for (int i = 0; i < 4; ++i) doc["controller"][kScaled[i]] = scaled(document["controller"][kScaled[i]], factor[i]);
-  return doc;
 }
 
 }  // namespace ofc::stability

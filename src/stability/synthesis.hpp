@@ -14,8 +14,6 @@
 /// by more than `margin` then breaks (B11), (B12), (B13) or (B14) respectively. When a* or b* is
 /// zero (v_dM = 0 or C_M = 0: the inequality holds for every gain) the factor stays 1, and that
 /// gain is not minimal: the report says so.
-#include <nlohmann/json.hpp>
-
 #include "stability/conditions.hpp"
 
 namespace ofc::stability {
@@ -32,9 +30,5 @@ Synthesis synthesize(const ModelBounds& b, const controllers::Gains& base, doubl
 
 /// The gains with K_p, K_v, L_p, L_v multiplied by `factor` (a, b, c, d).
 controllers::Gains scaled_gains(const controllers::Gains& base, const std::array<double, 4>& factor);
-
-/// A scenario document with its `controller` gains Kp, Kv, Lp, Lv scaled by `factor` as
-/// written (a number, or the numbers of `position` / `attitude`), everything else unchanged.
-nlohmann::json scaled_document(const nlohmann::json& document, const std::array<double, 4>& factor);
 
 }  // namespace ofc::stability

@@ -1,6 +1,8 @@
 // Gain synthesis: the proposed gains satisfy (B11)-(B14) at rho, and are the smallest of their form.
 #include "stability/synthesis.hpp"
 
+#include "io/scenario_edit.hpp"
+
 #include <gtest/gtest.h>
 
 #include "support/scenarios.hpp"
@@ -63,7 +65,7 @@ TEST(StabilitySynthesis, KeepsTheBlockRatiosAndTheLambdas) {
   EXPECT_EQ(syn.gains.Lambda_d, b.setup.gains.Lambda_d);
   EXPECT_EQ(syn.gains.Lambda_e, b.setup.gains.Lambda_e);
   // The document as written: the same numbers, scaled, with the same shape.
-  const nlohmann::json doc = scaled_document(j, syn.factor);
+  const nlohmann::json doc = io::scaled_gains_document(j, syn.factor);
   EXPECT_DOUBLE_EQ(doc["controller"]["Kp"]["position"][5].get<double>(), 600 * syn.factor[0]);
   EXPECT_DOUBLE_EQ(doc["controller"]["Kp"]["attitude"][1].get<double>(), 800 * syn.factor[0]);
   EXPECT_DOUBLE_EQ(doc["controller"]["Lv"]["position"].get<double>(), 50 * syn.factor[3]);
