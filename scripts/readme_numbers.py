@@ -5,6 +5,8 @@ Each README table names the section of this script that prints it, e.g.
 
     python3 scripts/readme_numbers.py comparison --case spacecraft
     python3 scripts/readme_numbers.py check
+    python3 scripts/readme_numbers.py check_details
+    python3 scripts/readme_numbers.py reference
     python3 scripts/readme_numbers.py formation
 
 Scenario variants (sensor models, seeds, periods) are written under --out, never into configs/;
@@ -203,6 +205,64 @@ def check(run):
           f"max_att {fmt(m['max_att'])}")
 
 
+def check_details(run):
+    """The arm's bounds and (B12) in the limit rho -> 0, its rate without plant friction, and
+    the gains `check --synthesize --rho 0.5` proposes for the spacecraft."""
+    arm = load("manipulator_output_feedback", run.configs)
+    r = run.check(arm, "manipulator_output_feedback__check")
+    b = r["bounds"]
+    print(f"\n- arm bounds ({b['method']}, {b['poses']} poses): M_m = {fmt(b['M_m'])}, M_M = {fmt(b['M_M'])}, "
+          f"C_M = {fmt(b['C_M'])}; (B12) as rho -> 0: k_vm = {fmt(r['B12']['lhs'])} > {fmt(r['B12']['rhs'])}?"
+          f" {r['B12']['holds']}; (B13) {r['B13']['holds']}, (B14) {r['B14']['holds']}")
+    nofric = copy.deepcopy(arm)
+    nofric["system"]["friction"] = "none"
+    r2 = run.check(nofric, "manipulator_output_feedback__nofriction__check")
+    print(f"- arm linearised rate: {fmt(r['linearisation']['max_real_part'])} 1/s with the plant's friction "
+          f"(unknown to the controller), {fmt(r2['linearisation']['max_real_part'])} 1/s with `friction: \"none\"`")
+    sc = run.write(load("spacecraft_output_feedback", run.configs), "spacecraft_output_feedback__synth")
+    out = os.path.join(run.out, "spacecraft_synthesized.json")
+    p = subprocess.run([run.ofc, "check", sc, "--synthesize", "--rho", "0.5", "--out", out], capture_output=True, text=True)
+    factors = [l.strip() for l in p.stdout.splitlines() if l.strip().startswith(("K_p x", "K_v x", "L_p x", "L_v x"))]
+    rate = [l for l in p.stdout.splitlines() if "max Re(eig)" in l]
+    print(f"- spacecraft, --synthesize --rho 0.5: {'; '.join(factors)}; its {rate[-1].strip() if rate else ''}")
+
+
+def reference(run):
+    """ofc against the independent implementation's noise-free cases (../shared/reference-values)."""
+    ref_dir = os.path.join(ROOT, "..", "shared", "reference-values")
+    with open(os.path.join(ref_dir, "values.json")) as f:
+        values = json.load(f)
+    print("\n| case | max abs error e_d, e_e | max abs error u, tau / max abs u | metric max rel. error |\n|---|---|---|---|")
+    for name, ref in values.items():
+        csv = os.path.join(run.out, name + ".csv")
+        scen = os.path.join(ref_dir, ref["scenario"])
+        metrics = os.path.join(run.out, name + ".metrics.json")
+        subprocess.run([run.ofc, "simulate", scen, "--csv", csv, "--metrics", metrics, "-q"], check=True)
+        with open(csv) as f:
+            lines = [l for l in f.read().splitlines() if not l.startswith("#")]
+        cols = lines[0].split(",")
+        rows = [list(map(float, l.split(","))) for l in lines[1:]]
+        by_t = {round(r[0], 9): r for r in rows}
+        e_err = u_err = u_max = 0.0
+        for row in ref["rows"]:
+            ours = by_t[round(row["t"], 9)]
+            for k, v in row.items():
+                if k.startswith(("u_", "tau_")):
+                    u_max = max(u_max, abs(v))
+        for row in ref["rows"]:
+            ours = by_t[round(row["t"], 9)]
+            for k, v in row.items():
+                d = abs(ours[cols.index(k)] - v)
+                if k.startswith(("ed_", "ee_")):
+                    e_err = max(e_err, d)
+                elif k.startswith(("u_", "tau_")):
+                    u_err = max(u_err, d)
+        with open(metrics) as f:
+            m = json.load(f)
+        rel = max(abs(m[k] - v) / max(abs(v), 1e-300) for k, v in ref["metrics"].items())
+        print(f"| `{name}` | {e_err:.2g} | {u_err / u_max:.2g} (of {u_max:.3g}) | {rel:.2g} |")
+
+
 def formation(run):
     print("\n| scenario | rms_pos [m] | rms_att | chatter | status |\n|---|---|---|---|---|")
     names = ("formation_two_spacecraft", "formation_two_spacecraft_passivity_filter")
@@ -213,7 +273,7 @@ def formation(run):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("section", choices=("comparison", "check", "formation", "all"))
+    ap.add_argument("section", choices=("comparison", "check", "check_details", "reference", "formation", "all"))
     ap.add_argument("--case", choices=sorted(CASES), action="append")
     ap.add_argument("--seeds", default="1-8", help="noise seeds of the comparison, e.g. 1-8 or 1,3")
     ap.add_argument("--ofc", default=os.path.join(ROOT, "build", "ofc"))
@@ -232,6 +292,10 @@ def main():
             comparison(run, case, seeds)
     if args.section in ("check", "all"):
         check(run)
+    if args.section in ("check_details", "all"):
+        check_details(run)
+    if args.section in ("reference", "all"):
+        reference(run)
     if args.section in ("formation", "all"):
         formation(run)
     return 0

@@ -8,8 +8,8 @@
 
 namespace ofc::campaign {
 
-SummaryBuilder::SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point)
-    : in_columns_(columns), per_point_(std::max(1L, seeds_per_point)) {
+SummaryBuilder::SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point, Emit emit)
+    : in_columns_(columns), per_point_(std::max(1L, seeds_per_point)), emit_(std::move(emit)) {
   const auto& mc = metric_columns();
   for (std::size_t j = 1; j < columns.size(); ++j) {
     if (std::find(mc.begin(), mc.end(), columns[j]) != mc.end()) metrics_.push_back(j);
@@ -66,7 +66,8 @@ void SummaryBuilder::close_group() {
     v.clear();
   }
   runs_ = failed_ = 0;
-  rows_.push_back(std::move(row));
+  if (emit_) emit_(row);
+  else rows_.push_back(std::move(row));
 }
 
 std::vector<std::vector<std::string>> SummaryBuilder::finish() {

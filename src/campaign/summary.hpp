@@ -3,6 +3,7 @@
 /// seed), with the number of runs and of failed ones, and for each SPEC 5 metric its mean, 95th
 /// percentile (nearest rank: the ceil(0.95 n)-th smallest) and maximum over that set's runs.
 /// Failed runs count in `failed` and their metrics (up to the failure) are left out.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,11 @@ namespace ofc::campaign {
 
 class SummaryBuilder {
  public:
-  /// `columns`: the sweep CSV's; `seeds_per_point`: runs per parameter set.
-  SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point);
+  using Emit = std::function<void(const std::vector<std::string>& row)>;
+  /// `columns`: the sweep CSV's; `seeds_per_point`: runs per parameter set. With `emit`, each
+  /// summary row is handed over as soon as its parameter set is complete (memory stays
+  /// constant however long the sweep); without it, finish() returns them all.
+  SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point, Emit emit = nullptr);
   /// One sweep row's fields, rows in index order.
   void add(const std::vector<std::string>& fields);
   std::vector<std::string> columns() const;
@@ -31,6 +35,7 @@ class SummaryBuilder {
   long runs_ = 0, failed_ = 0;
   std::vector<std::vector<double>> values_;  ///< per metric, this group's ok runs
   std::vector<std::vector<std::string>> rows_;
+  Emit emit_;
 };
 
 }  // namespace ofc::campaign

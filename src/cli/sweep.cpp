@@ -60,14 +60,13 @@ int parse_shard(const std::string& s, int& k, int& n) {
 
 void summarise(const std::string& csv, const std::string& out, long seeds_per_point) {
   const io::SweepFileHeader h = io::read_sweep_file(csv, [](const std::vector<std::string>&, const std::string&) {});
-  campaign::SummaryBuilder builder(h.columns, seeds_per_point);
-  io::read_sweep_file(csv, [&](const std::vector<std::string>& f, const std::string&) { builder.add(f); });
-  const auto rows = builder.finish();
-  const auto cols = builder.columns();
+  // Streamed: each parameter set's row is written when its last seed has been read.
   io::write_atomically(out, [&](std::ostream& o) {
+    campaign::SummaryBuilder builder(h.columns, seeds_per_point, [&](const std::vector<std::string>& r) { o << io::csv_line(r); });
     o << "# ofc " << h.version << " sweep summary " << h.fingerprint << " runs " << h.runs << " per_point " << seeds_per_point << "\n"
-      << io::csv_line(cols);
-    for (const auto& r : rows) o << io::csv_line(r);
+      << io::csv_line(builder.columns());
+    io::read_sweep_file(csv, [&](const std::vector<std::string>& f, const std::string&) { builder.add(f); });
+    builder.finish();
   });
 }
 
