@@ -54,4 +54,15 @@ struct MergeOptions {
 void add_merge(CLI::App& app, MergeOptions& opt);
 int run_merge(const MergeOptions& opt);
 
+struct TuneOptions {
+  std::string tune;
+  std::string out;          ///< default results/<name>_tuned.json
+  std::string evaluations;  ///< default results/<name>.evaluations.csv
+  int jobs = 0;             ///< threads per evaluation; 0: all cores
+  bool quiet = false;
+};
+
+void add_tune(CLI::App& app, TuneOptions& opt);
+int run_tune(const TuneOptions& opt);
+
 }  // namespace ofc::cli

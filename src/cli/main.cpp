@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   ofc::cli::add_sweep(app, sweep);
   ofc::cli::MergeOptions merge;
   ofc::cli::add_merge(app, merge);
+  ofc::cli::TuneOptions tune;
+  ofc::cli::add_tune(app, tune);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,6 +29,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("check")) return ofc::cli::run_check(check);
     if (app.got_subcommand("sweep")) return ofc::cli::run_sweep(sweep);
     if (app.got_subcommand("merge")) return ofc::cli::run_merge(merge);
+    if (app.got_subcommand("tune")) return ofc::cli::run_tune(tune);
   } catch (const ofc::io::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;

@@ -15,6 +15,7 @@ void MetricsAccumulator::add_tracking(double pos, double att) {
 }
 
 void MetricsAccumulator::add_command(const double* c, int size) {
+  for (int j = 0; j < size; ++j) m_.max_command = std::max(m_.max_command, std::abs(c[j]));
   if (have_prev_) {
     double d2 = 0.0;
     for (int j = 0; j < size; ++j) d2 += (c[j] - c_prev_[j]) * (c[j] - c_prev_[j]);

@@ -16,6 +16,7 @@ struct Metrics {
   double rms_att = 0.0, max_att = 0.0;
   double chatter = 0.0;
   double final_pos = 0.0, final_att = 0.0;
+  double max_command = 0.0;  ///< max over control samples of ||c_k||_inf (tune's max_command constraint)
 };
 
 /// Accumulates the metrics sample by sample (no storage).

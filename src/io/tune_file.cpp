@@ -1,0 +1,191 @@
+#include "io/tune_file.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/sweep_file.hpp"
+
+namespace ofc::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::vector<std::uint64_t> seed_list(const JsonNode& sd) {
+  if (!sd.is_array() || sd.size() == 0) sd.fail("a non-empty array of non-negative integers");
+  std::vector<std::uint64_t> out;
+  for (std::size_t i = 0; i < sd.size(); ++i) {
+    const long v = sd[i].integer();
+    if (v < 0) sd[i].fail("a non-negative integer");
+    out.push_back(static_cast<std::uint64_t>(v));
+  }
+  return out;
+}
+
+TuneParameter parameter(const std::string& path, const JsonNode& node, const json& base) {
+  TuneParameter p;
+  p.path = path;
+  if (!node.is_object()) node.fail("an object {\"min\": a, \"max\": b, \"log\": true, \"start\": x0, \"tie\": [paths]}");
+  node.only_keys({"min", "max", "log", "start", "tie"});
+  p.min = node["min"].number();
+  p.max = node["max"].number();
+  if (!(p.min < p.max)) node["max"].fail("a number greater than min = " + node["min"].raw().dump() + " (bounds reversed or empty)");
+  if (const auto l = node.get("log")) p.log = l->boolean();
+  if (p.log && !(p.min > 0)) node["min"].fail("a positive number (log-scale parameter)");
+  if (const auto s = node.get("start")) {
+    p.start = s->number();
+  } else {
+    const std::optional<double> v = number_at_path(base, path);
+    if (!v) node.fail("a `start`: the base scenario holds no single number at " + path);
+    p.start = *v;
+  }
+  if (p.start < p.min || p.start > p.max) {
+    JsonNode at = node.has("start") ? node["start"] : node;
+    at.fail("a start value within [min, max] = [" + node["min"].raw().dump() + ", " + node["max"].raw().dump() +
+            "], got " + json(p.start).dump() + (node.has("start") ? "" : " (the base scenario's value)"));
+  }
+  if (const auto t = node.get("tie")) {
+    if (!t->is_array()) t->fail("an array of dotted paths");
+    for (std::size_t i = 0; i < t->size(); ++i) p.tie.push_back((*t)[i].string());
+  }
+  return p;
+}
+
+}  // namespace
+
+const std::vector<std::string>& tune_metric_names() {
+  static const std::vector<std::string> names{"rms_pos", "max_pos", "rms_att", "max_att", "final_pos", "final_att", "chatter"};
+  return names;
+}
+
+std::optional<double> number_at_path(const json& doc, const std::string& path) {
+  const json* node = &doc;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) return std::nullopt;
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(path.substr(i + 1, close - i - 1));
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+      if (!node->is_array() || idx >= node->size()) return std::nullopt;
+      node = &(*node)[idx];
+      i = close + 1;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    i = end == std::string::npos ? path.size() : end;
+    if (node->is_number() && (key == "position" || key == "attitude")) continue;  // a gain as one number
+    if (!node->is_object() || !node->contains(key)) return std::nullopt;
+    node = &(*node)[key];
+  }
+  if (!node->is_number()) return std::nullopt;
+  return node->get<double>();
+}
+
+TuneSpec load_tune(const std::string& path) {
+  const std::string text = read_text(path);
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON (") + e.what() + ")");
+  }
+  TuneSpec s;
+  s.file = path;
+  const JsonNode root(doc, path);
+  if (!root.is_object()) root.fail("a tune object");
+  root.only_keys({"name", "description", "base", "parameters", "algorithm", "local_algorithm", "max_evals", "max_seconds",
+                  "xtol_rel", "ftol_rel", "seed", "objective", "seeds", "holdout_seeds", "constraints"});
+  s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
+  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
+  if (const auto d = root.get("description")) s.description = d->string();
+  const std::string base = root["base"].string();
+  const fs::path bp(base);
+  s.base_file = bp.is_absolute() ? base : (fs::path(path).parent_path() / bp).lexically_normal().string();
+  s.base_document = read_json_file(s.base_file);
+  if (!s.base_document.is_object()) throw InputError(s.base_file, "", "expected a scenario object");
+
+  const JsonNode params = root["parameters"];
+  if (!params.is_object() || params.raw().empty()) params.fail("an object {path: {\"min\": a, \"max\": b, ...}}");
+  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(parameter(k, params[k], s.base_document));
+
+  s.algorithm = root["algorithm"].string();
+  if (const auto l = root.get("local_algorithm")) s.local_algorithm = l->string();
+  s.max_evals = root["max_evals"].integer();
+  if (s.max_evals < 1) root["max_evals"].fail("a positive integer");
+  if (const auto m = root.get("max_seconds")) s.max_seconds = m->positive();
+  if (const auto x = root.get("xtol_rel")) s.xtol_rel = x->non_negative();
+  if (const auto f = root.get("ftol_rel")) s.ftol_rel = f->non_negative();
+  if (const auto sd = root.get("seed")) {
+    const long v = sd->integer();
+    if (v < 0) sd->fail("a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(v);
+  }
+
+  const JsonNode obj = root["objective"];
+  if (!obj.is_object()) obj.fail("an object {\"weights\": {metric: weight}, \"aggregate\": \"mean\"}");
+  obj.only_keys({"weights", "aggregate"});
+  const JsonNode w = obj["weights"];
+  if (!w.is_object() || w.raw().empty()) w.fail("an object {metric: weight} with at least one metric");
+  const auto& names = tune_metric_names();
+  for (const std::string& k : ordered_keys(text, {"objective", "weights"})) {
+    if (std::find(names.begin(), names.end(), k) == names.end())
+      throw InputError(path, w.path() + "." + k,
+                       "unknown metric; expected one of rms_pos, max_pos, rms_att, max_att, final_pos, final_att, chatter");
+    s.objective.weights.emplace_back(k, w[k].non_negative());
+  }
+  if (const auto a = obj.get("aggregate")) {
+    const std::string v = a->one_of({"mean", "p95", "max"});
+    s.objective.aggregate = v == "mean" ? Aggregate::mean : v == "p95" ? Aggregate::p95 : Aggregate::max;
+  }
+
+  if (const auto sd = root.get("seeds")) {
+    s.seeds = seed_list(*sd);
+  } else {
+    const std::optional<double> base_seed = number_at_path(s.base_document, "sensor.seed");
+    s.seeds.push_back(base_seed ? static_cast<std::uint64_t>(*base_seed) : 0);
+  }
+  if (const auto h = root.get("holdout_seeds")) {
+    s.holdout_seeds = seed_list(*h);
+  } else {
+    const std::uint64_t last = *std::max_element(s.seeds.begin(), s.seeds.end());
+    for (std::uint64_t k = 1; k <= 20; ++k) s.holdout_seeds.push_back(last + k);
+  }
+
+  if (const auto c = root.get("constraints")) {
+    if (!c->is_object()) c->fail("an object {\"stability_rho\": r, \"rho_max\": r, \"spectral_radius\": b, \"max_command\": b}");
+    c->only_keys({"stability_rho", "rho_max", "spectral_radius", "max_command"});
+    auto rho = [&](const char* key) -> std::optional<double> {
+      if (!c->has(key)) return std::nullopt;
+      const double r = (*c)[key].number();
+      if (!(r > 0 && r < 1)) (*c)[key].fail("a number in (0, 1)");
+      return r;
+    };
+    s.constraints.stability_rho = rho("stability_rho");
+    s.constraints.rho_max = rho("rho_max");
+    if (c->has("spectral_radius")) s.constraints.spectral_radius = (*c)["spectral_radius"].positive();
+    if (c->has("max_command")) s.constraints.max_command = (*c)["max_command"].positive();
+  }
+  return s;
+}
+
+}  // namespace ofc::io

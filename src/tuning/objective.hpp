@@ -1,0 +1,91 @@
+#pragma once
+/// The tuning objective J(p), which knows nothing of NLopt (STYLE: one pure cost function,
+/// tested alone). Given values p of the tune file's parameters, the base scenario with them
+/// (and their tied paths) is run once per search seed, in parallel, without keeping rows; each
+/// SPEC 5 metric is aggregated over the seeds (mean, p95 = the ceil(0.95 N)-th smallest, or max,
+/// as `ofc sweep`'s summary), and
+///   J(p) = sum_k w_k aggregate_k(p).
+/// Constraints are values g_i(p), feasible when g_i <= 0 (strict for the stability ones):
+///   stability_rho r, rho_max r:  max over (B11)-(B14) at rho = r of (rhs - lhs) / rhs
+///                                 (each rhs grows with rho, so rho_max >= r iff all hold at r);
+///   spectral_radius b:           (sampled spectral radius of check's linearisation - b) / b;
+///   max_command b:               (max over the runs of max_k ||c_k||_inf - b) / b;
+/// and every run must end ok. A failed run makes J = 1e6 + the number of failed runs (a large
+/// finite penalty, so an optimiser keeps going) and the point infeasible.
+/// evaluate() is const and deterministic: the same p gives the same Evaluation, bit for bit.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/robot_library.hpp"
+#include "io/scenario.hpp"
+#include "io/tune_file.hpp"
+#include "simulation/setup.hpp"
+#include "stability/bounds.hpp"
+
+namespace ofc::tuning {
+
+struct SeedRun {
+  std::uint64_t seed = 0;
+  simulation::Metrics metrics;
+  simulation::Outcome outcome = simulation::Outcome::ok;
+  std::string status = "ok";
+};
+
+struct Evaluation {
+  std::vector<double> p;                      ///< parameter values, natural units
+  std::vector<std::optional<double>> metrics;  ///< aggregated, in io::tune_metric_names() order (none: no such metric / no ok run)
+  double J = 0.0;
+  std::vector<double> constraints;            ///< in Objective::constraint_names() order
+  bool feasible = false;
+  long failed = 0;                            ///< runs that did not end ok
+  std::vector<SeedRun> runs;                  ///< one per seed, in seed order
+  std::optional<double> rho_max;              ///< Theorem 1 for these gains (output feedback)
+  std::string binding;
+  std::optional<double> spectral_radius;      ///< only with the spectral_radius constraint
+};
+
+class Objective {
+ public:
+  static constexpr double kFailurePenalty = 1e6;
+
+  /// Assembles the base scenario once and checks that every parameter path, at its start, min
+  /// and max, makes a valid scenario (InputError naming the tune file and `parameters.<path>`).
+  /// `jobs`: threads per evaluation (>= 1).
+  Objective(const io::TuneSpec& spec, int jobs = 1);
+
+  /// J and the rest at p over the search seeds.
+  Evaluation operator()(const std::vector<double>& p) const { return evaluate(p, spec_->seeds); }
+  /// The same over other seeds (the held-out ones).
+  Evaluation evaluate(const std::vector<double>& p, const std::vector<std::uint64_t>& seeds) const;
+  /// The base scenario exactly as written (its own gains), over `seeds`.
+  Evaluation evaluate_base(const std::vector<std::uint64_t>& seeds) const;
+
+  /// The base document with p written at every parameter path and its ties.
+  io::json document(const std::vector<double>& p) const;
+  std::vector<double> start() const;
+  /// The base scenario's values at the parameter paths (start where it holds none).
+  std::vector<double> base_values() const { return base_values_; }
+  const std::vector<std::string>& constraint_names() const { return constraint_names_; }
+  const io::TuneSpec& spec() const { return *spec_; }
+  const io::Scenario& base() const { return base_; }
+  const std::vector<std::string>& warnings() const { return base_.warnings; }
+
+ private:
+  io::Scenario scenario(const io::json& doc) const;
+  Evaluation run(const io::Scenario& sc, const std::vector<std::uint64_t>& seeds) const;
+
+  const io::TuneSpec* spec_;
+  int jobs_;
+  mutable io::RobotLibrary robots_;
+  bool has_position_ = false;
+  bool varies_problem_ = false;
+  io::Scenario base_;
+  simulation::Problem base_problem_;
+  std::optional<stability::ModelBounds> base_bounds_;
+  std::vector<double> base_values_;
+  std::vector<std::string> constraint_names_;
+};
+
+}  // namespace ofc::tuning

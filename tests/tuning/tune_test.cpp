@@ -1,0 +1,218 @@
+// The tuning layer in-process: J(p) against `simulate` of the same gains (bit-equal metrics), a
+// one-parameter problem whose interior minimum a fine grid of J locates and the tuner finds
+// within the grid's resolution, a constraint that excludes the unconstrained optimum, bounds,
+// determinism, and the tune file's contract (errors naming the key).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/tune_file.hpp"
+#include "support/run_ofc.hpp"
+#include "support/scenarios.hpp"
+#include "tuning/objective.hpp"
+#include "tuning/tuner.hpp"
+
+namespace ofc::tuning {
+namespace {
+
+using nlohmann::json;
+
+/// rms_att + w chatter over Kv in [kv_lo, kv_hi] (log), on 0.8 s runs of the paper's spacecraft.
+/// Small Kv: poorly damped tracking (rms_att grows); large Kv: the quantised, noisy velocity
+/// estimate passes into u (chatter grows), so the sum has an interior minimum.
+constexpr double kWeight = 4e-4;
+constexpr double kKvLo = 5.0, kKvHi = 160.0;
+
+class TuneTest : public test::CliTest {
+ protected:
+  json base() const {
+    json b = test::spacecraft_scenario();
+    b["simulation"]["t_final"] = 0.8;
+    return b;
+  }
+  json tune_doc() const {
+    return json::parse(R"({"base": "base.json", "algorithm": "LN_BOBYQA", "max_evals": 40, "xtol_rel": 1e-3, "ftol_rel": 1e-7,
+      "parameters": {"controller.Kv": {"min": 5, "max": 160, "log": true, "start": 20}},
+      "objective": {"weights": {"rms_att": 1, "chatter": 0.0004}}, "seeds": [1, 2]})");
+  }
+  io::TuneSpec spec(const json& t) {
+    write_scenario(base(), "base.json");
+    test::write_text(path("tune.json"), t.dump(2));
+    return io::load_tune(path("tune.json"));
+  }
+  /// The grid minimiser of J over Kv (log grid of `n` points) and the grid's ratio.
+  std::pair<double, double> grid_minimum(const Objective& J, int n) {
+    double best_kv = 0, best = HUGE_VAL;
+    const double ratio = std::pow(kKvHi / kKvLo, 1.0 / (n - 1));
+    for (int i = 0; i < n; ++i) {
+      const double kv = kKvLo * std::pow(ratio, i);
+      const double v = J({kv}).J;
+      if (v < best) best = v, best_kv = kv;
+    }
+    return {best_kv, ratio};
+  }
+};
+
+TEST_F(TuneTest, JOfPEqualsSimulateOfTheSameGainsBitForBit) {
+  json t = tune_doc();
+  t["seeds"] = {3, 7};
+  t["parameters"]["controller.Lv"] = {{"min", 30}, {"max", 480}, {"log", true}, {"tie", {"controller.Lp"}}};
+  const io::TuneSpec s = spec(t);
+  const Objective J(s, 2);
+  const Evaluation e = J({27.5, 150.0});
+  ASSERT_EQ(e.runs.size(), 2u);
+  double sum_att = 0, sum_ch = 0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    json doc = base();
+    doc["controller"]["Kv"] = 27.5;
+    doc["controller"]["Lv"] = 150.0;
+    doc["controller"]["Lp"] = 150.0;  // tied
+    doc["sensor"]["seed"] = t["seeds"][k];
+    const simulation::RunResult r = simulation::simulate(io::parse_scenario(doc, path("base.json")));
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(e.runs[k].metrics.rms_att, r.metrics.rms_att);  // bit-equal: the same run
+    EXPECT_EQ(e.runs[k].metrics.max_att, r.metrics.max_att);
+    EXPECT_EQ(e.runs[k].metrics.chatter, r.metrics.chatter);
+    EXPECT_EQ(e.runs[k].metrics.final_att, r.metrics.final_att);
+    EXPECT_EQ(e.runs[k].metrics.max_command, r.metrics.max_command);
+    sum_att += r.metrics.rms_att;
+    sum_ch += r.metrics.chatter;
+  }
+  EXPECT_EQ(e.failed, 0);
+  EXPECT_TRUE(e.feasible);
+  // J = mean rms_att + 4e-4 mean chatter, to rounding of the sums' order.
+  EXPECT_NEAR(e.J, sum_att / 2 + kWeight * sum_ch / 2, 1e-15);
+  EXPECT_GT(e.runs[0].metrics.chatter, 0.0);
+  EXPECT_NE(e.runs[0].metrics.chatter, e.runs[1].metrics.chatter);  // the seeds differ
+}
+
+TEST_F(TuneTest, FindsTheInteriorMinimumWithinTheGridResolution) {
+  const io::TuneSpec s = spec(tune_doc());
+  const Objective J(s, 2);
+  const auto [kv_grid, ratio] = grid_minimum(J, 41);
+  ASSERT_GT(kv_grid, kKvLo * ratio) << "the minimum must be interior";
+  ASSERT_LT(kv_grid, kKvHi / ratio) << "the minimum must be interior";
+  const TuneResult r = tune(J);
+  ASSERT_TRUE(r.best);
+  const double kv = r.evaluations[*r.best].p[0];
+  // Within one grid step of the grid's minimiser (a factor `ratio` = 1.09 in Kv).
+  EXPECT_LT(std::abs(std::log(kv / kv_grid)), std::log(ratio) * 1.0001) << "tuned Kv " << kv << ", grid " << kv_grid;
+  EXPECT_LE(r.evaluations[*r.best].J, J({kv_grid}).J * (1 + 1e-3));
+  EXPECT_LE(static_cast<long>(r.evaluations.size()), s.max_evals);
+}
+
+double max_command(const Evaluation& e) {
+  double c = 0;
+  for (const auto& run : e.runs) c = std::max(c, run.metrics.max_command);
+  return c;
+}
+
+TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
+  const io::TuneSpec free_spec = spec(tune_doc());
+  const Objective J_free(free_spec, 2);
+  const TuneResult free_r = tune(J_free);
+  ASSERT_TRUE(free_r.best);
+  const Evaluation& opt = free_r.evaluations[*free_r.best];
+  // A bound halfway between the optimum's max |u| and the least max |u| on a grid over Kv:
+  // feasible points exist, the optimum is not one.
+  double least = HUGE_VAL;
+  for (int i = 0; i < 11; ++i) least = std::min(least, max_command(J_free({kKvLo * std::pow(kKvHi / kKvLo, i / 10.0)})));
+  ASSERT_LT(least, max_command(opt)) << "max |u| must depend on Kv for this test";
+  const double bound = 0.5 * (least + max_command(opt));
+
+  json t = tune_doc();
+  t["algorithm"] = "LN_COBYLA";
+  t["constraints"] = {{"max_command", bound}};
+  const io::TuneSpec s = spec(t);
+  const Objective J(s, 2);
+  EXPECT_FALSE(J(opt.p).feasible) << "the unconstrained optimum must be excluded";
+  const TuneResult r = tune(J);
+  ASSERT_TRUE(r.best) << "bound " << bound << ", optimum's " << max_command(opt) << " at Kv " << opt.p[0];
+  const Evaluation& e = r.evaluations[*r.best];
+  EXPECT_LE(max_command(e), bound);
+  EXPECT_LE(e.constraints[0], 0.0);
+  EXPECT_GE(e.J, opt.J);  // a constrained minimum is no better than the free one
+  EXPECT_EQ(r.constraint_handling, "LN_COBYLA: NLopt inequality constraints");
+}
+
+TEST_F(TuneTest, EveryEvaluationIsWithinTheBounds) {
+  json t = tune_doc();
+  t["algorithm"] = "GN_CRS2_LM";
+  t["max_evals"] = 25;
+  t["parameters"]["controller.Lambda_d"] = {{"min", 0.004}, {"max", 0.02}};  // linear scale, start = the base's 0.01
+  const io::TuneSpec s = spec(t);
+  const Objective J(s, 2);
+  const TuneResult r = tune(J);
+  ASSERT_EQ(r.evaluations.size(), 25u);
+  for (const auto& e : r.evaluations) {
+    EXPECT_GE(e.p[0], kKvLo);
+    EXPECT_LE(e.p[0], kKvHi);
+    EXPECT_GE(e.p[1], 0.004);
+    EXPECT_LE(e.p[1], 0.02);
+  }
+  EXPECT_EQ(r.evaluations[0].p, (std::vector<double>{20.0, 0.01}));  // the start first
+}
+
+TEST_F(TuneTest, SameSeedAndSettingsGiveTheSameResult) {
+  json t = tune_doc();
+  t["algorithm"] = "GN_ISRES";
+  t["max_evals"] = 15;
+  t["seed"] = 11;
+  const io::TuneSpec s = spec(t);
+  const TuneResult a = tune(Objective(s, 2));
+  const TuneResult b = tune(Objective(s, 1));
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  for (std::size_t k = 0; k < a.evaluations.size(); ++k) {
+    EXPECT_EQ(a.evaluations[k].p, b.evaluations[k].p);
+    EXPECT_EQ(a.evaluations[k].J, b.evaluations[k].J);
+  }
+}
+
+TEST_F(TuneTest, BadFilesAreErrorsNamingTheKey) {
+  auto key_of = [&](const json& t) -> std::string {
+    try {
+      const io::TuneSpec s = spec(t);
+      check_algorithms(s);
+      Objective J(s);
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(e.file(), path("tune.json"));
+      return e.key_path();
+    }
+    return "(accepted)";
+  };
+  json t = tune_doc();
+  t["algorithm"] = "LN_BOBYQUA";
+  EXPECT_EQ(key_of(t), "algorithm");
+  t = tune_doc();
+  t["algorithm"] = "LD_MMA";
+  EXPECT_EQ(key_of(t), "algorithm");  // needs gradients
+  t = tune_doc();
+  t["parameters"]["controller.Kv"]["min"] = 200;
+  EXPECT_EQ(key_of(t), "parameters.controller.Kv.max");
+  t = tune_doc();
+  t["objective"]["weights"]["rms_attitude"] = 1;
+  EXPECT_EQ(key_of(t), "objective.weights.rms_attitude");
+  t = tune_doc();
+  t["objectives"] = t["objective"];
+  EXPECT_EQ(key_of(t), "objectives");
+  t = tune_doc();
+  t["parameters"]["controller.Kv"]["min"] = -5;  // a negative damping gain: an invalid scenario
+  t["parameters"]["controller.Kv"].erase("log");
+  EXPECT_EQ(key_of(t), "parameters.controller.Kv");
+  t = tune_doc();
+  t["parameters"]["controller.Kpp"] = {{"min", 1}, {"max", 2}};  // no start, no base value
+  EXPECT_EQ(key_of(t), "parameters.controller.Kpp");
+}
+
+TEST(TuneFile, NumberAtPathReadsAGainWrittenAsOneNumberForItsBlocks) {
+  const json d = test::spacecraft_scenario();
+  EXPECT_EQ(io::number_at_path(d, "controller.Kp"), 1600.0);
+  EXPECT_EQ(io::number_at_path(d, "controller.Kp.attitude"), 1600.0);
+  EXPECT_EQ(io::number_at_path(d, "system.inertia[1]"), 0.63);
+  EXPECT_FALSE(io::number_at_path(d, "system.inertia"));
+  EXPECT_FALSE(io::number_at_path(d, "controller.Kq"));
+}
+
+}  // namespace
+}  // namespace ofc::tuning
