@@ -147,13 +147,7 @@ json synthesised_document(const io::Scenario& sc, const stability::Synthesis& sy
   d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
     << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3];
   doc["description"] = d.str();
-  const fs::path out_dir = fs::absolute(fs::path(out)).parent_path();
-  auto rebase = [&](const char* block, const std::string& resolved) {
-    if (!resolved.empty() && doc.contains(block) && doc[block].contains("model"))
-      doc[block]["model"] = fs::relative(fs::absolute(resolved), out_dir).string();
-  };
-  rebase("system", sc.system.model_path);
-  if (sc.controller_model) rebase("controller_model", sc.controller_model->model_path);
+  io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   return doc;
 }
 

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "io/scenario_edit.hpp"
 #include "cli/interrupt.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
@@ -77,13 +78,7 @@ io::json tuned_document(const tuning::Objective& J, const tuning::Evaluation& be
   doc["description"] = d.str();
   // Robot files are named relative to the scenario file: re-anchor them at the output folder.
   const io::Scenario sc = io::parse_scenario(doc, J.spec().base_file);
-  const fs::path out_dir = fs::absolute(fs::path(out)).parent_path();
-  auto rebase = [&](const char* block, const std::string& resolved) {
-    if (!resolved.empty() && doc.contains(block) && doc[block].contains("model"))
-      doc[block]["model"] = fs::relative(fs::absolute(resolved), out_dir).string();
-  };
-  rebase("system", sc.system.model_path);
-  if (sc.controller_model) rebase("controller_model", sc.controller_model->model_path);
+  io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   return doc;
 }
 

@@ -16,6 +16,14 @@ json read_json_file(const std::string& path) {
   }
 }
 
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
 namespace {
 std::string describe(const json& j) {
   std::string s = j.dump();

@@ -16,6 +16,8 @@ using nlohmann::json;
 
 /// Parse a JSON file; throws InputError for an unreadable file or a syntax error.
 json read_json_file(const std::string& path);
+/// The whole file as text; throws InputError for an unreadable file.
+std::string read_text_file(const std::string& path);
 
 class JsonNode {
  public:

@@ -1,5 +1,7 @@
 #include "io/scenario_edit.hpp"
 
+#include <filesystem>
+
 namespace ofc::io {
 
 namespace {
@@ -20,6 +22,17 @@ json scaled_gains_document(const json& document, const std::array<double, 4>& fa
   json doc = document;
   for (int i = 0; i < 4; ++i) doc["controller"][kScaled[i]] = scaled(document["controller"][kScaled[i]], factor[i]);
   return doc;
+}
+
+void rebase_model_paths(json& doc, const std::string& out, const std::string& system_model, const std::string& controller_model) {
+  namespace fs = std::filesystem;
+  const fs::path out_dir = fs::absolute(fs::path(out)).parent_path();
+  auto rebase = [&](const char* block, const std::string& resolved) {
+    if (!resolved.empty() && doc.contains(block) && doc[block].is_object() && doc[block].contains("model"))
+      doc[block]["model"] = fs::relative(fs::absolute(resolved), out_dir).string();
+  };
+  rebase("system", system_model);
+  rebase("controller_model", controller_model);
 }
 
 }  // namespace ofc::io

@@ -12,13 +12,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 /// Splits `a.b[2].c` into keys and indices; an index is kept as "[2]".
 std::vector<std::string> split_path(const std::string& path, const std::string& file, const std::string& key) {
@@ -139,7 +132,7 @@ void apply_override(json& doc, const std::string& path, const json& value, bool 
 }
 
 SweepSpec load_sweep(const std::string& path) {
-  const std::string text = read_text(path);
+  const std::string text = read_text_file(path);
   json doc;
   try {
     doc = json::parse(text);

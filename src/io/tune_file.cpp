@@ -13,13 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 std::vector<std::uint64_t> seed_list(const JsonNode& sd) {
   if (!sd.is_array() || sd.size() == 0) sd.fail("a non-empty array of non-negative integers");
@@ -102,7 +95,7 @@ std::optional<double> number_at_path(const json& doc, const std::string& path) {
 }
 
 TuneSpec load_tune(const std::string& path) {
-  const std::string text = read_text(path);
+  const std::string text = read_text_file(path);
   json doc;
   try {
     doc = json::parse(text);
