@@ -13,7 +13,7 @@
 #include "systems/robot_dynamics.hpp"
 
 #ifndef OFC_SOURCE_DIR
-#define OFC_SOURCE_DIR "/work/main"
+#error "OFC_SOURCE_DIR is set by CMake (paths come from the build, never from a literal)"
 #endif
 
 namespace {

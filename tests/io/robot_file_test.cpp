@@ -12,7 +12,7 @@
 #include "io/robot_file.hpp"
 
 #ifndef OFC_SOURCE_DIR
-#define OFC_SOURCE_DIR "/work/main"
+#error "OFC_SOURCE_DIR is set by CMake (paths come from the build, never from a literal)"
 #endif
 
 namespace ofc::io {
@@ -102,11 +102,7 @@ TEST(RobotFile, ProxyLoadsWithThePublishedNumbers) {
 
 // The project's copy must be the shared, documented file, byte for byte.
 TEST(RobotFile, ConfigCopyIsTheSharedFile) {
-#ifdef OFC_SHARED_DIR
   const std::string shared = std::string(OFC_SHARED_DIR) + "/robots/comau_smart3s_proxy.json";
-#else
-  const std::string shared = "/work/shared/robots/comau_smart3s_proxy.json";
-#endif
   if (!std::filesystem::exists(shared)) GTEST_SKIP() << "no shared folder at " << shared;
   const auto slurp = [](const std::string& p) {
     std::ifstream in(p, std::ios::binary);
