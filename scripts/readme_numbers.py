@@ -159,6 +159,17 @@ def radius_at(run, doc, name, T):
     return r["linearisation"]["sampled"]["spectral_radius"]
 
 
+def crossing(run, doc, name, lo, hi):
+    """Bisection on T (0.05 ms resolution) for the sampled spectral radius crossing 1 in [lo, hi]."""
+    while hi - lo > 5e-5:
+        mid = 0.5 * (lo + hi)
+        if radius_at(run, doc, name, mid) < 1:
+            lo = mid
+        else:
+            hi = mid
+    return lo, hi
+
+
 def check(run):
     """`ofc check` on the output-feedback configs, and the sampling period where the sampled
     spectral radius crosses 1 (bisection on T, 0.05 ms resolution)."""
@@ -179,23 +190,11 @@ def check(run):
     radii = run.map(lambda T: radius_at(run, doc, "spacecraft_output_feedback", T), [(T,) for T in periods])
     for T, rad in zip(periods, radii):
         print(f"- T = {T * 1e3:g} ms: {rad:.7g} ({'stable' if rad < 1 else 'NOT stable'})")
-    lo, hi = 0.010, 0.025
-    while hi - lo > 5e-5:
-        mid = 0.5 * (lo + hi)
-        if radius_at(run, doc, "spacecraft_output_feedback", mid) < 1:
-            lo = mid
-        else:
-            hi = mid
+    lo, hi = crossing(run, doc, "spacecraft_output_feedback", 0.010, 0.025)
     print(f"- the radius crosses 1 between T = {lo * 1e3:.2f} and {hi * 1e3:.2f} ms")
     exact = copy.deepcopy(doc)
     exact.pop("controller_model")
-    lo, hi = 0.010, 0.040
-    while hi - lo > 5e-5:
-        mid = 0.5 * (lo + hi)
-        if radius_at(run, exact, "spacecraft_exact_model", mid) < 1:
-            lo = mid
-        else:
-            hi = mid
+    lo, hi = crossing(run, exact, "spacecraft_exact_model", 0.010, 0.040)
     print(f"- with an exact controller model instead: crosses 1 between {lo * 1e3:.2f} and {hi * 1e3:.2f} ms")
     slow = copy.deepcopy(doc)
     slow["sampling"]["period"] = 0.020

@@ -19,7 +19,7 @@ ofc="${OFC:-$repo/build/ofc}"
 [ -x /usr/bin/time ] || { echo "sweep_memory: /usr/bin/time is missing (apt-get install time)" >&2; exit 2; }
 counts=("$@"); [ ${#counts[@]} -gt 0 ] || counts=(1000 10000)
 
-tmp="$(mktemp -d /tmp/ofc_sweep_memory.XXXXXX)"
+tmp="$(mktemp -d -t ofc_sweep_memory.XXXXXX)"
 trap 'rm -rf "$tmp"' EXIT
 python3 - "$repo/configs/spacecraft_output_feedback.json" "$tmp/base.json" <<'EOF'
 import json, sys

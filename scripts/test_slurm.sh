@@ -33,7 +33,7 @@ if [ ${#need[@]} -gt 0 ]; then
     skip "could not install ${need[*]} with apt-get"
 fi
 
-tmp="$(mktemp -d /tmp/ofc_slurm.XXXXXX)"
+tmp="$(mktemp -d -t ofc_slurm.XXXXXX)"
 pids=()
 munged_pid=""
 cleanup() {

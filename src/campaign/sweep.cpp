@@ -1,5 +1,7 @@
 #include "campaign/sweep.hpp"
 
+#include <algorithm>
+
 #include "io/output_file.hpp"
 #include "stability/analysis.hpp"
 
@@ -28,24 +30,17 @@ Sweep::Sweep(const io::SweepSpec& spec, SweepOptions options) : spec_(&spec), op
   base_ = io::parse_scenario(spec.base_document, spec.base_file, &robots_);
   warnings_ = base_.warnings;
   base_problem_ = simulation::build_problem(base_);
-  for (const auto& p : plan_.paths())
-    if (p == "sensor.seed" && !spec.seeds.empty() && &p != &plan_.paths().back())
-      throw io::InputError(spec.file, "seeds", "not expected together with a varied sensor.seed");
+  if (!spec.seeds.empty() && std::count(plan_.paths().begin(), plan_.paths().end(), "sensor.seed") > 1)
+    throw io::InputError(spec.file, "seeds", "not expected together with a varied sensor.seed");
+  for (const auto& path : plan_.paths())
+    varies_problem_ = varies_problem_ || starts_with(path, "system") || starts_with(path, "controller_model") ||
+                      starts_with(path, "trajectory") || (starts_with(path, "initial") && base_.system.type == "manipulator");
   if (base_.controller.type == "output_feedback") {
     // Gain-independent: once for every run that shares the base problem.
     const simulation::Instance in = simulation::build_instance(base_, base_problem_);
     const std::vector<double> y0 = stability::initial_coordinates(base_problem_, in);
     base_bounds_ = stability::model_bounds(*base_problem_.model, *base_problem_.motion, y0.data());
   }
-}
-
-bool Sweep::varies_problem(long index) const {
-  (void)index;
-  for (const auto& path : plan_.paths())
-    if (starts_with(path, "system") || starts_with(path, "controller_model") || starts_with(path, "trajectory") ||
-        (starts_with(path, "initial") && base_.system.type == "manipulator"))
-      return true;
-  return false;
 }
 
 io::Scenario Sweep::scenario(long index) const {
@@ -76,8 +71,7 @@ void Sweep::validate() const {
   for (long i = 0; i < plan_.run_count(); ++i) {
     const io::Scenario sc = scenario(i);
     try {
-      const simulation::Problem own = varies_problem(i) ? simulation::build_problem(sc) : simulation::Problem{};
-      simulation::build_instance(sc, varies_problem(i) ? own : base_problem_);
+      simulation::build_instance(sc, varies_problem_ ? simulation::build_problem(sc) : base_problem_);
     } catch (const io::InputError& e) {
       throw io::InputError(spec_->file, "run " + std::to_string(i), std::string("makes an invalid scenario: ") + e.what());
     }
@@ -89,7 +83,7 @@ SweepRow Sweep::run(long index) const {
   row.index = index;
   for (const auto& o : plan_.overrides(index)) row.values.push_back(o.value);
   const io::Scenario sc = scenario(index);
-  const bool own = varies_problem(index);
+  const bool own = varies_problem_;
   const simulation::Problem problem = own ? simulation::build_problem(sc) : base_problem_;
   simulation::Instance in = simulation::build_instance(sc, problem);
   in.options.keep_rows = false;  // a sweep keeps no histories

@@ -62,13 +62,13 @@ class Sweep {
 
  private:
   io::Scenario scenario(long index) const;
-  bool varies_problem(long index) const;
 
   const io::SweepSpec* spec_;
   SweepOptions options_;
   SweepPlan plan_;
   mutable io::RobotLibrary robots_;
   bool has_position_ = false;
+  bool varies_problem_ = false;  ///< a varied path is part of the Problem: each run assembles its own
   io::Scenario base_;
   simulation::Problem base_problem_;
   std::optional<stability::ModelBounds> base_bounds_;

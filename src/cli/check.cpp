@@ -1,7 +1,6 @@
 // `ofc check`: Theorem 1's gain conditions (B11)-(B14), the region estimate (B15)-(B16) and the
 // local linearisation about the end of the motion (SPEC 4, 7); `--synthesize` proposes gains.
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -32,7 +31,6 @@ void add_check(CLI::App& app, CheckOptions& opt) {
 
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 /// What `check` prints: the analysis and the scenario it is of.

@@ -45,7 +45,7 @@ std::string summary_path(const std::string& csv) {
   return (has ? csv.substr(0, csv.size() - ext.size()) : csv) + ".summary.csv";
 }
 
-int parse_shard(const std::string& s, int& k, int& n) {
+void parse_shard(const std::string& s, int& k, int& n) {
   const std::size_t slash = s.find('/');
   try {
     if (slash == std::string::npos) throw std::invalid_argument("");
@@ -55,7 +55,6 @@ int parse_shard(const std::string& s, int& k, int& n) {
     throw io::InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
   }
   if (n < 1 || k < 1 || k > n) throw io::InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
-  return 0;
 }
 
 void summarise(const std::string& csv, const std::string& out, long seeds_per_point) {

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -21,7 +20,6 @@
 
 namespace ofc::cli {
 
-namespace fs = std::filesystem;
 
 void add_tune(CLI::App& app, TuneOptions& opt) {
   auto* sub = app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (SPEC 6)");

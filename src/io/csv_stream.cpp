@@ -1,7 +1,6 @@
 #include "io/csv_stream.hpp"
 
 #include <filesystem>
-#include <unistd.h>
 
 #include "io/output_file.hpp"
 
@@ -10,14 +9,7 @@ namespace ofc::io {
 namespace fs = std::filesystem;
 
 CsvStreamWriter::CsvStreamWriter(const std::string& path, const std::vector<std::string>& columns, const std::string& comment)
-    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
-  check_writable(path);
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw OutputError(path + ": cannot create its folder (" + ec.message() + ")");
-  }
+    : path_(path), tmp_(prepare_output(path)) {
   f_ = std::fopen(tmp_.c_str(), "wb");
   if (!f_) throw OutputError(path + ": cannot write (" + tmp_ + ")");
   if (!comment.empty()) std::fprintf(f_, "# %s\n", comment.c_str());
@@ -46,17 +38,12 @@ void CsvStreamWriter::commit() {
   const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
   std::fclose(f_);
   f_ = nullptr;
-  std::error_code ec;
   if (!ok) {
+    std::error_code ec;
     fs::remove(tmp_, ec);
     throw OutputError(path_ + ": write failed");
   }
-  fs::rename(tmp_, path_, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp_, ignored);
-    throw OutputError(path_ + ": cannot rename into place (" + ec.message() + ")");
-  }
+  rename_into_place(tmp_, path_);
 }
 
 }  // namespace ofc::io

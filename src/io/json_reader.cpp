@@ -6,15 +6,15 @@
 
 namespace ofc::io {
 
-json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the file");
+json parse_json_text(const std::string& text, const std::string& file) {
   try {
-    return json::parse(in, nullptr, true, /*ignore_comments=*/false);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("not valid JSON (") + e.what() + ")");
+    return json::parse(text, nullptr, true, /*ignore_comments=*/false);
+  } catch (const json::exception& e) {
+    throw InputError(file, "", std::string("not valid JSON (") + e.what() + ")");
   }
 }
+
+json read_json_file(const std::string& path) { return parse_json_text(read_text_file(path), path); }
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -18,6 +18,8 @@ using nlohmann::json;
 json read_json_file(const std::string& path);
 /// The whole file as text; throws InputError for an unreadable file.
 std::string read_text_file(const std::string& path);
+/// Parse JSON text that came from `file`; throws InputError naming it for any JSON error.
+json parse_json_text(const std::string& text, const std::string& file);
 
 class JsonNode {
  public:

@@ -10,16 +10,33 @@
 
 namespace ofc::io {
 
-void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+std::string prepare_output(const std::string& path) {
   namespace fs = std::filesystem;
   check_writable(path);
   const fs::path target(path);
-  std::error_code ec;
   if (target.has_parent_path()) {
+    std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw OutputError(path + ": cannot create its folder (" + ec.message() + ")");
   }
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
+  return path + ".tmp." + std::to_string(::getpid());
+}
+
+void rename_into_place(const std::string& tmp, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw OutputError(path + ": cannot rename into place (" + ec.message() + ")");
+  }
+}
+
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = prepare_output(path);
+  std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw OutputError(path + ": cannot write (" + tmp.string() + ")");
@@ -37,12 +54,7 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
       throw OutputError(path + ": write failed");
     }
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw OutputError(path + ": cannot rename into place (" + ec.message() + ")");
-  }
+  rename_into_place(tmp.string(), path);
 }
 
 void check_writable(const std::string& path) {

@@ -22,6 +22,14 @@ class OutputError : public std::runtime_error {
 /// the target is untouched and the temporary file removed.
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+/// Before writing `path` through a temporary file: check_writable, create missing parent folders,
+/// and return the temporary's name (beside `path`, so that the rename is atomic). Throws OutputError.
+std::string prepare_output(const std::string& path);
+
+/// Renames the finished temporary `tmp` to `path` (atomic within a file system); on failure
+/// removes `tmp` and throws OutputError naming `path`.
+void rename_into_place(const std::string& tmp, const std::string& path);
+
 /// Throws OutputError when `path` can certainly not be written as a file: it is a folder, or an
 /// existing ancestor of it is not a folder. No side effects (checked before a long run).
 void check_writable(const std::string& path);

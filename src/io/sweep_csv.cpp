@@ -111,10 +111,8 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
 
 SweepJournal::SweepJournal(const std::string& final_path, const SweepFileHeader& header, bool resume)
     : final_(final_path), partial_(final_path + ".partial") {
-  check_writable(final_path);
-  const fs::path target(final_path);
+  prepare_output(final_path);  // checks the target and creates its folder; the journal is `partial_`
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   const std::string want1 = header.first_line(), want2 = header.header_row();
   std::uintmax_t keep_bytes = 0;
   if (resume && fs::exists(partial_)) {
@@ -161,7 +159,7 @@ void SweepJournal::commit() {
   std::fclose(f_);
   f_ = nullptr;
   std::error_code ec;
-  fs::rename(partial_, final_, ec);
+  fs::rename(partial_, final_, ec);  // not rename_into_place: a partial file that cannot be renamed stays resumable
   if (ec) throw OutputError(final_ + ": cannot rename into place (" + ec.message() + ")");
 }
 
@@ -206,12 +204,8 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
   std::map<int, std::string> seen;
   std::map<long, std::string> rows;
   for (const std::string& path : shards) {
-    long k = 0;
-    SweepFileHeader h;
-    h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string& line) {
-      const long idx = parse_index(line);
-      rows.emplace(idx, line);
-      (void)k;
+    const SweepFileHeader h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string& line) {
+      rows.emplace(parse_index(line), line);
     });
     if (h.shards == 0) throw InputError(path, "line 1", "expected a shard file (`shard K/N` in its first line), got a whole sweep");
     if (seen.empty()) first = h;

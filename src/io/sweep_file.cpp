@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace ofc::io {
 
@@ -92,6 +93,14 @@ std::vector<std::string> ordered_keys(const std::string& text, const std::vector
   return out;
 }
 
+std::pair<std::string, json> read_base_scenario(const std::string& campaign_file, const std::string& base) {
+  const fs::path bp(base);
+  const std::string file = bp.is_absolute() ? base : (fs::path(campaign_file).parent_path() / bp).lexically_normal().string();
+  json doc = read_json_file(file);
+  if (!doc.is_object()) throw InputError(file, "", "expected a scenario object");
+  return {file, std::move(doc)};
+}
+
 bool has_position_coordinates(const json& sc) {
   const auto sys = sc.find("system");
   if (sys == sc.end() || !sys->is_object()) return false;
@@ -133,12 +142,7 @@ void apply_override(json& doc, const std::string& path, const json& value, bool 
 
 SweepSpec load_sweep(const std::string& path) {
   const std::string text = read_text_file(path);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON (") + e.what() + ")");
-  }
+  const json doc = parse_json_text(text, path);
   SweepSpec s;
   s.file = path;
   const JsonNode root(doc, path);
@@ -146,11 +150,7 @@ SweepSpec load_sweep(const std::string& path) {
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
-  const std::string base = root["base"].string();
-  const fs::path bp(base);
-  s.base_file = bp.is_absolute() ? base : (fs::path(path).parent_path() / bp).lexically_normal().string();
-  s.base_document = read_json_file(s.base_file);
-  if (!s.base_document.is_object()) throw InputError(s.base_file, "", "expected a scenario object");
+  std::tie(s.base_file, s.base_document) = read_base_scenario(path, root["base"].string());
 
   const int modes = root.has("grid") + root.has("list") + root.has("monte_carlo");
   if (modes != 1) root.fail("exactly one of `grid`, `list` or `monte_carlo`");

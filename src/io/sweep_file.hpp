@@ -59,6 +59,10 @@ SweepSpec load_sweep(const std::string& path);
 void apply_override(json& doc, const std::string& path, const json& value, bool has_position, const std::string& file,
                     const std::string& key);
 
+/// The base scenario a sweep or tune file names: `base` resolved against the folder of
+/// `campaign_file`, and its document (an object). Throws InputError.
+std::pair<std::string, json> read_base_scenario(const std::string& campaign_file, const std::string& base);
+
 /// Whether a scenario document's system has position coordinates (n > 0): the arm, or
 /// translating rigid bodies.
 bool has_position_coordinates(const json& scenario);

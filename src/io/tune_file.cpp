@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "io/sweep_file.hpp"
 
@@ -96,12 +97,7 @@ std::optional<double> number_at_path(const json& doc, const std::string& path) {
 
 TuneSpec load_tune(const std::string& path) {
   const std::string text = read_text_file(path);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON (") + e.what() + ")");
-  }
+  const json doc = parse_json_text(text, path);
   TuneSpec s;
   s.file = path;
   const JsonNode root(doc, path);
@@ -111,11 +107,7 @@ TuneSpec load_tune(const std::string& path) {
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
-  const std::string base = root["base"].string();
-  const fs::path bp(base);
-  s.base_file = bp.is_absolute() ? base : (fs::path(path).parent_path() / bp).lexically_normal().string();
-  s.base_document = read_json_file(s.base_file);
-  if (!s.base_document.is_object()) throw InputError(s.base_file, "", "expected a scenario object");
+  std::tie(s.base_file, s.base_document) = read_base_scenario(path, root["base"].string());
 
   const JsonNode params = root["parameters"];
   if (!params.is_object() || params.raw().empty()) params.fail("an object {path: {\"min\": a, \"max\": b, ...}}");
