@@ -59,6 +59,9 @@ struct TuneOptions {
   std::string out;          ///< default results/<name>_tuned.json
   std::string evaluations;  ///< default results/<name>.evaluations.csv
   int jobs = 0;             ///< threads per evaluation; 0: all cores
+  int pareto = 0;           ///< K > 0: the front of K tunings over chatter weights
+  std::vector<double> pareto_weights;  ///< {lo, hi}; empty: the file's chatter weight /8 .. x8
+  std::string front;        ///< default results/<name>.front.csv
   bool quiet = false;
 };
 

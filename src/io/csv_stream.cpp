@@ -34,6 +34,10 @@ void CsvStreamWriter::row(const double* v, std::size_t n) {
   if (std::fwrite(line_.data(), 1, line_.size(), f_) != line_.size()) throw OutputError(path_ + ": write failed");
 }
 
+void CsvStreamWriter::line(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0) throw OutputError(path_ + ": write failed");
+}
+
 void CsvStreamWriter::commit() {
   const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
   std::fclose(f_);

@@ -20,6 +20,9 @@ class CsvStreamWriter {
 
   /// One row of `count` numbers (shortest round-trip text). Throws OutputError on a write error.
   void row(const double* values, std::size_t count);
+  /// One whole line as given (e.g. an io::csv_line of text fields), flushed at once, so the
+  /// temporary file always holds every complete line so far. Throws OutputError.
+  void line(const std::string& text);
   /// Flushes and renames into place. Throws OutputError.
   void commit();
 

@@ -103,7 +103,8 @@ TuneSpec load_tune(const std::string& path) {
   const JsonNode root(doc, path);
   if (!root.is_object()) root.fail("a tune object");
   root.only_keys({"name", "description", "base", "parameters", "algorithm", "local_algorithm", "max_evals", "max_seconds",
-                  "xtol_rel", "ftol_rel", "seed", "objective", "seeds", "holdout_seeds", "constraints"});
+                  "xtol_rel", "ftol_rel", "seed", "objective", "seeds", "holdout_seeds", "constraints",
+                  "constraint_method"});
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
@@ -169,6 +170,13 @@ TuneSpec load_tune(const std::string& path) {
     s.constraints.rho_max = rho("rho_max");
     if (c->has("spectral_radius")) s.constraints.spectral_radius = (*c)["spectral_radius"].positive();
     if (c->has("max_command")) s.constraints.max_command = (*c)["max_command"].positive();
+  }
+  if (const auto m = root.get("constraint_method")) {
+    const std::string v = m->one_of({"auto", "native", "auglag", "penalty"});
+    s.constraint_method = v == "native"   ? ConstraintMethod::native
+                          : v == "auglag" ? ConstraintMethod::auglag
+                          : v == "penalty" ? ConstraintMethod::penalty
+                                           : ConstraintMethod::automatic;
   }
   return s;
 }

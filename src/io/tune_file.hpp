@@ -46,6 +46,10 @@ struct TuneConstraints {
   std::optional<double> max_command;      ///< max |u| (|tau|) over every seed's run <= this
 };
 
+/// How constraints reach NLopt (`constraint_method`): `auto` = native for LN_COBYLA and GN_ISRES,
+/// AUGLAG around any other local (LN_) algorithm, a penalty for any other global one.
+enum class ConstraintMethod { automatic, native, auglag, penalty };
+
 struct TuneSpec {
   std::string file;              ///< the tune file as given
   std::string name;              ///< default: the file's stem
@@ -64,6 +68,7 @@ struct TuneSpec {
   std::vector<std::uint64_t> seeds;          ///< search seeds (default: the base's sensor.seed)
   std::vector<std::uint64_t> holdout_seeds;  ///< default: the 20 seeds after the largest search seed
   TuneConstraints constraints;
+  ConstraintMethod constraint_method = ConstraintMethod::automatic;
 };
 
 /// The SPEC 5 metrics an objective may weigh.

@@ -19,7 +19,27 @@ nlopt::algorithm algorithm_named(const std::string& name, const std::string& fil
   return static_cast<nlopt::algorithm>(a);
 }
 
-bool native_constraints(const std::string& algorithm) { return algorithm == "LN_COBYLA" || algorithm == "GN_ISRES"; }
+/// The algorithms of NLopt 2.7.1 that take inequality constraints themselves.
+bool takes_constraints(const std::string& algorithm) { return algorithm == "LN_COBYLA" || algorithm == "GN_ISRES"; }
+
+bool has_constraints(const io::TuneSpec& spec) {
+  const auto& c = spec.constraints;
+  return c.stability_rho || c.rho_max || c.spectral_radius || c.max_command;
+}
+
+enum class Way { none, native, auglag, penalty };
+
+Way way_for(const io::TuneSpec& spec, const std::string& algorithm) {
+  if (!has_constraints(spec)) return Way::none;
+  switch (spec.constraint_method) {
+    case io::ConstraintMethod::native: return Way::native;
+    case io::ConstraintMethod::auglag: return Way::auglag;
+    case io::ConstraintMethod::penalty: return Way::penalty;
+    case io::ConstraintMethod::automatic: break;
+  }
+  if (takes_constraints(algorithm)) return Way::native;
+  return algorithm[0] == 'L' ? Way::auglag : Way::penalty;
+}
 
 std::string reason(nlopt::result r) {
   switch (r) {
@@ -130,14 +150,26 @@ std::string run_stage(const Objective& J, const std::string& name, const std::ve
   std::vector<double> u = to_unit(J, p0);
   const io::TuneSpec& spec = J.spec();
   const unsigned n = static_cast<unsigned>(u.size());
-  nlopt::opt opt(algorithm_named(name, spec.file, "algorithm"), n);
-  opt.set_lower_bounds(std::vector<double>(n, 0.0));
-  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  const nlopt::algorithm algorithm = algorithm_named(name, spec.file, "algorithm");
+  const Way way = way_for(spec, name);
+  // AUGLAG (Conn, Gould & Toint's augmented Lagrangian, as NLopt implements it) minimises a
+  // sequence of bound-constrained subproblems with `algorithm` as its subsidiary optimiser.
+  nlopt::opt opt(way == Way::auglag ? nlopt::AUGLAG : algorithm, n);
+  auto configure = [&](nlopt::opt& o) {
+    o.set_lower_bounds(std::vector<double>(n, 0.0));
+    o.set_upper_bounds(std::vector<double>(n, 1.0));
+    o.set_xtol_rel(spec.xtol_rel);
+    o.set_ftol_rel(spec.ftol_rel);
+    o.set_initial_step(std::vector<double>(n, 0.125));
+  };
+  configure(opt);
   opt.set_maxeval(static_cast<int>(2 * budget + 2));  // the budget of NEW points is counted by Stage::at
   if (spec.max_seconds) opt.set_maxtime(std::max(seconds_left, 1e-3));
-  opt.set_xtol_rel(spec.xtol_rel);
-  opt.set_ftol_rel(spec.ftol_rel);
-  opt.set_initial_step(std::vector<double>(n, 0.125));
+  if (way == Way::auglag) {
+    nlopt::opt subsidiary(algorithm, n);
+    configure(subsidiary);
+    opt.set_local_optimizer(subsidiary);
+  }
   nlopt::srand(spec.seed);
   Stage stage;
   stage.J = &J;
@@ -149,10 +181,10 @@ std::string run_stage(const Objective& J, const std::string& name, const std::ve
   stage.u0 = u;
   stage.p0 = p0;
   const std::size_t m = J.constraint_names().size();
-  stage.penalty = m > 0 && !native_constraints(name);
+  stage.penalty = way == Way::penalty;
   stage.penalty_weight = penalty_weight;
   opt.set_min_objective(objective_callback, &stage);
-  if (m > 0 && !stage.penalty) opt.add_inequality_mconstraint(constraints_callback, &stage, std::vector<double>(m, 0.0));
+  if (way == Way::native || way == Way::auglag) opt.add_inequality_mconstraint(constraints_callback, &stage, std::vector<double>(m, 0.0));
   double f = 0.0;
   std::string why;
   try {
@@ -180,12 +212,22 @@ void check_algorithms(const io::TuneSpec& spec) {
     if (spec.algorithm[0] != 'G')
       throw io::InputError(spec.file, "local_algorithm", "a polish follows a global (GN_) algorithm; `algorithm` is " + spec.algorithm);
   }
+  if (spec.constraint_method == io::ConstraintMethod::native && has_constraints(spec))
+    for (const std::string* a : {&spec.algorithm, &spec.local_algorithm})
+      if (!a->empty() && !takes_constraints(*a))
+        throw io::InputError(spec.file, "constraint_method",
+                             "\"native\" needs an algorithm that takes constraints (LN_COBYLA, GN_ISRES); " + *a +
+                                 " does not: use \"auglag\" or \"penalty\"");
 }
 
 std::string constraint_handling(const io::TuneSpec& spec, const std::string& algorithm) {
-  const auto& c = spec.constraints;
-  if (!c.stability_rho && !c.rho_max && !c.spectral_radius && !c.max_command) return "none";
-  return native_constraints(algorithm) ? "NLopt inequality constraints" : "penalty";
+  switch (way_for(spec, algorithm)) {
+    case Way::none: return "none";
+    case Way::native: return "NLopt inequality constraints";
+    case Way::auglag: return "NLopt inequality constraints via AUGLAG around " + algorithm;
+    case Way::penalty: break;
+  }
+  return "penalty";
 }
 
 TuneResult tune(const Objective& J, const TunerOptions& options) {

@@ -7,9 +7,10 @@
 /// the same evaluation from a one-point cache (NLopt asks for f and then c at the same u).
 ///
 /// Constraints go to NLopt as inequality constraints where the algorithm handles them
-/// (LN_COBYLA, GN_ISRES), else into the objective as a penalty
+/// (LN_COBYLA, GN_ISRES), through NLopt's AUGLAG around any other local algorithm (LN_BOBYQA,
+/// LN_SBPLX, ...), and into the objective as the penalty
 ///   J + 100 |J(start)| sum_i max(0, g_i)
-/// (continuous, so BOBYQA's model still fits). Either way the answer is the best FEASIBLE
+/// for the other global ones (the tune file's `constraint_method` overrides the choice). Either way the answer is the best FEASIBLE
 /// evaluation seen, whatever NLopt returns. With `local_algorithm` the global stage has two
 /// thirds of max_evals and the polish, from the global stage's best point, the rest.
 /// Stops on the budget (max_evals, max_seconds), the tolerances, or `stop` (Ctrl-C: polled
@@ -46,8 +47,8 @@ struct TunerOptions {
 /// Runs the tune file's algorithm(s) on J. Deterministic for a given file (nlopt::srand(seed)).
 TuneResult tune(const Objective& J, const TunerOptions& options = {});
 
-/// How the constraints of `spec` reach `algorithm`: "none", "NLopt inequality constraints" or
-/// "penalty".
+/// How the constraints of `spec` reach `algorithm`: "none", "NLopt inequality constraints",
+/// "NLopt inequality constraints via AUGLAG around <algorithm>" or "penalty".
 std::string constraint_handling(const io::TuneSpec& spec, const std::string& algorithm);
 
 }  // namespace ofc::tuning

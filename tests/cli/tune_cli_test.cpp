@@ -51,6 +51,34 @@ TEST_F(TuneCli, TunedScenarioRunsAndEveryEvaluationIsARow) {
   EXPECT_EQ(chk.status, 0) << chk.output;  // rho_max >= 0.01 was a constraint
 }
 
+TEST_F(TuneCli, ParetoWritesTheFrontWithTheBaseGainsAndOneScenarioPerPoint) {
+  const std::string tune = write_tune({{"max_evals", 6}});
+  const auto r = test::run_ofc("tune " + tune + " -q --pareto 2 --pareto-weights 1e-4,1e-2 --jobs 2 --out " + path("out/t.json") +
+                               " --evaluations " + path("ev.csv") + " --front " + path("front.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("base gains:"), std::string::npos) << r.output;
+  const std::string front = test::read_text(path("front.csv"));
+  EXPECT_EQ(front.rfind("point,chatter_weight,controller.Kv,controller.Lv,evaluations,", 0), 0u) << front;
+  EXPECT_EQ(std::count(front.begin(), front.end(), '\n'), 1 + 3);  // header, base, two points
+  EXPECT_NE(front.find("\nbase,,"), std::string::npos);
+  for (const auto& [point, weight] : {std::pair{"0", 1e-4}, std::pair{"1", 1e-2}}) {  // the two ends of --pareto-weights
+    const std::size_t at = front.find(std::string("\n") + point + ",");
+    ASSERT_NE(at, std::string::npos) << front;
+    EXPECT_DOUBLE_EQ(std::stod(front.substr(at + 3)), weight) << front;
+  }
+  const std::string ev = test::read_text(path("ev.csv"));
+  EXPECT_EQ(ev.rfind("point,eval,controller.Kv,", 0), 0u);
+  EXPECT_EQ(std::count(ev.begin(), ev.end(), '\n'), 1 + 2 * 6);  // every evaluation of both tunings
+  for (const char* f : {"out/t_0.json", "out/t_1.json"}) {
+    const auto sim = test::run_ofc("simulate " + path(f) + " --csv " + path("s.csv") + " -q");
+    EXPECT_EQ(sim.status, 0) << f << ": " << sim.output;
+  }
+  const auto bad = test::run_ofc("tune " + tune + " -q --pareto 2 --pareto-weights 1e-2,1e-4 --front " + path("f2.csv"));
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--pareto-weights"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(path("f2.csv")));
+}
+
 TEST_F(TuneCli, BadTuneFilesExitTwoNamingTheFileAndKey) {
   struct Case {
     json extra;

@@ -11,6 +11,7 @@
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "tuning/objective.hpp"
+#include "tuning/pareto.hpp"
 #include "tuning/tuner.hpp"
 
 namespace ofc::tuning {
@@ -136,6 +137,89 @@ TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
   EXPECT_EQ(r.constraint_handling, "LN_COBYLA: NLopt inequality constraints");
 }
 
+TEST_F(TuneTest, AuglagAroundBobyqaRespectsAConstraintThatExcludesTheUnconstrainedOptimum) {
+  // The same construction as above, with a local algorithm that takes no constraints itself.
+  const io::TuneSpec free_spec = spec(tune_doc());
+  const Objective J_free(free_spec, 2);
+  const TuneResult free_r = tune(J_free);
+  ASSERT_TRUE(free_r.best);
+  const Evaluation& opt = free_r.evaluations[*free_r.best];
+  double least = HUGE_VAL;
+  for (int i = 0; i < 11; ++i) least = std::min(least, max_command(J_free({kKvLo * std::pow(kKvHi / kKvLo, i / 10.0)})));
+  ASSERT_LT(least, max_command(opt));
+  const double bound = 0.5 * (least + max_command(opt));
+  json t = tune_doc();
+  t["constraints"] = {{"max_command", bound}};
+  t["max_evals"] = 60;
+  const io::TuneSpec s = spec(t);
+  const Objective J(s, 2);
+  const TuneResult r = tune(J);
+  EXPECT_EQ(r.constraint_handling, "LN_BOBYQA: NLopt inequality constraints via AUGLAG around LN_BOBYQA");
+  ASSERT_TRUE(r.best);
+  const Evaluation& e = r.evaluations[*r.best];
+  EXPECT_LE(max_command(e), bound);
+  EXPECT_GE(e.J, opt.J);
+  // Not just feasible: at the constrained optimum within the resolution of a 41-point log grid
+  // (a factor 1.09 in Kv), i.e. within one step of the feasible grid point of least J.
+  double grid_best = HUGE_VAL, kv_grid = 0.0;
+  const double ratio = std::pow(kKvHi / kKvLo, 1.0 / 40);
+  for (int i = 0; i <= 40; ++i) {
+    const double kv = kKvLo * std::pow(ratio, i);
+    const Evaluation g = J({kv});
+    if (g.feasible && g.J < grid_best) grid_best = g.J, kv_grid = kv;
+  }
+  EXPECT_LT(std::abs(std::log(e.p[0] / kv_grid)), std::log(ratio) * 1.0001)
+      << "AUGLAG's Kv " << e.p[0] << " (J " << e.J << "), best feasible grid Kv " << kv_grid << " (J " << grid_best << ")";
+}
+
+TEST(TuneFront, WeightsAreLogSpacedAndDominanceIsPareto) {
+  const std::vector<double> w = front_weights(1e-4, 1e-2, 3);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_DOUBLE_EQ(w[0], 1e-4);
+  EXPECT_NEAR(w[1], 1e-3, 1e-15);
+  EXPECT_NEAR(w[2], 1e-2, 1e-15);
+  EXPECT_EQ(front_weights(2.0, 5.0, 1), std::vector<double>{2.0});
+  // (1,3) (2,2) (3,1) are mutually non-dominated; (3,3) is dominated by (2,2); (2,2) twice: each
+  // equal point dominates neither.
+  const std::vector<bool> on = non_dominated({{1, 3}, {2, 2}, {3, 1}, {3, 3}, {2, 2}});
+  EXPECT_EQ(on, (std::vector<bool>{true, true, true, false, true}));
+}
+
+TEST_F(TuneTest, AFrontTradesErrorForChatterAsTheChatterWeightGrows) {
+  // Weighted-sum scalarisation: if x_a minimises E + w_a c and x_b minimises E + w_b c with
+  // w_a < w_b, adding the two optimality inequalities gives (w_b - w_a)(c(x_b) - c(x_a)) <= 0 and
+  // then E(x_b) >= E(x_a). With weights a decade apart the steps are far larger than the
+  // optimiser's tolerance, so the search-seed metrics must be ordered that way.
+  json t = tune_doc();
+  const io::TuneSpec s = spec(t);
+  const std::deque<FrontPoint> front = tune_front(s, {4e-5, 4e-4, 4e-3});
+  ASSERT_EQ(front.size(), 3u);
+  std::vector<double> E, c;
+  for (const auto& pt : front) {
+    ASSERT_TRUE(pt.result.best);
+    ASSERT_TRUE(pt.holdout);
+    const Evaluation& b = pt.result.evaluations[*pt.result.best];
+    EXPECT_EQ(b.runs.size(), s.seeds.size());
+    EXPECT_EQ(pt.holdout->runs.size(), s.holdout_seeds.size());
+    E.push_back(*error_part(pt.spec, b));
+    c.push_back(*chatter_of(b));
+    EXPECT_EQ(*error_part(pt.spec, b), *b.metrics[2]);  // E = rms_att (weight 1) here
+    EXPECT_NEAR(b.J, E.back() + pt.chatter_weight * c.back(), 1e-12 * b.J);
+  }
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_LT(c[k], c[k - 1]) << "chatter must fall as its weight grows";
+    EXPECT_GT(E[k], E[k - 1]) << "and the error rise";
+  }
+  json no_chatter = tune_doc();
+  no_chatter["objective"]["weights"].erase("chatter");
+  try {
+    tune_front(spec(no_chatter), {1e-4});
+    ADD_FAILURE() << "a front needs a chatter weight";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.key_path(), "objective.weights.chatter");
+  }
+}
+
 TEST_F(TuneTest, EveryEvaluationIsWithinTheBounds) {
   json t = tune_doc();
   t["algorithm"] = "GN_CRS2_LM";
@@ -203,6 +287,12 @@ TEST_F(TuneTest, BadFilesAreErrorsNamingTheKey) {
   t = tune_doc();
   t["parameters"]["controller.Kpp"] = {{"min", 1}, {"max", 2}};  // no start, no base value
   EXPECT_EQ(key_of(t), "parameters.controller.Kpp");
+  t = tune_doc();
+  t["constraints"] = {{"max_command", 10}};
+  t["constraint_method"] = "native";  // BOBYQA takes no constraints
+  EXPECT_EQ(key_of(t), "constraint_method");
+  t["constraint_method"] = "lagrange";
+  EXPECT_EQ(key_of(t), "constraint_method");
 }
 
 TEST(TuneFile, NumberAtPathReadsAGainWrittenAsOneNumberForItsBlocks) {
