@@ -68,7 +68,7 @@ def front_figure(front_csv):
     for r in base:
         ax.plot(float(r["chatter_holdout"]), float(r["error_holdout"]), "*", color="tab:red", markersize=14, label="base gains (the paper's)")
     ax.plot([], [], "o", color="tab:blue", label="tuned point (chatter weight w)")
-    ax.set_xlabel("chatter, held-out seeds (command units per sample)")
+    ax.set_xlabel("chatter on the held-out seeds [N m]: rms change of the command per sample")
     ax.set_ylabel("error E = objective without its chatter term, held-out")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
