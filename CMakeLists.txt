@@ -56,6 +56,11 @@ if(OFC_BUILD_TESTS)
   add_dependencies(ofc_tests ofc)
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # SIGKILL at random moments (scripts/kill_stress.py; the README's figures use --kills 150).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME KillStress COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_stress.py
+           --ofc $<TARGET_FILE:ofc> --kills 15 --seed 1)
+  set_tests_properties(KillStress PROPERTIES TIMEOUT 300)
 endif()
 
 if(OFC_SLURM_TEST)

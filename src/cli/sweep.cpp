@@ -118,6 +118,9 @@ int run_sweep(const SweepOptions& opt) {
   const long mine = io::shard_run_count(header.runs, shard, shards);
 
   if (opt.resume && io::sweep_file_complete(csv, header)) {
+    // A sweep killed between its CSV's rename and its summary's: write the summary again (it
+    // is a function of the CSV, so an existing one gets the same bytes).
+    if (!shards) summarise(csv, summary, sweep.plan().seed_count());
     if (!opt.quiet) std::cout << csv << ": already complete (" << mine << " runs)\n";
     return 0;
   }

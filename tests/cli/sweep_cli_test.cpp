@@ -108,7 +108,10 @@ TEST_F(SweepCli, ResumeAfterKillNineEndsWithTheBytesOfAnUninterruptedSweep) {
   EXPECT_GT(resumed_from_partial, 0);
 }
 
-TEST_F(SweepCli, SigintEndsWithStatus130AndAResumeHint) {
+class SweepSignal : public SweepCli, public ::testing::WithParamInterface<int> {};
+
+TEST_P(SweepSignal, EndsWith128PlusTheSignalAndAResumeHint) {
+  const int sig = GetParam();
   const std::string sweep = write_sweep(8, 3.0);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -122,14 +125,16 @@ TEST_F(SweepCli, SigintEndsWithStatus130AndAResumeHint) {
   while (!fs::exists(path("i.csv.partial")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  kill(pid, SIGINT);
+  kill(pid, sig);
   int st = 0;
   waitpid(pid, &st, 0);
   ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
   EXPECT_FALSE(fs::exists(path("i.csv")));
   EXPECT_NE(test::read_text(path("err.txt")).find("--resume"), std::string::npos) << test::read_text(path("err.txt"));
 }
+
+INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, SweepSignal, ::testing::Values(SIGINT, SIGTERM));
 
 TEST_F(SweepCli, AnInvalidVariedValueExitsTwoNamingItsPathBeforeAnyRun) {
   write_scenario(test::spacecraft_scenario(), "base.json");

@@ -3,7 +3,12 @@
 // tune files exit 2 naming the file and the key.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
@@ -11,6 +16,7 @@
 namespace ofc::cli {
 namespace {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 class TuneCli : public test::CliTest {
@@ -78,6 +84,49 @@ TEST_F(TuneCli, ParetoWritesTheFrontWithTheBaseGainsAndOneScenarioPerPoint) {
   EXPECT_NE(bad.output.find("--pareto-weights"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(path("f2.csv")));
 }
+
+/// SIGINT and SIGTERM stop a tuning after the evaluation under way: 128 + the signal, the
+/// best feasible point so far written and valid, the evaluations CSV complete for what was run.
+class TuneSignal : public TuneCli, public ::testing::WithParamInterface<int> {};
+
+TEST_P(TuneSignal, EndsCleanlyWithTheBestPointSoFar) {
+  const int sig = GetParam();
+  const std::string tune = write_tune({{"max_evals", 400}, {"xtol_rel", 0}, {"ftol_rel", 0}});
+  const std::string out = path("t.json"), ev = path("ev.csv"), log = path("log.txt");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    freopen(log.c_str(), "w", stdout);
+    execl(OFC_BINARY, OFC_BINARY, "tune", tune.c_str(), "-q", "--jobs", "1", "--out", out.c_str(), "--evaluations", ev.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  // Wait for a few evaluations in the CSV's temporary file (streamed line by line).
+  const std::string tmp = ev + ".tmp." + std::to_string(pid);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    if (fs::exists(tmp)) {
+      const std::string t = test::read_text(tmp);
+      if (std::count(t.begin(), t.end(), '\n') >= 4) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, sig);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
+  const std::string printed = test::read_text(log);
+  EXPECT_NE(printed.find("interrupted"), std::string::npos) << printed;
+  const std::string csv = test::read_text(ev);
+  const long lines = std::count(csv.begin(), csv.end(), '\n');
+  EXPECT_GE(lines, 1 + 3);
+  EXPECT_LT(lines, 1 + 400) << "the tuning must stop early";
+  EXPECT_FALSE(fs::exists(tmp));
+  const auto sim = test::run_ofc("simulate " + out + " -q --csv " + path("s.csv"));
+  EXPECT_EQ(sim.status, 0) << sim.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, TuneSignal, ::testing::Values(SIGINT, SIGTERM));
 
 TEST_F(TuneCli, BadTuneFilesExitTwoNamingTheFileAndKey) {
   struct Case {

@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""Kill-safety stress: SIGKILL `ofc simulate`, `ofc sweep` and `ofc tune` at random moments and
+check that no file under a result's final name is ever partial.
+
+    /usr/bin/python3 scripts/kill_stress.py --ofc build/ofc [--kills 120] [--seed 1] [--work DIR]
+
+For each command a reference run gives the complete outputs and the wall time d. Each trial
+first puts, with probability 1/2, a PREVIOUS complete output (of another scenario) under the
+final names, starts the command, sends SIGKILL after a delay drawn uniformly from [0, 1.2 d]
+(seeded: the same --seed draws the same delays), and then checks every final name: absent
+(only when there was no previous file), the previous bytes, or the reference bytes, nothing
+else. After a killed sweep, `ofc sweep --resume` must end with the reference bytes of the CSV and
+its summary. Left-over temporary files (NAME.tmp.PID of the killed process, which cannot remove
+them) are counted, and must not carry a final name. Prints the counts; exit 1 on any violation.
+"""
+import argparse
+import glob
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def spacecraft(t_final, seed=1):
+    return {
+        "name": "stress",
+        "system": {"type": "rigid_body", "inertia": [1.0, 0.63, 0.85]},
+        "controller_model": {"inertia": [1.4, 0.882, 1.19]},
+        "trajectory": {"duration": 2.0, "attitude": [{"start": [1, 0, 0, 0], "axis": [1, 1, 1], "angle": 0.5235987755982988}]},
+        "initial": {"attitude_error": [[-0.0044, -0.0022, -0.0009]]},
+        "controller": {"type": "output_feedback", "Kp": 1600, "Kv": 35, "Lambda_d": 0.01, "Lp": 2400, "Lv": 120, "Lambda_e": 0.01},
+        "sampling": {"period": 0.005},
+        "sensor": {"noise_power": 1e-12, "bits": 12, "range": [-1, 1], "seed": seed},
+        "simulation": {"t_final": t_final, "integrator": "arkode_erk"},
+    }
+
+
+def write(path, obj):
+    with open(path, "w") as f:
+        json.dump(obj, f, indent=2)
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+class Case:
+    """One command: its arguments, its result files, and optionally the resume command."""
+
+    def __init__(self, name, args, outputs, resume=None):
+        self.name, self.args, self.outputs, self.resume = name, args, outputs, resume
+        self.reference, self.previous, self.duration = {}, {}, 0.0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ofc", required=True)
+    ap.add_argument("--kills", type=int, default=120)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--work", help="folder for the files (default: a temporary one, removed)")
+    a = ap.parse_args()
+    ofc = os.path.abspath(a.ofc)
+    work = a.work or tempfile.mkdtemp(prefix="ofc_kill_stress_")
+    os.makedirs(work, exist_ok=True)
+    rng = random.Random(a.seed)
+    W = lambda *p: os.path.join(work, *p)
+
+    write(W("sim.json"), spacecraft(200.0))
+    write(W("sim_prev.json"), spacecraft(4.0, seed=2))
+    write(W("base.json"), spacecraft(3.0))
+    write(W("sweep.json"), {"base": "base.json", "grid": {"controller.Kp": [800, 1600, 3200], "controller.Lv": [60, 120, 240]},
+                            "seeds": [1, 2, 3, 4, 5, 6, 7, 8]})
+    write(W("sweep_prev.json"), {"base": "base.json", "grid": {"controller.Kp": [1000, 2000]}})
+    write(W("tune.json"), {"base": "base.json", "algorithm": "LN_COBYLA", "max_evals": 30,
+                           "parameters": {"controller.Kv": {"min": 10, "max": 80, "log": True},
+                                          "controller.Lv": {"min": 60, "max": 240, "log": True}},
+                           "objective": {"weights": {"rms_att": 1, "chatter": 0.0004}}, "seeds": [1, 2], "holdout_seeds": [3]})
+    write(W("tune_prev.json"), {"base": "base.json", "algorithm": "LN_COBYLA", "max_evals": 3,
+                                "parameters": {"controller.Kv": {"min": 10, "max": 80, "log": True}},
+                                "objective": {"weights": {"rms_att": 1}}, "seeds": [1], "holdout_seeds": [2]})
+
+    cases = [
+        Case("simulate", ["simulate", W("sim.json"), "-q", "--csv", W("sim.csv"), "--metrics", W("sim.metrics.json")],
+             [W("sim.csv"), W("sim.metrics.json")]),
+        Case("sweep", ["sweep", W("sweep.json"), "-q", "--jobs", "2", "--csv", W("sw.csv")], [W("sw.csv"), W("sw.summary.csv")],
+             resume=["sweep", W("sweep.json"), "-q", "--jobs", "2", "--csv", W("sw.csv"), "--resume"]),
+        Case("tune", ["tune", W("tune.json"), "-q", "--jobs", "2", "--out", W("tuned.json"), "--evaluations", W("ev.csv")],
+             [W("tuned.json"), W("ev.csv")]),
+    ]
+    previous_args = {
+        "simulate": ["simulate", W("sim_prev.json"), "-q", "--csv", W("sim.csv"), "--metrics", W("sim.metrics.json")],
+        "sweep": ["sweep", W("sweep_prev.json"), "-q", "--csv", W("sw.csv")],
+        "tune": ["tune", W("tune_prev.json"), "-q", "--out", W("tuned.json"), "--evaluations", W("ev.csv")],
+    }
+
+    def clean(case):
+        for f in case.outputs + [case.outputs[0] + ".partial"]:
+            if os.path.exists(f):
+                os.remove(f)
+
+    for case in cases:  # the previous outputs, then the reference ones with their duration
+        clean(case)
+        subprocess.run([ofc] + previous_args[case.name], check=True, stdout=subprocess.DEVNULL)
+        case.previous = {f: read(f) for f in case.outputs}
+        clean(case)
+        t0 = time.monotonic()
+        subprocess.run([ofc] + case.args, check=True, stdout=subprocess.DEVNULL)
+        case.duration = time.monotonic() - t0
+        case.reference = {f: read(f) for f in case.outputs}
+        if any(case.reference[f] == case.previous[f] for f in case.outputs):
+            sys.exit(f"{case.name}: the previous and the new outputs must differ")
+
+    counts = {c.name: {"kills": 0, "finished_first": 0, "files_checked": 0, "absent": 0, "previous": 0, "complete": 0,
+                       "resumes": 0, "resumes_matched": 0, "stale_tmp": 0} for c in cases}
+    violations = []
+    for trial in range(a.kills):
+        case = cases[trial % len(cases)]
+        c = counts[case.name]
+        clean(case)
+        with_previous = rng.random() < 0.5
+        if with_previous:
+            for f, b in case.previous.items():
+                with open(f, "wb") as out:
+                    out.write(b)
+        delay = rng.uniform(0.0, 1.2 * case.duration)
+        p = subprocess.Popen([ofc] + case.args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        if p.poll() is None:
+            p.send_signal(signal.SIGKILL)
+            c["kills"] += 1
+        else:
+            c["finished_first"] += 1
+        p.wait()
+        for f in case.outputs:
+            c["files_checked"] += 1
+            if not os.path.exists(f):
+                state = "absent" if not with_previous else "VANISHED"
+            else:
+                b = read(f)
+                state = "complete" if b == case.reference[f] else "previous" if with_previous and b == case.previous[f] else "PARTIAL"
+            if state in ("absent", "previous", "complete"):
+                c[state] += 1
+            else:
+                violations.append(f"trial {trial} ({case.name}, kill after {delay:.3f} s): {os.path.basename(f)} is {state}")
+        stale = glob.glob(W("*.tmp.*"))
+        c["stale_tmp"] += len(stale)
+        for s in stale:
+            os.remove(s)
+        if case.resume:
+            c["resumes"] += 1
+            r = subprocess.run([ofc] + case.resume, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            if r.returncode == 0 and all(os.path.exists(f) and read(f) == case.reference[f] for f in case.outputs) \
+                    and not os.path.exists(case.outputs[0] + ".partial"):
+                c["resumes_matched"] += 1
+            else:
+                violations.append(f"trial {trial} ({case.name}, kill after {delay:.3f} s): --resume did not end with the reference bytes"
+                                  f" (status {r.returncode}: {r.stderr.strip()[:200]})")
+
+    total_kills = sum(c["kills"] for c in counts.values())
+    print(f"kill stress: {a.kills} trials, {total_kills} SIGKILLs (seed {a.seed})")
+    for c in cases:
+        n = counts[c.name]
+        print(f"  {c.name:9s} reference {c.duration:.2f} s: {n['kills']} killed, {n['finished_first']} finished before the signal; "
+              f"{n['files_checked']} files checked: {n['absent']} absent, {n['previous']} previous, {n['complete']} complete; "
+              f"{n['stale_tmp']} stale temporary files" + (f"; resumes {n['resumes_matched']}/{n['resumes']} matched" if c.resume else ""))
+    for v in violations:
+        print("VIOLATION:", v)
+    if not a.work:
+        shutil.rmtree(work, ignore_errors=True)
+    sys.exit(1 if violations else 0)
+
+
+if __name__ == "__main__":
+    main()
