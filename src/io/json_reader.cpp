@@ -26,6 +26,11 @@ std::string read_text_file(const std::string& path) {
 
 namespace {
 std::string describe(const json& j) {
+  // A value a sweep or tuner computed can be NaN or infinite, which JSON (and dump()) writes as null.
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    const double v = j.get<double>();
+    return std::isnan(v) ? "NaN (a computed value)" : v > 0 ? "+infinity (a computed value)" : "-infinity (a computed value)";
+  }
   std::string s = j.dump();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;

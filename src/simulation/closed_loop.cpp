@@ -267,6 +267,7 @@ const char* outcome_name(Outcome o) {
     case Outcome::diverged: return "diverged";
     case Outcome::integrator_failure: return "integrator failure";
     case Outcome::singularity: return "singularity";
+    case Outcome::invalid_input: return "invalid input";
   }
   return "?";
 }

@@ -53,6 +53,7 @@ enum class Outcome {
   diverged,            ///< a plant state beyond the divergence limit, or a non-finite command
   integrator_failure,  ///< SUNDIALS returned an error (flag name and time in the text)
   singularity,         ///< the measured J came closer to a singularity than allowed
+  invalid_input,       ///< the run could not start: a non-finite or non-positive gain, a model whose M(q(0)) is not SPD, ... (simulation::run)
 };
 const char* outcome_name(Outcome o);
 

@@ -168,7 +168,40 @@ Setup build_setup(const io::Scenario& sc) {
   return make_setup(p, build_instance(sc, p));
 }
 
+std::string invalid_run_reason(const Problem& p, const Instance& in) {
+  const controllers::Gains& g = in.gains;
+  const std::pair<const char*, const Vec*> gains[] = {{"Kp", &g.Kp}, {"Kv", &g.Kv}, {"Lambda_d", &g.Lambda_d},
+                                                      {"Lp", &g.Lp}, {"Lv", &g.Lv}, {"Lambda_e", &g.Lambda_e}};
+  for (const auto& [name, v] : gains) {
+    const bool observer_gain = name[0] == 'L' && std::string(name) != "Lambda_d";
+    if (observer_gain && !in.controller.output_feedback) continue;  // the passivity law has no observer
+    for (Eigen::Index i = 0; i < v->size(); ++i)
+      if (!(std::isfinite((*v)(i)) && (*v)(i) > 0.0))
+        return std::string("gain ") + name + " entry " + std::to_string(i + 1) + " is " + std::to_string((*v)(i)) + ", expected a finite positive number";
+  }
+  if (!in.s0.allFinite()) return "the initial state is not finite";
+  const LoopOptions& o = in.options;
+  if (!(std::isfinite(o.T) && o.T >= 0.0)) return "sampling period " + std::to_string(o.T) + ", expected a finite number >= 0";
+  if (!(std::isfinite(o.t_final) && o.t_final > 0.0)) return "t_final " + std::to_string(o.t_final) + ", expected a finite positive number";
+  if (!in.controller.output_feedback && in.controller.velocity == controllers::VelocitySource::difference && o.T <= 0.0)
+    return "`difference` velocity needs a sampling period T > 0 (a difference quotient over T = 0)";
+  for (const auto& [who, sys] : {std::pair{"plant", p.plant.get()}, std::pair{"controller model", p.model.get()}}) {
+    auto point = sys->make_point();
+    sys->evaluate_inertia(in.s0.data(), *point);
+    const Eigen::LLT<Mat> llt(point->M);
+    if (!point->M.allFinite() || llt.info() != Eigen::Success)
+      return std::string("the ") + who + "'s inertia matrix M(q(0)) is not finite and positive definite (Property 1)";
+  }
+  return {};
+}
+
 RunResult run(const Problem& problem, const Instance& instance, RowSink* sink) {
+  if (const std::string why = invalid_run_reason(problem, instance); !why.empty()) {
+    RunResult r;
+    r.outcome = Outcome::invalid_input;
+    r.status = "invalid input: " + why;
+    return r;
+  }
   Setup st = make_setup(problem, instance);
   ClosedLoop loop = st.loop();
   loop.sink = sink;

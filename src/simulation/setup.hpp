@@ -60,7 +60,15 @@ Instance build_instance(const io::Scenario& scenario, const Problem& problem);
 Setup make_setup(const Problem& problem, const Instance& instance);
 Setup build_setup(const io::Scenario& scenario);
 
-/// One run of `instance` on `problem`. Rows go to `sink` when given (nothing is stored), else
+/// Why `instance` cannot run on `problem`, or "" when it can: what a sweep's computed value or a
+/// tuner's candidate can produce and a scenario file cannot hold (JSON has no NaN): a gain that
+/// is not a finite positive number, a non-finite initial state, sampling period or final time,
+/// `difference` velocity in continuous time, a plant or controller model whose M at q(0) is not
+/// finite and positive definite (Property 1).
+std::string invalid_run_reason(const Problem& problem, const Instance& instance);
+
+/// One run of `instance` on `problem` (status `invalid input: <reason>` without running when
+/// invalid_run_reason says so). Rows go to `sink` when given (nothing is stored), else
 /// into RunResult::data unless `instance.options.keep_rows` is false (metrics only).
 RunResult run(const Problem& problem, const Instance& instance, RowSink* sink = nullptr);
 

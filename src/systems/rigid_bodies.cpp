@@ -1,5 +1,7 @@
 #include "systems/rigid_bodies.hpp"
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
@@ -14,9 +16,9 @@ RigidBodies::RigidBodies(std::vector<RigidBodyParameters> bodies, bool translati
   layout_ = {translation_ ? 3 * k : 0, k};
   for (const auto& b : bodies_) {
     Eigen::LLT<Matrix3d> llt(b.inertia);
-    if (llt.info() != Eigen::Success || (b.inertia - b.inertia.transpose()).norm() > 1e-12 * b.inertia.norm())
-      throw std::invalid_argument("rigid bodies: inertia must be symmetric positive definite");
-    if (translation_ && !(b.mass > 0.0)) throw std::invalid_argument("rigid bodies: mass must be positive");
+    if (!b.inertia.allFinite() || llt.info() != Eigen::Success || (b.inertia - b.inertia.transpose()).norm() > 1e-12 * b.inertia.norm())
+      throw std::invalid_argument("rigid bodies: inertia must be finite, symmetric and positive definite");
+    if (translation_ && !(b.mass > 0.0 && std::isfinite(b.mass))) throw std::invalid_argument("rigid bodies: mass must be positive");
     inertia_inverse_.push_back(llt.solve(Matrix3d::Identity()));
   }
 }

@@ -137,7 +137,25 @@ io::json Objective::document(const std::vector<double>& p) const {
 io::Scenario Objective::scenario(const io::json& doc) const { return io::parse_scenario(doc, spec_->base_file, &robots_); }
 
 Evaluation Objective::evaluate(const std::vector<double>& p, const std::vector<std::uint64_t>& seeds) const {
-  Evaluation e = run(scenario(document(p)), seeds);
+  Evaluation e;
+  try {
+    e = run(scenario(document(p)), seeds);
+  } catch (const io::InputError& bad) {
+    // A candidate the bounds allow can still make an invalid scenario (a NaN from the optimiser,
+    // a gain combination the scenario rejects): every run of it fails with the reason, J takes
+    // the failure penalty and the point is infeasible; the search goes on.
+    e.runs.assign(seeds.size(), SeedRun{});
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      e.runs[k].seed = seeds[k];
+      e.runs[k].outcome = simulation::Outcome::invalid_input;
+      e.runs[k].status = std::string("invalid input: ") + bad.what();
+    }
+    e.failed = static_cast<long>(seeds.size());
+    e.metrics.assign(io::tune_metric_names().size(), std::nullopt);
+    e.J = kFailurePenalty + static_cast<double>(e.failed);
+    e.constraints.assign(constraint_names_.size(), 1.0);  // violated, as when every run fails
+    e.feasible = false;
+  }
   e.p = p;
   return e;
 }
