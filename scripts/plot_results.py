@@ -12,6 +12,9 @@ The CSV does not say how many of the m = n + 3l error columns are positions. For
 of ofc either n = 0 or n = m / 2 (k translating bodies: n = 3k, l = k; the arm: n = 3, l = 1), so
 it is found from, in order: --positions; tau_* columns (the arm); rms_pos in <name>.metrics.json
 beside the CSV; configs/<name>.json of this repository; otherwise n = 0 (attitude only).
+
+Importable (scripts/report.py): read_csv, position_count, run_figure and comparison_figure
+return data and matplotlib Figures; errors raise PlotError.
 """
 import argparse
 import csv
@@ -28,9 +31,12 @@ import numpy as np  # noqa: E402
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+class PlotError(Exception):
+    """A file that is not what the plot needs (the CLI prints it and exits 2)."""
+
+
 def fail(message):
-    print(f"plot_results.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
+    raise PlotError(message)
 
 
 def read_csv(path):
@@ -87,7 +93,7 @@ def labels(symbol, sub, count, per_body=3):
 
 def panel(ax, t, series, names, ylabel, title, log=False):
     for y, name in zip(series, names):
-        (ax.semilogy if log else ax.plot)(t, np.abs(y) if log else y, lw=0.9, label=name)
+        (ax.semilogy if log else ax.plot)(t, positive(np.abs(y)) if log else y, lw=0.9, label=name)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10, loc="left")
     ax.grid(True, alpha=0.3)
@@ -118,15 +124,21 @@ def run_panels(cols, n):
     return out
 
 
-def plot_run(path, cols, n, out_dir):
+def run_figure(name, cols, n):
+    """The stacked panels of one run (the paper's Figs. 1-2 layout) as a Figure."""
     panels = run_panels(cols, n)
     fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(9, 1.9 * len(panels) + 0.8), squeeze=False)
     for ax, p in zip(axes[:, 0], panels):
         panel(ax, cols["t"], *p)
     axes[-1, 0].set_xlabel("t [s]")
-    name = os.path.splitext(os.path.basename(path))[0]
     fig.suptitle(name)
     fig.tight_layout()
+    return fig
+
+
+def plot_run(path, cols, n, out_dir):
+    name = os.path.splitext(os.path.basename(path))[0]
+    fig = run_figure(name, cols, n)
     target = os.path.join(out_dir, name + ".png")
     fig.savefig(target, dpi=120)
     plt.close(fig)
@@ -137,7 +149,13 @@ def norm(series):
     return np.sqrt(sum(y**2 for y in series))
 
 
-def plot_comparison(runs, out_dir):
+def positive(y):
+    """Values <= 0 (an exact zero, e.g. a norm at t = 0) as NaN: a gap on a log axis, not a warning."""
+    y = np.asarray(y, dtype=float)
+    return np.where(y > 0, y, np.nan)
+
+
+def comparison_figure(runs):
     """runs: (name, cols, n). Error and command norms overlaid, one panel per unit. The legend
     gives each run's chatter: the RMS increment of the actuator command (u, or tau for the arm)
     between logged rows, which is the `chatter` metric when every sample is logged."""
@@ -160,8 +178,8 @@ def plot_comparison(runs, out_dir):
         c = np.array(tau or u)
         chatter = np.sqrt(np.mean(np.sum(np.diff(c, axis=1) ** 2, axis=0))) if c.shape[1] > 1 else 0.0
         if n:
-            ax["pos"].semilogy(t, norm(ed[:n]), lw=0.9, label=name)
-        ax["att"].semilogy(t, norm(ed[n:]), lw=0.9, label=name)
+            ax["pos"].semilogy(t, positive(norm(ed[:n])), lw=0.9, label=name)
+        ax["att"].semilogy(t, positive(norm(ed[n:])), lw=0.9, label=name)
         curves = [("tau", tau)] if tau else ([("force", u[:n])] if n else []) + [("moment", u[n:])]
         for i, (key, series) in enumerate(curves):
             ax[key].plot(t, norm(series), lw=0.8, alpha=0.8, label=f"{name}\nchatter {chatter:.3g}" if i == 0 else name)
@@ -173,6 +191,11 @@ def plot_comparison(runs, out_dir):
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle("comparison: " + " vs ".join(name for name, _, _ in runs))
     fig.tight_layout()
+    return fig
+
+
+def plot_comparison(runs, out_dir):
+    fig = comparison_figure(runs)
     target = os.path.join(out_dir, "compare__" + "__".join(name for name, _, _ in runs) + ".png")
     fig.savefig(target, dpi=120)
     plt.close(fig)
@@ -180,6 +203,14 @@ def plot_comparison(runs, out_dir):
 
 
 def main():
+    try:
+        cli()
+    except PlotError as e:
+        print(f"plot_results.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+def cli():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("csv", nargs="+", help="CSV files written by `ofc simulate`")
     parser.add_argument("--out", default="results/plots", help="output folder (created if missing)")

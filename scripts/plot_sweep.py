@@ -16,9 +16,13 @@ values span more than a decade (--logx / --linx, --logy / --liny to choose).
 
 The first line of the file (`# ofc ... sweep ...`) and any other line starting with '#' is skipped.
 Other varied paths than X (and Y) are pooled with the seeds, with a warning when they vary.
+
+Importable (scripts/report.py): read_sweep, varied_paths and figure(rows, csv, heatmap=(X, Y) or
+vs=X, metric=M) return data and a matplotlib Figure; errors raise PlotError.
 """
 import argparse
 import collections
+import types
 import csv
 import math
 import os
@@ -56,9 +60,12 @@ PATHS = {
 }
 
 
+class PlotError(Exception):
+    """A file that is not what the plot needs (the CLI prints it and exits 2)."""
+
+
 def fail(message):
-    print(f"plot_sweep.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
+    raise PlotError(message)
 
 
 def number(text):
@@ -276,7 +283,34 @@ def vs(rows, args):
     return fig
 
 
+def varied_paths(rows):
+    """The varied scenario paths: the columns between `index` and the first metric."""
+    cols = list(rows[0].keys())
+    out = []
+    for c in cols[1:]:
+        if c in METRICS or c in ("status", "rho_max", "binding"):
+            break
+        out.append(c)
+    return out
+
+
+def figure(rows, csv, heatmap=None, vs=None, metric="chatter", title=None, **flags):
+    """The --heatmap X Y or --vs X plot of `rows` (read_sweep(csv)) as a Figure."""
+    opts = dict(linear=False, logx=False, linx=False, logy=False, liny=False)
+    opts.update(flags)
+    args = types.SimpleNamespace(csv=csv, heatmap=heatmap, vs=vs, metric=metric, title=title, **opts)
+    return globals()["heatmap"](rows, args) if heatmap else globals()["vs"](rows, args)
+
+
 def main():
+    try:
+        cli()
+    except PlotError as e:
+        print(f"plot_sweep.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+def cli():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     p.add_argument("csv", help="ofc sweep CSV")

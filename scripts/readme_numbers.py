@@ -123,33 +123,52 @@ def comparison(run, case, seeds):
     by = {}
     for name, kind, seed, m in results:
         by.setdefault((name, kind), []).append(m)
-    keys = [k for k in ("rms_pos", "max_pos", "rms_att", "max_att", "final_att", "chatter") if k in results[0][3]]
+    s = comparison_summary(by, case)
+    keys = s["keys"]
     print(f"\n{case}: mean over seeds {seeds[0]}-{seeds[-1]} for the noisy sensors (one run for exact sensors)\n")
     print("| controller | sensor | " + " | ".join(keys) + " | chatter min-max | status |")
     print("|---|---|" + "---|" * len(keys) + "---|---|")
-    mean = {}
+    for r in s["rows"]:
+        print(f"| {LABEL[r['name']]} | {LABEL[r['kind']]} | " + " | ".join(fmt(r["mean"][k]) for k in keys) +
+              f" | {fmt(r['chatter_min'])}-{fmt(r['chatter_max'])} | {', '.join(r['statuses'])} |")
+    print()
+    for kind, ratios in s["ratios"]:
+        line = f"- {LABEL[kind]}: chatter baseline / output feedback = {ratios['chatter']:.3g}"
+        for k in ("rms_pos", "rms_att"):
+            if k in ratios:
+                line += f", {k} baseline / output feedback = {ratios[k]:.3g}"
+        print(line)
+    if s["per_seed"] and len(s["per_seed"]) > 1:
+        print(f"- per-seed chatter ratio with the paper's sensor: {min(s['per_seed']):.3g} to {max(s['per_seed']):.3g}")
+
+
+def comparison_summary(by, case):
+    """The comparison tables from metrics: by[(scenario name, sensor kind)] = list of metrics
+    dicts, one per seed in seed order. Returns keys, rows (means over seeds, the chatter range,
+    the statuses), the baseline / output feedback ratios of the means per sensor kind, and the
+    per-seed chatter ratios with the paper's sensor (seeds present for both schemes)."""
+    of, baseline = CASES[case]
+    first = by[(of, SENSOR_KINDS[0])][0]
+    keys = [k for k in ("rms_pos", "max_pos", "rms_att", "max_att", "final_att", "chatter") if k in first]
+    rows, mean = [], {}
     for name in CASES[case]:
         for kind in SENSOR_KINDS:
-            ms = by[(name, kind)]
+            ms = by.get((name, kind))
+            if not ms:
+                continue
             row = {k: statistics.fmean(m[k] for m in ms) for k in keys}
             mean[(name, kind)] = row
             ch = [m["chatter"] for m in ms]
-            statuses = sorted({m["status"] for m in ms})
-            print(f"| {LABEL[name]} | {LABEL[kind]} | " + " | ".join(fmt(row[k]) for k in keys) +
-                  f" | {fmt(min(ch))}-{fmt(max(ch))} | {', '.join(statuses)} |")
-    of, baseline = CASES[case]
-    print()
+            rows.append({"name": name, "kind": kind, "mean": row, "runs": len(ms), "chatter_min": min(ch),
+                         "chatter_max": max(ch), "statuses": sorted({m["status"] for m in ms})})
+    ratios = []
     for kind in SENSOR_KINDS:
-        a, b = mean[(of, kind)], mean[(baseline, kind)]
-        line = f"- {LABEL[kind]}: chatter baseline / output feedback = {b['chatter'] / a['chatter']:.3g}"
-        for k in ("rms_pos", "rms_att"):
-            if k in a:
-                line += f", {k} baseline / output feedback = {b[k] / a[k]:.3g}"
-        print(line)
-    if len(seeds) > 1:
-        ratios = [by[(baseline, "quantised_noisy")][i]["chatter"] / by[(of, "quantised_noisy")][i]["chatter"]
-                  for i in range(len(seeds))]
-        print(f"- per-seed chatter ratio with the paper's sensor: {min(ratios):.3g} to {max(ratios):.3g}")
+        if (of, kind) in mean and (baseline, kind) in mean:
+            a, b = mean[(of, kind)], mean[(baseline, kind)]
+            ratios.append((kind, {k: b[k] / a[k] for k in ("chatter", "rms_pos", "rms_att") if k in a}))
+    qa, qb = by.get((of, "quantised_noisy"), []), by.get((baseline, "quantised_noisy"), [])
+    per_seed = [b["chatter"] / a["chatter"] for a, b in zip(qa, qb)] if len(qa) == len(qb) else []
+    return {"keys": keys, "rows": rows, "ratios": ratios, "per_seed": per_seed}
 
 
 def radius_at(run, doc, name, T):
