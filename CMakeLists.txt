@@ -37,7 +37,15 @@ target_link_libraries(ofc_core PUBLIC
   nlohmann_json::nlohmann_json NLopt::nlopt Threads::Threads)
 
 file(GLOB OFC_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(ofc ${OFC_CLI_SOURCES})
+# ofc::version_string() (src/cli/version.hpp): one generated file, refreshed on every build and
+# rewritten only when the git revision changes (cmake/version_stamp.cmake).
+set(OFC_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(ofc_version_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${OFC_VERSION_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version_stamp.cmake
+  BYPRODUCTS ${OFC_VERSION_CPP} VERBATIM)
+add_executable(ofc ${OFC_CLI_SOURCES} ${OFC_VERSION_CPP})
+add_dependencies(ofc ofc_version_stamp)
 target_compile_options(ofc PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(ofc PRIVATE ofc_core CLI11::CLI11)
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario_edit.hpp"
 #include "simulation/setup.hpp"
@@ -106,6 +107,7 @@ void print_report(const Report& r, std::ostream& o) {
 json to_json(const Report& r) {
   json j;
   j["scenario"] = r.scenario.name;
+  j["ofc_version"] = version_string();
   j["rho"] = r.conditions.rho;
   j["rho_max"] = r.rho_max.exists ? json(r.rho_max.rho) : json(nullptr);
   j["binding"] = stability::condition_name(r.rho_max.binding);

@@ -2,12 +2,14 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/version.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "ofc " + ofc::version_string(), "Print the version (and the git revision it was built from) and exit");
   ofc::cli::SimulateOptions simulate;
   ofc::cli::add_simulate(app, simulate);
   ofc::cli::CheckOptions check;

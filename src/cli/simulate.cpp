@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/version.hpp"
 #include "io/csv_stream.hpp"
 #include "io/output_file.hpp"
 #include "simulation/setup.hpp"
@@ -31,6 +32,7 @@ nlohmann::json metrics_json(const simulation::RunResult& r) {
   j["final_att"] = m.final_att;
   j["chatter"] = m.chatter;
   j["status"] = r.status;
+  j["ofc_version"] = version_string();  // provenance: which ofc wrote these numbers
   return j;
 }
 }  // namespace

@@ -12,6 +12,7 @@
 #include "campaign/summary.hpp"
 #include "campaign/sweep.hpp"
 #include "cli/commands.hpp"
+#include "cli/version.hpp"
 #include "cli/interrupt.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
@@ -104,7 +105,8 @@ int run_sweep(const SweepOptions& opt) {
   sweep.validate();  // every run's scenario, before any run starts
 
   io::SweepFileHeader header;
-  header.version = OFC_VERSION;
+  header.version = version_number();
+  header.revision = version_revision();
   header.fingerprint = spec.fingerprint + (opt.check ? "c" : "");
   header.runs = sweep.plan().run_count();
   header.per_point = sweep.plan().seed_count();

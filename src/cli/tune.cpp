@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "io/scenario_edit.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
 #include "tuning/tuner.hpp"
@@ -72,7 +73,7 @@ io::json tuned_document(const tuning::Objective& J, const tuning::Evaluation& be
   std::ostringstream d;
   d << "ofc tune " << J.spec().file << ": " << J.spec().algorithm << (J.spec().local_algorithm.empty() ? "" : " + " + J.spec().local_algorithm)
     << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << num(best.J) << " on " << J.spec().seeds.size()
-    << " search seeds";
+    << " search seeds (ofc " << version_string() << ")";  // provenance in the one free-text key the scenario reader accepts
   doc["description"] = d.str();
   // Robot files are named relative to the scenario file: re-anchor them at the output folder.
   const io::Scenario sc = io::parse_scenario(doc, J.spec().base_file);
@@ -129,7 +130,7 @@ int run_tune(const TuneOptions& opt) {
 
   const auto cols = csv_columns(J);
   io::write_atomically(evals, [&](std::ostream& o) {
-    o << io::csv_line(cols);
+    o << "# ofc " << version_string() << " tune " << spec.file << "\n" << io::csv_line(cols);
     for (std::size_t k = 0; k < r.evaluations.size(); ++k) o << io::csv_line(csv_fields(k, r.evaluations[k]));
   });
   std::cout << "stopped: " << r.stop_reason << " after " << r.evaluations.size() << " evaluations in " << short_num(r.seconds)

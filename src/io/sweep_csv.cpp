@@ -13,10 +13,16 @@ namespace ofc::io {
 
 namespace fs = std::filesystem;
 
-std::string SweepFileHeader::first_line() const {
+std::string SweepFileHeader::identity_line() const {
   std::string s = "# ofc " + version + " sweep " + fingerprint + " runs " + std::to_string(runs) + " per_point " + std::to_string(per_point);
   if (shards > 0) s += " shard " + std::to_string(shard) + "/" + std::to_string(shards);
   return s + "\n";
+}
+
+std::string SweepFileHeader::first_line() const {
+  std::string s = identity_line();
+  if (!revision.empty()) s.insert(s.size() - 1, " git " + revision);
+  return s;
 }
 
 std::string SweepFileHeader::header_row() const { return csv_line(columns); }
@@ -96,13 +102,17 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
   is >> hash >> ofc >> h.version >> sweep >> h.fingerprint >> runs_word >> h.runs >> per_word >> h.per_point;
   if (hash != "#" || ofc != "ofc" || sweep != "sweep" || runs_word != "runs" || per_word != "per_point" || !is)
     throw InputError(path, "line 1", "expected `# ofc VERSION sweep FINGERPRINT runs M per_point S [shard K/N]` (not an ofc sweep file)");
-  std::string shard_word, kn;
-  if (is >> shard_word >> kn) {
-    const std::size_t slash = kn.find('/');
-    if (shard_word != "shard" || slash == std::string::npos)
-      throw InputError(path, "line 1", "expected ` shard K/N` after the run count");
-    h.shard = std::stoi(kn.substr(0, slash));
-    h.shards = std::stoi(kn.substr(slash + 1));
+  std::string word, value;
+  if (is >> word >> value && word == "shard") {
+    const std::size_t slash = value.find('/');
+    if (slash == std::string::npos) throw InputError(path, "line 1", "expected ` shard K/N` after the run count");
+    h.shard = std::stoi(value.substr(0, slash));
+    h.shards = std::stoi(value.substr(slash + 1));
+    if (!(is >> word >> value)) return h;
+  }
+  if (!word.empty()) {
+    if (word != "git" || value.empty()) throw InputError(path, "line 1", "expected ` shard K/N` or ` git REVISION` after the run count");
+    h.revision = value;
   }
   return h;
 }
@@ -119,8 +129,15 @@ SweepJournal::SweepJournal(const std::string& final_path, const SweepFileHeader&
     LineReader r(partial_);
     std::string line;
     bool complete = false;
-    if (r.next(line, complete) && complete && line + "\n" == want1 && r.next(line, complete) && complete && line + "\n" == want2) {
-      keep_bytes = want1.size() + want2.size();
+    std::string first;
+    bool same = r.next(first, complete) && complete;
+    try {
+      same = same && parse_first_line(partial_, first).identity_line() == header.identity_line();
+    } catch (const InputError&) {
+      same = false;
+    }
+    if (same && r.next(line, complete) && complete && line + "\n" == want2) {
+      keep_bytes = first.size() + 1 + want2.size();
       for (;;) {
         if (!r.next(line, complete) || !complete) break;
         if (parse_index(line) != shard_run_index(kept_, header.shard, header.shards)) break;
@@ -191,7 +208,7 @@ bool sweep_file_complete(const std::string& path, const SweepFileHeader& header)
   try {
     long rows = 0;
     const SweepFileHeader h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string&) { ++rows; });
-    return h.first_line() == header.first_line() && h.header_row() == header.header_row() &&
+    return h.identity_line() == header.identity_line() && h.header_row() == header.header_row() &&
            rows == shard_run_count(header.runs, header.shard, header.shards);
   } catch (const InputError&) {
     return false;

@@ -2,11 +2,13 @@
 /// The sweep CSV (one row per run, in run-index order) and its in-progress journal.
 ///
 /// File layout: a first line `# ofc VERSION sweep FINGERPRINT runs M per_point S` (shards add
-/// ` shard K/N`), then the header row, then one row per run. While a sweep runs, its rows
+/// ` shard K/N`; a build from a git checkout ends it with ` git REVISION`), then the header row, then one row per run. While a sweep runs, its rows
 /// stream into FILE.partial (flushed row by row); only a complete sweep is renamed to FILE, so
 /// FILE is either the previous file or the complete new one. A partial file whose last line was
 /// cut by a kill is resumed from its last complete row. The fingerprint says which sweep (sweep
-/// and base documents) a file is of: resume and merge refuse a file of another sweep.
+/// and base documents) a file is of: resume and merge refuse a file of another sweep. The
+/// revision is provenance only: a file started by another build of the same VERSION resumes and
+/// merges (and keeps the first line, so the revision that started it), another VERSION does not.
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -16,12 +18,15 @@ namespace ofc::io {
 
 struct SweepFileHeader {
   std::string version;
+  std::string revision;  ///< git revision of the ofc that wrote the first line; empty: none
   std::string fingerprint;
   long runs = 0;
   long per_point = 1;         ///< runs per parameter set (the seeds)
   int shard = 0, shards = 0;  ///< 1-based K of N; 0: the whole sweep
   std::vector<std::string> columns;
   std::string first_line() const;
+  /// first_line() without the revision: what resume compares.
+  std::string identity_line() const;
   std::string header_row() const;
 };
 

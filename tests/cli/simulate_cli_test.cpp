@@ -46,7 +46,8 @@ TEST_F(SimulateCli, CsvHasTheColumnsOfSpec5AndMetricsFile) {
   for (const char* k : {"rms_att", "max_att", "final_att", "chatter", "status"}) EXPECT_TRUE(m.contains(k)) << k;
   EXPECT_EQ(m["status"], "ok");
   for (const char* k : {"rms_pos", "max_pos", "final_pos"}) EXPECT_FALSE(m.contains(k)) << k;  // n = 0
-  EXPECT_EQ(m.size(), 5u);  // nothing else
+  EXPECT_TRUE(m.contains("ofc_version"));  // provenance (tests/cli/version_cli_test.cpp checks its value)
+  EXPECT_EQ(m.size(), 6u);  // nothing else
 }
 
 /// A CSV written by `ofc simulate`: header names and rows of numbers (shortest round-trip text,

@@ -43,8 +43,9 @@ TEST_F(TuneCli, TunedScenarioRunsAndEveryEvaluationIsARow) {
   EXPECT_GE(kv, 10.0);
   EXPECT_LE(kv, 80.0);
   const std::string csv = test::read_text(path("ev.csv"));
-  EXPECT_EQ(csv.rfind("eval,controller.Kv,controller.Lv,rms_pos,max_pos,rms_att,", 0), 0u) << csv;
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 12);  // header + max_evals
+  EXPECT_EQ(csv.rfind("# ofc " OFC_VERSION, 0), 0u) << csv;  // provenance comment line, then the header row
+  EXPECT_EQ(csv.find("\neval,controller.Kv,controller.Lv,rms_pos,max_pos,rms_att,"), csv.find('\n')) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 12);  // comment + header + max_evals
   const auto sim = test::run_ofc("simulate " + path("out/tuned.json") + " --csv " + path("t.csv") + " -q");
   EXPECT_EQ(sim.status, 0) << sim.output;
   const auto chk = test::run_ofc("check " + path("out/tuned.json"));
