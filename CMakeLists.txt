@@ -64,6 +64,14 @@ if(OFC_BUILD_TESTS)
   add_dependencies(ofc_tests ofc)
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # scripts/report.py opened in headless Chromium (tests/report/report_browser_test.py); Debian's
+  # python3 with matplotlib, jinja2 and selenium. Skipped (77) only when no browser can start.
+  find_program(OFC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(OFC_SYSTEM_PYTHON)
+    add_test(NAME ReportBrowser COMMAND ${OFC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/report_browser_test.py
+             --ofc $<TARGET_FILE:ofc> --source ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(ReportBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endif()
 endif()
 
 if(OFC_SLURM_TEST)

@@ -13,6 +13,9 @@ packages=(
   libgtest-dev           # GoogleTest
   libbenchmark-dev       # Google Benchmark
   python3-matplotlib     # plots (scripts/plot_results.py, scripts/plot_sweep.py)
+  python3-jinja2         # the HTML report's page (scripts/report.py)
+  chromium chromium-driver python3-selenium  # the report's headless-browser test (tests/report/)
+  git                    # the revision `ofc --version` prints (cmake/version_stamp.cmake)
   parallel               # GNU parallel: the shard test runs sweep shards as separate processes
   time                   # /usr/bin/time -v: peak memory of a sweep (scripts/sweep_memory.sh)
 )

@@ -173,20 +173,27 @@ def comparison_figure(runs):
             rows["moment"] = (r"$\|m\|$ [N m]", "command norm: moment")
     fig, axes = plt.subplots(len(rows), 1, sharex=True, figsize=(9, 2.4 * len(rows) + 0.8), squeeze=False)
     ax = dict(zip(rows, axes[:, 0]))
-    for name, cols, n in runs:
+    for i_run, (name, cols, n) in enumerate(runs):
+        z = 2 + len(runs) - i_run  # the first run (output feedback, the quieter one) on top, not hidden
         t, ed, u, tau = cols["t"], group(cols, "ed_"), group(cols, "u_"), group(cols, "tau_")
         c = np.array(tau or u)
         chatter = np.sqrt(np.mean(np.sum(np.diff(c, axis=1) ** 2, axis=0))) if c.shape[1] > 1 else 0.0
         if n:
-            ax["pos"].semilogy(t, positive(norm(ed[:n])), lw=0.9, label=name)
-        ax["att"].semilogy(t, positive(norm(ed[n:])), lw=0.9, label=name)
+            ax["pos"].semilogy(t, positive(norm(ed[:n])), lw=0.9, label=name, zorder=z)
+        ax["att"].semilogy(t, positive(norm(ed[n:])), lw=0.9, label=name, zorder=z)
         curves = [("tau", tau)] if tau else ([("force", u[:n])] if n else []) + [("moment", u[n:])]
         for i, (key, series) in enumerate(curves):
-            ax[key].plot(t, norm(series), lw=0.8, alpha=0.8, label=f"{name}\nchatter {chatter:.3g}" if i == 0 else name)
+            ax[key].plot(t, norm(series), lw=0.8, alpha=0.8, zorder=z, label=f"{name}\nchatter {chatter:.3g}" if i == 0 else name)
     for key, a in ax.items():
+        if key in ("pos", "att"):
+            # An error that starts at (nearly) zero (the arm) would stretch the log axis over 10
+            # decades and flatten the run: show 5 decades below the largest value.
+            lo, hi = a.get_ylim()
+            a.set_ylim(max(lo, hi * 1e-5), hi)
         a.set_ylabel(rows[key][0])
         a.set_title(rows[key][1], fontsize=10, loc="left")
-        a.grid(True, alpha=0.3, which="both")
+        a.grid(True, alpha=0.3, which="major")
+        a.grid(True, alpha=0.08, which="minor")
         a.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle("comparison: " + " vs ".join(name for name, _, _ in runs))

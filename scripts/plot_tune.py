@@ -41,7 +41,8 @@ def convergence_figure(rows):
         best.append(b if b < math.inf else float("nan"))
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.semilogy([x for x, f in zip(k, feasible) if f], [j for j, f in zip(J, feasible) if f], ".", color="0.6", label="feasible evaluation")
-    ax.semilogy([x for x, f in zip(k, feasible) if not f], [j for j, f in zip(J, feasible) if not f], "x", color="tab:red", label="infeasible")
+    if not all(feasible):
+        ax.semilogy([x for x, f in zip(k, feasible) if not f], [j for j, f in zip(J, feasible) if not f], "x", color="tab:red", label="infeasible")
     ax.semilogy(k, best, "-", color="tab:blue", label="best feasible so far")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("J (objective, log scale)")

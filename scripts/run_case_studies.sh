@@ -2,7 +2,7 @@
 # README, command 1: installs what ofc needs, builds it, and runs the paper's case studies
 # (Sec. IV.A spacecraft, Sec. IV.B manipulator) and a small campaign into results/: time
 # histories (CSV), metrics (JSON), the sensor comparison over seeds 1-8, the stability check,
-# a gain sweep with its summary, and plots.
+# a gain sweep with its summary, plots, and results/report.html holding all of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -27,4 +27,6 @@ if [ -f scripts/plot_sweep.py ]; then
 fi
 /usr/bin/python3 scripts/plot_results.py results/spacecraft_output_feedback.csv results/spacecraft_passivity_filter.csv --out results/plots || status=1
 /usr/bin/python3 scripts/plot_results.py results/manipulator_output_feedback.csv results/manipulator_passivity_difference.csv --out results/plots || status=1
+# Everything above in one self-contained HTML file (README, "Report"); prints its path.
+/usr/bin/python3 scripts/report.py results --out results/report.html --ofc build/ofc || status=1
 exit $status

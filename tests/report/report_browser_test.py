@@ -1,0 +1,248 @@
+#!/usr/bin/env python3
+"""ctest ReportBrowser: scripts/report.py on a results folder that `ofc` writes here (two short
+spacecraft runs, their check, a sensor comparison over two seeds, a 2 x 2 x 2 and a 3 x 2
+sweep), opened in headless Chromium through Selenium. Asserts:
+  - the page loads with no console message of level SEVERE (an error);
+  - every <img> decoded with a non-zero natural size, every <svg> has a non-zero box, and there
+    are as many figures as the folder calls for (2 runs + their comparison + 2 heat maps + 1
+    seed-spread plot);
+  - every number of a metrics or check table, read back from the rendered DOM, equals the value in
+    the JSON file it came from to the printed 4 significant digits, and every metric of every
+    metrics file is shown;
+  - the comparison table's means and ratios equal means over the metrics files computed here;
+  - the parts without files (tune, region, margins) are listed as missing.
+Exit 77 (ctest SKIP_RETURN_CODE) with a message only when no browser can start.
+
+    /usr/bin/python3 tests/report/report_browser_test.py --ofc BUILD/ofc --source SOURCE_DIR
+"""
+import argparse
+import copy
+import glob
+import json
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+SCHEMES = ("spacecraft_output_feedback", "spacecraft_passivity_filter")
+failures = []
+
+
+def check(ok, message):
+    if not ok:
+        failures.append(message)
+        print("FAIL:", message)
+
+
+def same_to_4_digits(shown, value):
+    """`shown` is `value` printed with 4 significant digits: at most half a unit of the 4th digit off."""
+    try:
+        s = float(shown)
+    except ValueError:
+        return False
+    if value == 0:
+        return s == 0
+    half_unit = 0.5 * 10 ** (math.floor(math.log10(abs(value))) - 3)
+    return abs(s - value) <= half_unit * (1 + 1e-9)
+
+
+def run(cmd):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 1):  # 1: check's negative answer or a failed run, still a result
+        sys.exit(f"{' '.join(cmd)}: exit {r.returncode}: {r.stderr}")
+    return r
+
+
+def make_results(ofc, source, results):
+    os.makedirs(os.path.join(results, "comparison"))
+    os.makedirs(os.path.join(results, "sweeps"))
+    docs = {}
+    for name in SCHEMES:
+        with open(os.path.join(source, "configs", name + ".json")) as f:
+            doc = json.load(f)
+        doc["simulation"]["t_final"] = 0.5  # short: the report, not the controller, is under test
+        docs[name] = doc
+        path = os.path.join(results, name + ".json")
+        with open(path, "w") as f:
+            json.dump(doc, f, indent=2)
+        run([ofc, "simulate", path, "-q", "--csv", os.path.join(results, name + ".csv"),
+             "--metrics", os.path.join(results, name + ".metrics.json")])
+    run([ofc, "check", os.path.join(results, SCHEMES[0] + ".json"), "--json", os.path.join(results, SCHEMES[0] + ".check.json")])
+    # The comparison's file naming (scripts/readme_numbers.py): <name>__<sensor>__seed<k>.
+    for name, doc in docs.items():
+        for kind, seeds in (("quantised_noisy", (1, 2)), ("noise_only", (1, 2)), ("exact", (1,))):
+            for seed in seeds:
+                v = copy.deepcopy(doc)
+                if kind == "exact":
+                    v.pop("sensor")
+                else:
+                    if kind == "noise_only":
+                        v["sensor"] = {k: x for k, x in v["sensor"].items() if k not in ("bits", "range")}
+                    v["sensor"]["seed"] = seed
+                stem = os.path.join(results, "comparison", f"{name}__{kind}__seed{seed}")
+                v["name"] = os.path.basename(stem)
+                with open(stem + ".json", "w") as f:
+                    json.dump(v, f)
+                run([ofc, "simulate", stem + ".json", "-q", "--csv", stem + ".csv", "--metrics", stem + ".metrics.json"])
+    base = copy.deepcopy(docs[SCHEMES[0]])
+    base["simulation"]["t_final"] = 0.3
+    with open(os.path.join(results, "sweeps", "base.json"), "w") as f:
+        json.dump(base, f)
+    sweep = {"base": "base.json", "grid": {"controller.Kp": [800, 1600], "controller.Lv.attitude": [60, 120]}, "seeds": [1, 2]}
+    with open(os.path.join(results, "sweeps", "tiny_sweep.json"), "w") as f:
+        json.dump(sweep, f)
+    run([ofc, "sweep", os.path.join(results, "sweeps", "tiny_sweep.json"), "-q", "--jobs", "2",
+         "--csv", os.path.join(results, "sweeps", "tiny_sweep.csv")])
+    sweep = {"base": "base.json", "grid": {"controller.Kp": [800, 1600, 3200]}, "seeds": [1, 2]}
+    with open(os.path.join(results, "sweeps", "tiny_line.json"), "w") as f:
+        json.dump(sweep, f)
+    run([ofc, "sweep", os.path.join(results, "sweeps", "tiny_line.json"), "-q", "--jobs", "2",
+         "--csv", os.path.join(results, "sweeps", "tiny_line.csv")])
+
+
+def start_browser():
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+    except ImportError as e:
+        return None, f"python3-selenium is missing ({e})"
+    opts = webdriver.ChromeOptions()
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1280,900"):
+        opts.add_argument(a)
+    for b in ("/usr/bin/chromium", shutil.which("chromium") or "", shutil.which("chromium-browser") or ""):
+        if b and os.path.exists(b):
+            opts.binary_location = b
+            break
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver_path = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+    try:
+        return webdriver.Chrome(service=Service(driver_path), options=opts), ""
+    except Exception as e:  # no browser, no driver, or it cannot start here
+        return None, f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+
+
+def dig(doc, dotted):
+    for part in dotted.split("."):
+        doc = doc[part]
+    return doc
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ofc", required=True)
+    ap.add_argument("--source", required=True)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="ofc_report_test_")
+    try:
+        results = os.path.join(tmp, "results")
+        make_results(a.ofc, a.source, results)
+        page = os.path.join(tmp, "report.html")
+        r = subprocess.run([sys.executable, os.path.join(a.source, "scripts", "report.py"), results, "--out", page, "--ofc", a.ofc],
+                           capture_output=True, text=True)
+        check(r.returncode == 0 and r.stdout.strip() == page, f"report.py: exit {r.returncode}, stdout {r.stdout!r}, stderr {r.stderr}")
+        if r.returncode != 0:
+            return 1
+        html = open(page, encoding="utf-8").read()
+        check("<script" not in html.lower(), "the report holds a script")
+        check("http://" not in html and "https://" not in html, "the report names a network address")
+
+        driver, why = start_browser()
+        if driver is None:
+            print(f"SKIP: no headless browser can start ({why}); install chromium, chromium-driver and python3-selenium "
+                  "(scripts/install_deps.sh)")
+            return 77
+        try:
+            driver.set_page_load_timeout(30)
+            driver.get("file://" + page)
+            state = driver.execute_script("return document.readyState")
+            check(state == "complete", f"document.readyState {state}")
+            logs = driver.get_log("browser")
+            errors = [l for l in logs if l.get("level") == "SEVERE"]
+            check(not errors, f"console errors: {errors}")
+
+            # decode() rejects for an image that does not decode in full (naturalWidth alone comes
+            # from the PNG header and is non-zero even for a truncated file).
+            driver.set_script_timeout(30)
+            imgs = driver.execute_async_script(
+                "const done = arguments[arguments.length - 1];"
+                "Promise.allSettled(Array.from(document.images).map(i => i.decode())).then(rs => done("
+                "Array.from(document.images).map((i, k) => [i.alt, i.complete && rs[k].status === 'fulfilled' && opaque(i), i.naturalWidth, i.naturalHeight])));"
+                # A truncated PNG still decodes, its missing rows transparent: every matplotlib
+                # figure has an opaque background, so its last row must be opaque.
+                "function opaque(i) { const c = document.createElement('canvas'); c.width = i.naturalWidth; c.height = i.naturalHeight;"
+                " const g = c.getContext('2d'); g.drawImage(i, 0, 0); const d = g.getImageData(0, c.height - 1, c.width, 1).data;"
+                " for (let k = 3; k < d.length; k += 4) if (d[k] !== 255) return false; return c.width > 0; }")
+            svgs = driver.execute_script(
+                "return Array.from(document.querySelectorAll('svg')).map(s => { const b = s.getBoundingClientRect(); return [b.width, b.height]; });")
+            check(len(imgs) + len(svgs) == 6, f"expected 6 figures (2 runs, 1 comparison, 2 heat maps, 1 seed spread), found {len(imgs)} img + {len(svgs)} svg")
+            for alt, complete, w, h in imgs:
+                check(complete and w > 0 and h > 0, f"figure '{alt}' not decoded in full (decode() and an opaque last row): {complete}, {w} x {h}")
+            for w, h in svgs:
+                check(w > 0 and h > 0, f"an svg of size {w} x {h}")
+
+            cells = driver.execute_script(
+                "return Array.from(document.querySelectorAll('[data-src]')).map(e => [e.dataset.src, e.textContent.trim()]);")
+            shown = set()
+            for src, text in cells:
+                f, key = src.split("#", 1)
+                with open(os.path.join(results, f)) as fh:
+                    value = dig(json.load(fh), key)
+                shown.add((f, key))
+                if isinstance(value, bool):
+                    check(text == ("yes" if value else "no"), f"{src}: shown {text!r}, file {value!r}")
+                elif isinstance(value, str):
+                    check(text == value, f"{src}: shown {text!r}, file {value!r}")
+                elif value is None:
+                    check(text.startswith("none"), f"{src}: shown {text!r} for null")
+                else:
+                    check(same_to_4_digits(text, value), f"{src}: shown {text!r}, file {value!r}")
+            for m in glob.glob(os.path.join(results, "*.metrics.json")):
+                f = os.path.relpath(m, results)
+                for key in json.load(open(m)):
+                    if key != "ofc_version":
+                        check((f, key) in shown, f"{f}#{key} is not in the report")
+            check(("spacecraft_output_feedback.check.json", "B12.lhs") in shown, "the check table is not in the report")
+
+            # The comparison: means over the seeds' files, computed here.
+            rows = driver.execute_script(
+                "return Array.from(document.querySelectorAll('table.comparison tr[data-kind]')).map(r => "
+                "[r.dataset.scenario, r.dataset.kind, Array.from(r.querySelectorAll('[data-mean]')).map(c => [c.dataset.mean, c.textContent.trim()])]);")
+            check(len(rows) == 6, f"expected 6 comparison rows (2 schemes x 3 sensors), found {len(rows)}")
+            means = {}
+            for scen, kind, vals in rows:
+                files = sorted(glob.glob(os.path.join(results, "comparison", f"{scen}__{kind}__seed*.metrics.json")))
+                ms = [json.load(open(p)) for p in files]
+                check(len(ms) == (1 if kind == "exact" else 2), f"{scen} {kind}: {len(ms)} files")
+                for key, text in vals:
+                    mean = statistics.fmean(m[key] for m in ms)
+                    means[(scen, kind, key)] = mean
+                    check(same_to_4_digits(text, mean), f"comparison {scen} {kind} {key}: shown {text!r}, mean of files {mean!r}")
+            ratios = driver.execute_script(
+                "return Array.from(document.querySelectorAll('table.ratios tr[data-kind]')).map(r => "
+                "[r.dataset.kind, Array.from(r.querySelectorAll('[data-ratio]')).map(c => [c.dataset.ratio, c.textContent.trim()])]);")
+            check(len(ratios) == 3, f"expected 3 ratio rows, found {len(ratios)}")
+            for kind, vals in ratios:
+                check(any(k == "chatter" for k, _ in vals), f"no chatter ratio for {kind}")
+                for key, text in vals:
+                    want = means[(SCHEMES[1], kind, key)] / means[(SCHEMES[0], kind, key)]
+                    check(same_to_4_digits(text, want), f"ratio {kind} {key}: shown {text!r}, from files {want!r}")
+
+            missing = driver.execute_script("return document.getElementById('missing').textContent;")
+            for part in ("tuning", "region", "margins"):
+                check(part in missing, f"'{part}' is not listed as missing: {missing!r}")
+            version = subprocess.run([a.ofc, "--version"], capture_output=True, text=True).stdout.strip()
+            body = driver.execute_script("return document.body.textContent;")
+            check(version.startswith("ofc ") and version in body and version[len("ofc "):] in body, f"the report does not record {version!r}")
+        finally:
+            driver.quit()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print("ok" if not failures else f"{len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
