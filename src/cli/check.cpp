@@ -145,7 +145,7 @@ json synthesised_document(const io::Scenario& sc, const stability::Synthesis& sy
   doc["name"] = sc.name + "_synthesized";
   std::ostringstream d;
   d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
-    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3];
+    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3] << " (ofc " << version_string() << ")";
   doc["description"] = d.str();
   io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   return doc;

@@ -1,8 +1,8 @@
 // `ofc --version` and the provenance every result file records: the printed version is the CMake
 // project version (OFC_VERSION, passed by CMake as a definition, not read from ofc), the revision
-// is the checkout's HEAD as git itself reports it, and simulate's metrics, check's JSON and the
-// sweep CSV carry the same string. A sweep started by another build of the same version resumes;
-// one of another version does not.
+// is the checkout's HEAD as git itself reports it; simulate's metrics, check's JSON and the sweep
+// CSV carry the same string, and a synthesised scenario's description ends with it. A sweep
+// started by another build of the same version resumes; one of another version does not.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -75,6 +75,13 @@ TEST_F(VersionCli, MetricsCheckAndSweepFilesRecordThePrintedVersion) {
   r = test::run_ofc("check " + s + " --json " + path("c.json"));
   ASSERT_NE(r.status, 2) << r.output;  // 0 or 1: the conditions' answer, a report either way
   EXPECT_EQ(read_json("c.json")["ofc_version"], v);
+  // A written scenario must stay valid input (unknown keys are errors): the version goes into its description.
+  r = test::run_ofc("check " + s + " --synthesize --rho 0.5 --out " + path("syn.json"));
+  ASSERT_NE(r.status, 2) << r.output;
+  const std::string d = read_json("syn.json")["description"];
+  const std::string want = "(ofc " + v + ")";
+  ASSERT_GE(d.size(), want.size()) << d;
+  EXPECT_EQ(d.substr(d.size() - want.size()), want) << d;
 
   write_scenario(sc, "base.json");
   test::write_text(path("sweep.json"), R"({"base": "base.json", "grid": {"controller.Kp": [800, 1600]}, "seeds": [1]})");
