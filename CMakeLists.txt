@@ -37,7 +37,15 @@ target_link_libraries(ofc_core PUBLIC
   nlohmann_json::nlohmann_json NLopt::nlopt Threads::Threads)
 
 file(GLOB OFC_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(ofc ${OFC_CLI_SOURCES})
+# ofc::version_string() (src/cli/version.hpp): one generated file, refreshed on every build and
+# rewritten only when the git revision changes (cmake/version_stamp.cmake).
+set(OFC_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(ofc_version_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${OFC_VERSION_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version_stamp.cmake
+  BYPRODUCTS ${OFC_VERSION_CPP} VERBATIM)
+add_executable(ofc ${OFC_CLI_SOURCES} ${OFC_VERSION_CPP})
+add_dependencies(ofc ofc_version_stamp)
 target_compile_options(ofc PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(ofc PRIVATE ofc_core CLI11::CLI11)
 
@@ -61,6 +69,14 @@ if(OFC_BUILD_TESTS)
   add_test(NAME KillStress COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_stress.py
            --ofc $<TARGET_FILE:ofc> --kills 15 --seed 1)
   set_tests_properties(KillStress PROPERTIES TIMEOUT 300)
+  # scripts/report.py opened in headless Chromium (tests/report/report_browser_test.py); Debian's
+  # python3 with matplotlib, jinja2 and selenium. Skipped (77) only when no browser can start.
+  find_program(OFC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(OFC_SYSTEM_PYTHON)
+    add_test(NAME ReportBrowser COMMAND ${OFC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/report_browser_test.py
+             --ofc $<TARGET_FILE:ofc> --source ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(ReportBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endif()
 endif()
 
 if(OFC_SLURM_TEST)

@@ -5,7 +5,10 @@ the error-vs-chatter front from `--pareto`'s front CSV, with the base (paper) ga
 
     python3 scripts/plot_tune.py results/tune_spacecraft.evaluations.csv [--front results/tune_spacecraft.front.csv] [-o DIR]
 
-Importable: make_figures(evaluations_csv, front_csv=None) -> [(caption, matplotlib Figure)].
+Importable (scripts/report.py): read_evaluations(path) -> rows; convergence_figure(rows),
+evaluations_figure(rows) (error against chatter of every evaluation, the non-dominated ones
+joined) and front_figure(front_rows) return matplotlib Figures; make_figures(evaluations_csv,
+front_csv=None) -> [(caption, Figure)]. Lines starting with '#' (`# ofc VERSION tune ...`) are skipped.
 """
 import argparse
 import csv
@@ -18,13 +21,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
-def _rows(path):
+def read_evaluations(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(row for row in f if not row.startswith("#")))
 
 
-def convergence_figure(evaluations_csv):
-    rows = _rows(evaluations_csv)
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def convergence_figure(rows):
     points = sorted({r.get("point", "0") for r in rows}, key=int)
     fig, ax = plt.subplots(figsize=(7, 4))
     many = len(points) > 1
@@ -53,8 +62,39 @@ def convergence_figure(evaluations_csv):
     return fig
 
 
-def front_figure(front_csv):
-    rows = _rows(front_csv)
+def evaluations_figure(rows, error="rms_att", effort="chatter"):
+    """Every evaluation as (effort, error); the feasible non-dominated ones (no other feasible
+    evaluation has both less chatter and less error) joined; the best J ringed."""
+    pts = [(number(r[effort]), number(r[error]), r["feasible"] == "1", number(r["J"])) for r in rows]
+    pts = [p for p in pts if math.isfinite(p[0]) and math.isfinite(p[1]) and p[0] > 0 and p[1] > 0]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    feas = [p for p in pts if p[2]]
+    ax.scatter([p[0] for p in feas], [p[1] for p in feas], s=14, color="0.55", label="feasible evaluation", zorder=2)
+    inf = [p for p in pts if not p[2]]
+    if inf:
+        ax.scatter([p[0] for p in inf], [p[1] for p in inf], s=18, marker="x", color="tab:red", label="infeasible", zorder=2)
+    front, lowest = [], math.inf
+    for p in sorted(feas):
+        if p[1] < lowest:
+            front.append(p)
+            lowest = p[1]
+    if front:
+        ax.plot([p[0] for p in front], [p[1] for p in front], "-o", ms=4, color="tab:blue", label="non-dominated evaluations", zorder=3)
+        best = min(feas, key=lambda p: p[3])
+        ax.scatter([best[0]], [best[1]], s=90, facecolors="none", edgecolors="black", lw=1.5, label="best feasible J", zorder=4)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(effort + (r"  RMS $\|c_k - c_{k-1}\|$ per sample [N m]" if effort == "chatter" else ""))
+    ax.set_ylabel(error + (r"  RMS $\|\tilde\epsilon_d\|$ [-]" if error == "rms_att" else " [m]" if error == "rms_pos" else ""))
+    ax.set_title("tuning: tracking error against chatter, every evaluation (search seeds)", fontsize=10, loc="left")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def front_figure(rows):
+    """The front CSV of `ofc tune --pareto` (rows as read_evaluations reads them)."""
     base = [r for r in rows if r["point"] == "base"]
     tuned = [r for r in rows if r["point"] != "base" and r["error_holdout"] and r["chatter_holdout"]]
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -77,9 +117,9 @@ def front_figure(front_csv):
 
 
 def make_figures(evaluations_csv, front_csv=None):
-    figs = [("Tuning convergence: J of every evaluation and the best feasible J so far", convergence_figure(evaluations_csv))]
+    figs = [("Tuning convergence: J of every evaluation and the best feasible J so far", convergence_figure(read_evaluations(evaluations_csv)))]
     if front_csv and os.path.exists(front_csv):
-        figs.append(("Error-vs-chatter front on the held-out seeds, base gains marked", front_figure(front_csv)))
+        figs.append(("Error-vs-chatter front on the held-out seeds, base gains marked", front_figure(read_evaluations(front_csv))))
     return figs
 
 

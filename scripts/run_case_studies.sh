@@ -2,7 +2,8 @@
 # README, command 1: installs what ofc needs, builds it, and runs the paper's case studies
 # (Sec. IV.A spacecraft, Sec. IV.B manipulator) and a small campaign into results/: time
 # histories (CSV), metrics (JSON), the sensor comparison over seeds 1-8, the stability check,
-# a gain sweep with its summary, the tuning presets and front (results/tune/), and plots.
+# a gain sweep with its summary, the tuning presets and front (results/tune/), plots, and
+# results/report.html holding all of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -29,4 +30,6 @@ fi
 /usr/bin/python3 scripts/plot_results.py results/manipulator_output_feedback.csv results/manipulator_passivity_difference.csv --out results/plots || status=1
 # The tuning presets and the spacecraft's error-vs-chatter front (about 3 min).
 bash scripts/tune_study.sh build/ofc > results/tune_study.txt || status=1
+# Everything above in one self-contained HTML file (README, "Report"); prints its path.
+/usr/bin/python3 scripts/report.py results --out results/report.html --ofc build/ofc || status=1
 exit $status

@@ -19,12 +19,12 @@ run() {  # name, then ofc tune arguments; the report to $out/<name>.txt, the wal
 run tune_spacecraft configs/tune_spacecraft.json --out "$out/tune_spacecraft_tuned.json" \
   --evaluations "$out/tune_spacecraft.evaluations.csv"
 run tune_spacecraft_front configs/tune_spacecraft.json --pareto 7 --out "$out/front/tune_spacecraft_tuned.json" \
-  --evaluations "$out/tune_spacecraft_front.evaluations.csv" --front "$out/tune_spacecraft.front.csv"
+  --evaluations "$out/tune_spacecraft_front.evaluations.csv" --front "$out/tune_spacecraft_front.front.csv"
 run tune_manipulator configs/tune_manipulator.json --out "$out/tune_manipulator_tuned.json" \
   --evaluations "$out/tune_manipulator.evaluations.csv"
 "$ofc" check "$out/tune_spacecraft_tuned.json" > "$out/tune_spacecraft_tuned.check.txt" || status=1
 py=/usr/bin/python3
 $py scripts/plot_tune.py "$out/tune_spacecraft.evaluations.csv" -o "$out" || status=1
-$py scripts/plot_tune.py "$out/tune_spacecraft_front.evaluations.csv" --front "$out/tune_spacecraft.front.csv" -o "$out" || status=1
+$py scripts/plot_tune.py "$out/tune_spacecraft_front.evaluations.csv" --front "$out/tune_spacecraft_front.front.csv" -o "$out" || status=1
 $py scripts/plot_tune.py "$out/tune_manipulator.evaluations.csv" -o "$out" || status=1
 exit $status

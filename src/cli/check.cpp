@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario_edit.hpp"
 #include "simulation/setup.hpp"
@@ -106,6 +107,7 @@ void print_report(const Report& r, std::ostream& o) {
 json to_json(const Report& r) {
   json j;
   j["scenario"] = r.scenario.name;
+  j["ofc_version"] = version_string();
   j["rho"] = r.conditions.rho;
   j["rho_max"] = r.rho_max.exists ? json(r.rho_max.rho) : json(nullptr);
   j["binding"] = stability::condition_name(r.rho_max.binding);
@@ -143,7 +145,7 @@ json synthesised_document(const io::Scenario& sc, const stability::Synthesis& sy
   doc["name"] = sc.name + "_synthesized";
   std::ostringstream d;
   d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
-    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3];
+    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3] << " (ofc " << version_string() << ")";
   doc["description"] = d.str();
   io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   return doc;

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "io/scenario_edit.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
 #include "io/csv_stream.hpp"
@@ -81,7 +82,7 @@ io::json tuned_document(const tuning::Objective& J, const tuning::Evaluation& be
   std::ostringstream d;
   d << "ofc tune " << J.spec().file << ": " << J.spec().algorithm << (J.spec().local_algorithm.empty() ? "" : " + " + J.spec().local_algorithm)
     << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << num(best.J) << " on " << J.spec().seeds.size()
-    << " search seeds";
+    << " search seeds (ofc " << version_string() << ")";  // provenance in the one free-text key the scenario reader accepts
   doc["description"] = d.str();
   // Robot files are named relative to the scenario file: re-anchor them at the output folder.
   const io::Scenario sc = io::parse_scenario(doc, J.spec().base_file);
@@ -157,7 +158,7 @@ int tune_once(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
 
   // Every evaluation is a line of the CSV as soon as it is made (in the temporary file, renamed
   // into place at the end: a killed tuning leaves the previous CSV, never a partial one).
-  io::CsvStreamWriter csv(evals, csv_columns(J));
+  io::CsvStreamWriter csv(evals, csv_columns(J), "ofc " + version_string() + " tune " + spec.file);
   const std::atomic<bool>& stop = install_interrupt_handlers();
   Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
   tuning::TunerOptions topt;
@@ -237,7 +238,7 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
 
   std::vector<std::string> cols = csv_columns(J);
   cols.insert(cols.begin(), "point");
-  io::CsvStreamWriter csv(evals, cols);
+  io::CsvStreamWriter csv(evals, cols, "ofc " + version_string() + " tune " + spec.file + " --pareto " + std::to_string(opt.pareto));
   const std::atomic<bool>& stop = install_interrupt_handlers();
   Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
   tuning::FrontOptions fopt;
@@ -293,7 +294,7 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
   fc.insert(fc.end(), {"rho_max", "binding", "feasible", "non_dominated"});
   const std::vector<double> base_p = J.base_values();
   io::write_atomically(front_csv, [&](std::ostream& o) {
-    o << io::csv_line(fc);
+    o << "# ofc " << version_string() << " tune " << spec.file << " --pareto " << opt.pareto << " front\n" << io::csv_line(fc);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       std::vector<std::string> f{r.label, r.p ? num(r.weight) : ""};

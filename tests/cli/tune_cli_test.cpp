@@ -49,8 +49,9 @@ TEST_F(TuneCli, TunedScenarioRunsAndEveryEvaluationIsARow) {
   EXPECT_GE(kv, 10.0);
   EXPECT_LE(kv, 80.0);
   const std::string csv = test::read_text(path("ev.csv"));
-  EXPECT_EQ(csv.rfind("eval,controller.Kv,controller.Lv,rms_pos,max_pos,rms_att,", 0), 0u) << csv;
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 12);  // header + max_evals
+  EXPECT_EQ(csv.rfind("# ofc " OFC_VERSION, 0), 0u) << csv;  // provenance comment line, then the header row
+  EXPECT_EQ(csv.find("\neval,controller.Kv,controller.Lv,rms_pos,max_pos,rms_att,"), csv.find('\n')) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 12);  // comment + header + max_evals
   const auto sim = test::run_ofc("simulate " + path("out/tuned.json") + " --csv " + path("t.csv") + " -q");
   EXPECT_EQ(sim.status, 0) << sim.output;
   const auto chk = test::run_ofc("check " + path("out/tuned.json"));
@@ -64,8 +65,9 @@ TEST_F(TuneCli, ParetoWritesTheFrontWithTheBaseGainsAndOneScenarioPerPoint) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("base gains:"), std::string::npos) << r.output;
   const std::string front = test::read_text(path("front.csv"));
-  EXPECT_EQ(front.rfind("point,chatter_weight,controller.Kv,controller.Lv,evaluations,", 0), 0u) << front;
-  EXPECT_EQ(std::count(front.begin(), front.end(), '\n'), 1 + 3);  // header, base, two points
+  EXPECT_EQ(front.rfind("# ofc " OFC_VERSION, 0), 0u) << front;  // provenance, then the header row
+  EXPECT_EQ(front.find("\npoint,chatter_weight,controller.Kv,controller.Lv,evaluations,"), front.find('\n')) << front;
+  EXPECT_EQ(std::count(front.begin(), front.end(), '\n'), 2 + 3);  // comment, header, base, two points
   EXPECT_NE(front.find("\nbase,,"), std::string::npos);
   for (const auto& [point, weight] : {std::pair{"0", 1e-4}, std::pair{"1", 1e-2}}) {  // the two ends of --pareto-weights
     const std::size_t at = front.find(std::string("\n") + point + ",");
@@ -73,8 +75,8 @@ TEST_F(TuneCli, ParetoWritesTheFrontWithTheBaseGainsAndOneScenarioPerPoint) {
     EXPECT_DOUBLE_EQ(std::stod(front.substr(at + 3)), weight) << front;
   }
   const std::string ev = test::read_text(path("ev.csv"));
-  EXPECT_EQ(ev.rfind("point,eval,controller.Kv,", 0), 0u);
-  EXPECT_EQ(std::count(ev.begin(), ev.end(), '\n'), 1 + 2 * 6);  // every evaluation of both tunings
+  EXPECT_EQ(ev.find("\npoint,eval,controller.Kv,"), ev.find('\n')) << ev;
+  EXPECT_EQ(std::count(ev.begin(), ev.end(), '\n'), 2 + 2 * 6);  // comment, header, every evaluation of both tunings
   for (const char* f : {"out/t_0.json", "out/t_1.json"}) {
     const auto sim = test::run_ofc("simulate " + path(f) + " --csv " + path("s.csv") + " -q");
     EXPECT_EQ(sim.status, 0) << f << ": " << sim.output;
@@ -119,7 +121,7 @@ TEST_P(TuneSignal, EndsCleanlyWithTheBestPointSoFar) {
   EXPECT_NE(printed.find("interrupted"), std::string::npos) << printed;
   const std::string csv = test::read_text(ev);
   const long lines = std::count(csv.begin(), csv.end(), '\n');
-  EXPECT_GE(lines, 1 + 3);
+  EXPECT_GE(lines, 2 + 3);  // comment, header, at least three evaluations
   EXPECT_LT(lines, 1 + 400) << "the tuning must stop early";
   EXPECT_FALSE(fs::exists(tmp));
   const auto sim = test::run_ofc("simulate " + out + " -q --csv " + path("s.csv"));
