@@ -292,7 +292,7 @@ class Report:
                              figure_uri(plot_tune.front_figure(plot_tune.read_evaluations(front)))))
                 if not os.path.isfile(tuned):
                     desc = f"{len({r.get('point') for r in rows})} tunings over chatter weights; front in {rel(front, self.results)}"
-            err = next((m for m in ("rms_att", "rms_pos") if m in rows[0] and any(r[m] for r in rows)), None)
+            err = next((m for m in ("rms_pos", "rms_att") if m in rows[0] and any(r[m] for r in rows)), None)
             if err and "chatter" in rows[0]:
                 figs.append((f"{err} against chatter: every evaluation (search seeds), the non-dominated ones joined",
                              figure_uri(plot_tune.evaluations_figure(rows, error=err))))
