@@ -10,6 +10,7 @@
 
 #include "io/input_error.hpp"
 #include "simulation/setup.hpp"
+#include "support/comau_proxy.hpp"
 #include "support/scenarios.hpp"
 #include "systems/robot_kinematics.hpp"
 
@@ -213,15 +214,9 @@ TEST(Defaults, MinSingularValueIsOneEMinusThree) {
   const Scenario sc = test::scenario_from(j, kArmFile);
   const auto st = simulation::build_setup(sc);
   EXPECT_EQ(st.options.min_singular_value, 1e-3);
-  const json robot = json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
-  std::array<systems::DHRow, 6> dh;
-  Vector6d q_rest;
-  for (int i = 0; i < 6; ++i) {
-    const json& r = robot["dh"][i];
-    dh[i] = {r["a"], r["alpha"], r["d"], r["theta0"]};
-    q_rest[i] = robot["rest_configuration"]["q_dh_rad"][i];
-  }
-  const systems::RobotKinematics kin(dh);
+  const test::ComauProxy comau = test::comau_proxy();
+  const systems::RobotKinematics& kin = comau.kinematics;
+  const Vector6d q_rest = comau.q_rest;
   for (const double sigma : {0.9e-3, 1.1e-3}) {
     const Vector6d q = pose_with_sigma(kin, q_rest, sigma);
     j["initial"] = {{"q", std::vector<double>(q.data(), q.data() + 6)}};

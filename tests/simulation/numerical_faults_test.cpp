@@ -12,6 +12,7 @@
 #include "io/robot_library.hpp"
 #include "io/tune_file.hpp"
 #include "simulation/setup.hpp"
+#include "support/comau_proxy.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "systems/rigid_bodies.hpp"
@@ -148,15 +149,9 @@ TEST(NumericalFaults, AMotionThroughTheWristSingularityEndsWithASingularityStatu
   // more than twice that at the start) the run must end with `singularity at t=...` near halfway.
   const std::string arm_file = std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json";
   json j = json::parse(std::ifstream(arm_file));
-  const json robot = json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
-  std::array<systems::DHRow, 6> dh;
-  Vector6d qa;
-  for (int i = 0; i < 6; ++i) {
-    const json& row = robot["dh"][i];
-    dh[i] = {row["a"], row["alpha"], row["d"], row["theta0"]};
-    qa[i] = robot["rest_configuration"]["q_dh_rad"][i];
-  }
-  const systems::RobotKinematics kin(dh);
+  const test::ComauProxy arm = test::comau_proxy();
+  const systems::RobotKinematics& kin = arm.kinematics;
+  Vector6d qa = arm.q_rest;
   qa(4) = 0.4;
   Vector6d qb = qa;
   qb(4) = -0.4;

@@ -109,18 +109,30 @@ double max_command(const Evaluation& e) {
   return c;
 }
 
-TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
-  const io::TuneSpec free_spec = spec(tune_doc());
-  const Objective J_free(free_spec, 2);
+/// The unconstrained optimum of tune_doc() and a max |u| bound halfway between its max |u| and the
+/// least max |u| on a grid over Kv: feasible points exist, the optimum is not one.
+struct ExcludedOptimum {
+  Evaluation opt;
+  double bound = 0.0;
+};
+
+ExcludedOptimum excluded_optimum(const Objective& J_free) {
   const TuneResult free_r = tune(J_free);
-  ASSERT_TRUE(free_r.best);
-  const Evaluation& opt = free_r.evaluations[*free_r.best];
-  // A bound halfway between the optimum's max |u| and the least max |u| on a grid over Kv:
-  // feasible points exist, the optimum is not one.
+  if (!free_r.best) {
+    ADD_FAILURE() << "the unconstrained tuning found no feasible point";
+    return {};
+  }
+  ExcludedOptimum x{free_r.evaluations[*free_r.best]};
   double least = HUGE_VAL;
   for (int i = 0; i < 11; ++i) least = std::min(least, max_command(J_free({kKvLo * std::pow(kKvHi / kKvLo, i / 10.0)})));
-  ASSERT_LT(least, max_command(opt)) << "max |u| must depend on Kv for this test";
-  const double bound = 0.5 * (least + max_command(opt));
+  EXPECT_LT(least, max_command(x.opt)) << "max |u| must depend on Kv for this test";
+  x.bound = 0.5 * (least + max_command(x.opt));
+  return x;
+}
+
+TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
+  const io::TuneSpec free_spec = spec(tune_doc());
+  const auto [opt, bound] = excluded_optimum(Objective(free_spec, 2));
 
   json t = tune_doc();
   t["algorithm"] = "LN_COBYLA";
@@ -140,14 +152,7 @@ TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
 TEST_F(TuneTest, AuglagAroundBobyqaRespectsAConstraintThatExcludesTheUnconstrainedOptimum) {
   // The same construction as above, with a local algorithm that takes no constraints itself.
   const io::TuneSpec free_spec = spec(tune_doc());
-  const Objective J_free(free_spec, 2);
-  const TuneResult free_r = tune(J_free);
-  ASSERT_TRUE(free_r.best);
-  const Evaluation& opt = free_r.evaluations[*free_r.best];
-  double least = HUGE_VAL;
-  for (int i = 0; i < 11; ++i) least = std::min(least, max_command(J_free({kKvLo * std::pow(kKvHi / kKvLo, i / 10.0)})));
-  ASSERT_LT(least, max_command(opt));
-  const double bound = 0.5 * (least + max_command(opt));
+  const auto [opt, bound] = excluded_optimum(Objective(free_spec, 2));
   json t = tune_doc();
   t["constraints"] = {{"max_command", bound}};
   t["max_evals"] = 60;
