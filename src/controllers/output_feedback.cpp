@@ -7,8 +7,9 @@
 namespace ofc::controllers {
 
 OutputFeedback::OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion,
-                               Gains gains, Vec v_e0)
-    : model_(model), motion_(motion), gains_(std::move(gains)), v_e0_(std::move(v_e0)), L_(model.layout()),
+                               Gains gains, Vec v_e0, std::optional<systems::Configuration> X_e0)
+    : model_(model), motion_(motion), gains_(std::move(gains)), v_e0_(std::move(v_e0)), X_e0_(std::move(X_e0)),
+      L_(model.layout()),
       point_(model.make_point()) {
   if (v_e0_.size() == 0) v_e0_.setZero(L_.p());
 }
@@ -30,7 +31,18 @@ void OutputFeedback::init(double t0, const double* y0, double* xc) {
   for (int i = 0; i < L_.l; ++i)
     Eigen::Map<Eigen::Vector4d>(xc + p + L_.n + 4 * i) = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]).to_vector();
   model_.evaluate(y0, *point_);
-  Eigen::Map<Vec>(xc, p) = point_->M * v_e0_;
+  if (!X_e0_) {
+    Eigen::Map<Vec>(xc, p) = point_->M * v_e0_;
+    return;
+  }
+  // A given estimate (as stored: its hemisphere is part of e_e(0)); z(0) from (24):
+  // z = M (v_e + Lambda_e e_e) + L_v e_e.
+  Eigen::Map<Vec>(xc + p, L_.n) = X_e0_->x;
+  for (int i = 0; i < L_.l; ++i) Eigen::Map<Eigen::Vector4d>(xc + p + L_.n + 4 * i) = X_e0_->Q[i].to_vector();
+  for (int i = 0; i < L_.l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
+  error_between(X_, *X_e0_, L_, terms_.e_e);
+  const Vec& e_e = terms_.e_e.e;
+  Eigen::Map<Vec>(xc, p) = point_->M * (v_e0_ + gains_.Lambda_e.cwiseProduct(e_e)) + gains_.Lv.cwiseProduct(e_e);
 }
 
 void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u, double* xc_dot) {

@@ -12,6 +12,7 @@
 ///
 /// Controller state xc = [z (p); x_e (n); Q_e (4 l)].
 #include <memory>
+#include <optional>
 
 #include "controllers/controller.hpp"
 
@@ -27,9 +28,10 @@ struct ObserverTerms {
 class OutputFeedback final : public Controller {
  public:
   /// `model` is the controller's model (it may differ from the plant); `v_e0` the initial
-  /// velocity estimate (size p; empty: zero).
+  /// velocity estimate (size p; empty: zero); `X_e0` the initial estimate {x_e(0), Q_e(0)}
+  /// (absent: the first measurement, e_e(0) = 0).
   OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
-                 Vec v_e0 = Vec());
+                 Vec v_e0 = Vec(), std::optional<systems::Configuration> X_e0 = std::nullopt);
 
   int state_size() const override { return L_.p() + L_.n + 4 * L_.l; }
   void init(double t0, const double* y0, double* xc) override;
@@ -53,6 +55,7 @@ class OutputFeedback final : public Controller {
   const trajectory::DesiredMotion& motion_;
   Gains gains_;
   Vec v_e0_;
+  std::optional<systems::Configuration> X_e0_;
   systems::Layout L_;
   // Workspace, allocated once per run.
   std::unique_ptr<systems::ModelPoint> point_;

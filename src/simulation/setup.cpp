@@ -155,7 +155,8 @@ Setup make_setup(const Problem& p, const Instance& in) {
   st.s0 = in.s0;
   st.options = in.options;
   if (in.controller.output_feedback)
-    st.controller = std::make_unique<controllers::OutputFeedback>(*p.model, *p.motion, in.gains, in.controller.v_e0);
+    st.controller = std::make_unique<controllers::OutputFeedback>(*p.model, *p.motion, in.gains, in.controller.v_e0,
+                                                                  in.controller.X_e0);
   else
     st.controller = std::make_unique<controllers::Passivity>(*p.model, *p.motion, in.gains, in.controller.velocity,
                                                              in.controller.filter_tau);

@@ -10,6 +10,7 @@
 /// sizes, one attitude entry per body, sensor channels) are here and throw io::InputError.
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "controllers/velocity_estimator.hpp"
 #include "io/scenario.hpp"
@@ -29,6 +30,9 @@ struct ControllerChoice {
   controllers::VelocitySource velocity = controllers::VelocitySource::true_velocity;  ///< passivity only
   double filter_tau = 0.0;  ///< [s] passivity with quaternion_filter
   Vec v_e0;                 ///< output feedback: v_e(0) (empty: zero)
+  /// output feedback: the observer's initial estimate {x_e(0), Q_e(0)} (absent: the first
+  /// measurement, so that e_e(0) = 0); set with v_e0 by campaign::set_initial_zeta (33).
+  std::optional<systems::Configuration> X_e0;
 };
 
 struct Instance {
