@@ -1,0 +1,106 @@
+#pragma once
+/// `ofc margins`: how far each stress, applied alone from the scenario's nominal values, can go
+/// before the run stops meeting a tracking bound, beyond Theorem 1 (which assumes continuous time,
+/// an exact model and exact measurements).
+///
+/// Stresses (each applicable one, in this order):
+///   model_scale  down / up : the controller model's inertia and mass (free bodies: every body's
+///                            inertia and mass; the arm: every link's mass and inertia and the
+///                            rotor inertias) times a factor, on top of the scenario's own model
+///   noise_power  up        : sensor.noise_power times a factor (noise-dependent: several seeds)
+///   bits         down      : sensor.bits, integers from the nominal down to 1 (several seeds)
+///   period       up        : sampling.period T
+///   friction     up        : the arm plant's joint friction (Fv, Fc, Fs) times a factor
+/// The bound: every seed's run ends `ok` and its rms_pos and rms_att are at most rms_factor
+/// times the nominal run's (the scenario itself, its own seed). Each limit is found by
+/// bisection on a log scale between the nominal value and the stress's far end (a factor
+/// `max_factor` away), to hi / lo <= 1 + resolution (integers: adjacent values); the limit is
+/// the last value that met the bound, `bound_hit` false when even the far end meets it. The
+/// bisection assumes one crossing; the curves file keeps every evaluated point to see if not.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/scenario.hpp"
+#include "simulation/metrics.hpp"
+
+namespace ofc::campaign {
+
+struct MarginsOptions {
+  double rms_factor = 2.0;
+  std::vector<std::uint64_t> seeds;  ///< for noise-dependent stresses (empty: the scenario's seed only)
+  double resolution = 0.05;
+  double max_factor = 64.0;          ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
+  int jobs = 1;
+};
+
+/// One stress applied to a scenario: a value of the stressed quantity.
+struct Stress {
+  std::string name;       ///< model_scale, noise_power, bits, period, friction
+  std::string direction;  ///< "up" or "down"
+  double nominal = 0;     ///< the scenario's value (1 for scale factors)
+  double far = 0;         ///< the other end of the search
+  bool integer = false;
+  bool noise_dependent = false;
+};
+
+/// The stresses that apply to this scenario.
+std::vector<Stress> stresses_for(const io::Scenario& scenario, const MarginsOptions& options);
+
+/// The scenario with `stress` set to `value` (everything else nominal).
+io::Scenario stressed(const io::Scenario& scenario, const Stress& stress, double value);
+
+/// One evaluated run.
+struct MarginPoint {
+  std::string stress;  ///< name/direction
+  double value = 0;
+  std::uint64_t seed = 0;
+  std::string status;
+  simulation::Metrics metrics;
+  bool meets = false;
+  std::string binding;  ///< when not met: status, rms_pos or rms_att
+};
+
+struct MarginRow {
+  Stress stress;
+  double limit = 0;
+  bool bound_hit = false;
+  std::string binding_metric;  ///< at the first value beyond the limit
+  std::string reason;          ///< its status or the metric against the bound
+  double resolution = 0;       ///< relative (0 for integers: exact)
+  std::vector<MarginPoint> points;
+};
+
+struct NominalRun {
+  std::string status;
+  simulation::Metrics metrics;
+};
+
+/// The nominal run (the scenario as given). Throws io::InputError for invalid input.
+NominalRun nominal_run(const io::Scenario& scenario);
+
+/// Whether the scenario with `stress` at `value` meets the bound for every seed.
+std::vector<MarginPoint> evaluate(const io::Scenario& scenario, const Stress& stress, double value,
+                                  const NominalRun& nominal, const MarginsOptions& options);
+
+MarginRow margin_of(const io::Scenario& scenario, const Stress& stress, const NominalRun& nominal,
+                    const MarginsOptions& options);
+
+/// Every stress's margin, each on its own thread (options.jobs at a time), in stresses_for's order.
+std::vector<MarginRow> margins(const io::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options,
+                               const std::atomic<bool>& stop);
+
+/// The sampling period at which the linearisation's sampled spectral radius (as `check` computes
+/// it) crosses 1, by scanning up from the scenario's T by factors of 1.25 and then bisection to
+/// `relative` resolution; nullopt for continuous time, another controller, or no crossing below
+/// `t_max`.
+struct PeriodLimit {
+  double lo = 0, hi = 0;  ///< spectral radius < 1 at lo, >= 1 at hi
+  double spectral_radius_nominal = 0;
+};
+std::optional<PeriodLimit> spectral_radius_period_limit(const io::Scenario& scenario, double relative = 1e-3,
+                                                        double t_max = 1.0);
+
+}  // namespace ofc::campaign
