@@ -1,6 +1,8 @@
 #pragma once
 /// One function per subcommand; `main` wires them to CLI11 and is the one place that prints an
 /// error and chooses the exit status (0 success, 1 negative answer or failed run, 2 bad input).
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,5 +66,36 @@ struct TuneOptions {
 
 void add_tune(CLI::App& app, TuneOptions& opt);
 int run_tune(const TuneOptions& opt);
+
+struct RegionOptions {
+  std::string scenario;
+  int directions = 16;
+  std::optional<std::uint64_t> seed;  ///< default: the scenario's sensor.seed
+  double tolerance = 1e-2;
+  double resolution = 0.05;
+  double min_scale = 1e-3;
+  double max_scale = 10.0;
+  std::optional<double> t_final;
+  std::string csv, json, slice, slice_csv;  ///< defaults results/<name>_region{.csv,.json,_slice.csv}
+  int slice_directions = 16;
+  int jobs = 0;  ///< 0: all cores
+  bool quiet = false;
+};
+
+void add_region(CLI::App& app, RegionOptions& opt);
+int run_region(const RegionOptions& opt);
+
+struct MarginsOptions {
+  std::string scenario;
+  std::string csv, json;     ///< defaults results/<name>_margins.csv / .json (curves: <csv stem>_curves.csv)
+  double rms_factor = 2.0;   ///< bound: status ok and rms within this factor of the nominal run's
+  int seeds = 3;             ///< seeds for noise-dependent stresses
+  double resolution = 0.05;  ///< relative
+  std::optional<double> t_final;
+  int jobs = 0;
+};
+
+void add_margins(CLI::App& app, MarginsOptions& opt);
+int run_margins(const MarginsOptions& opt);
 
 }  // namespace ofc::cli

@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   ofc::cli::add_merge(app, merge);
   ofc::cli::TuneOptions tune;
   ofc::cli::add_tune(app, tune);
+  ofc::cli::RegionOptions region;
+  ofc::cli::add_region(app, region);
+  ofc::cli::MarginsOptions margins;
+  ofc::cli::add_margins(app, margins);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,6 +34,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sweep")) return ofc::cli::run_sweep(sweep);
     if (app.got_subcommand("merge")) return ofc::cli::run_merge(merge);
     if (app.got_subcommand("tune")) return ofc::cli::run_tune(tune);
+    if (app.got_subcommand("region")) return ofc::cli::run_region(region);
+    if (app.got_subcommand("margins")) return ofc::cli::run_margins(margins);
   } catch (const ofc::io::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,204 @@
+// `ofc region`: the largest converging initial error zeta(0) (33) along seeded directions, beside
+// Theorem 1's Omega_rho (B15)-(B16) from `check`. The work is campaign::radii_along.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/region.hpp"
+#include "campaign/region_initial_state.hpp"
+#include "cli/commands.hpp"
+#include "cli/interrupt.hpp"
+#include "io/input_error.hpp"
+#include "io/output_file.hpp"
+#include "stability/analysis.hpp"
+
+namespace ofc::cli {
+
+void add_region(CLI::App& app, RegionOptions& opt) {
+  auto* sub = app.add_subcommand("region", "Largest converging initial error zeta(0) (33) along seeded directions, beside "
+                                           "Theorem 1's region estimate Omega_rho (B15)-(B16)");
+  sub->add_option("scenario", opt.scenario, "Scenario JSON file (output_feedback controller)")->required();
+  sub->add_option("--directions", opt.directions, "Number of directions of zeta(0), uniform on the unit sphere of R^{4p} (default 16)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option_function<std::uint64_t>("--seed", [&opt](std::uint64_t v) { opt.seed = v; },
+                                          "Seed of the directions (default: the scenario's sensor.seed)");
+  sub->add_option("--tolerance", opt.tolerance,
+                  "Converged: status ok and final ||x~_d|| [m], ||eps~_d||, ||e_e|| all below this (default 0.01)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--resolution", opt.resolution, "Relative resolution of each radius: bisection stops at hi/lo <= 1 + this (default 0.05)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--min-scale", opt.min_scale, "Smallest ||zeta(0)|| tried (default 1e-3)")->check(CLI::PositiveNumber);
+  sub->add_option("--max-scale", opt.max_scale, "Largest ||zeta(0)|| tried (default 10)")->check(CLI::PositiveNumber);
+  sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
+  sub->add_option("--csv", opt.csv, "Per-direction CSV (default results/<name>_region.csv)");
+  sub->add_option("--json", opt.json, "Summary JSON (default results/<name>_region.json)");
+  sub->add_option("--slice", opt.slice, "Two 1-based components I,J of zeta for the 2-D slice (default: e_d[1], sigma_d[1])");
+  sub->add_option("--slice-directions", opt.slice_directions, "Directions in the slice plane (default 16; 0: no slice)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--slice-csv", opt.slice_csv, "Slice CSV (default results/<name>_region_slice.csv)");
+  sub->add_option("-j,--jobs", opt.jobs, "Threads (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_flag("-q,--quiet", opt.quiet, "Print only the summary");
+}
+
+namespace {
+
+using nlohmann::json;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(5) << v;
+  return os.str();
+}
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::pair<int, int> parse_slice(const std::string& text, int K) {
+  const std::string what = "expected two component indices I,J with 1 <= I, J <= " + std::to_string(K) + " and I != J";
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw io::InputError("--slice", text, what);
+  int i = 0, j = 0;
+  try {
+    std::size_t a = 0, b = 0;
+    i = std::stoi(text.substr(0, comma), &a);
+    j = std::stoi(text.substr(comma + 1), &b);
+    if (a != comma || b != text.size() - comma - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw io::InputError("--slice", text, what);
+  }
+  if (i < 1 || j < 1 || i > K || j > K || i == j) throw io::InputError("--slice", text, what);
+  return {i - 1, j - 1};
+}
+
+}  // namespace
+
+int run_region(const RegionOptions& opt) {
+  io::Scenario sc = io::load_scenario(opt.scenario);
+  if (sc.controller.type != "output_feedback")
+    throw io::InputError(sc.file, "controller.type", "expected \"output_feedback\": zeta (33) includes the observer's error");
+  if (opt.t_final) {
+    if (!(*opt.t_final > 0)) throw io::InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
+    sc.simulation.t_final = *opt.t_final;
+  }
+  if (!(opt.min_scale < opt.max_scale))
+    throw io::InputError("--min-scale", num(opt.min_scale), "expected less than --max-scale (" + num(opt.max_scale) + ")");
+  const simulation::Problem problem = simulation::build_problem(sc);
+  const simulation::Instance instance = simulation::build_instance(sc, problem);
+  const systems::Layout L = problem.plant->layout();
+  const int K = 4 * L.p();
+  // Default slice: the first component of e_d against the same component of sigma_d (a phase
+  // plane of the tracking error).
+  const auto [si, sj] = opt.slice.empty() ? std::pair<int, int>{L.p(), 0} : parse_slice(opt.slice, K);
+  const std::string csv = opt.csv.empty() ? "results/" + sc.name + "_region.csv" : opt.csv;
+  const std::string json_path = opt.json.empty() ? "results/" + sc.name + "_region.json" : opt.json;
+  const std::string slice_csv = opt.slice_csv.empty() ? "results/" + sc.name + "_region_slice.csv" : opt.slice_csv;
+  io::check_writable(csv);
+  io::check_writable(json_path);
+  if (opt.slice_directions > 0) io::check_writable(slice_csv);
+
+  const stability::Analysis a = stability::analyse(sc, problem, instance, {std::nullopt, false});
+  const double theorem_radius = a.rho_max.exists ? a.region.radius : NAN;
+
+  campaign::RegionOptions ro;
+  ro.tolerance = opt.tolerance;
+  ro.resolution = opt.resolution;
+  ro.min_scale = opt.min_scale;
+  ro.max_scale = opt.max_scale;
+  ro.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::uint64_t seed = opt.seed.value_or(sc.sensor.seed);
+  const auto directions = campaign::sphere_directions(K, opt.directions, seed);
+  const std::atomic<bool>& stop = install_interrupt_handlers();
+
+  std::cout << "ofc region: " << sc.name << " (" << sc.file << "), " << opt.directions << " directions of zeta(0) in R^" << K
+            << ", seed " << seed << "\n"
+            << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance) << " at t_final = "
+            << num(instance.options.t_final) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
+            << " (and |eps~| <= 1), relative resolution " << num(ro.resolution) << "\n";
+  const auto radii = campaign::radii_along(problem, instance, directions, ro, stop);
+  if (radii.size() < directions.size()) {
+    std::cout << "interrupted: nothing written\n";
+    return interrupt_status();
+  }
+  std::vector<campaign::RegionRadius> slice;
+  if (opt.slice_directions > 0) {
+    slice = campaign::radii_along(problem, instance, campaign::slice_directions(K, si, sj, opt.slice_directions), ro, stop);
+    if (static_cast<int>(slice.size()) < opt.slice_directions) {
+      std::cout << "interrupted: nothing written\n";
+      return interrupt_status();
+    }
+  }
+  const campaign::RadiusSummary s = campaign::summarise(radii);
+  const auto labels = campaign::zeta_labels(L);
+
+  io::write_atomically(csv, [&](std::ostream& o) {
+    o << "direction,radius,capped,reason";
+    for (int k = 1; k <= K; ++k) o << ",d_" << k;
+    o << "\n";
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+      std::string reason = radii[k].reason;
+      for (char& c : reason)
+        if (c == ',' || c == '"' || c == '\n') c = ';';
+      o << k + 1 << "," << io::format_double(radii[k].radius) << "," << (radii[k].capped ? 1 : 0) << "," << reason;
+      for (double x : directions[k]) o << "," << io::format_double(x);
+      o << "\n";
+    }
+  });
+  if (opt.slice_directions > 0)
+    io::write_atomically(slice_csv, [&](std::ostream& o) {
+      o << "angle,radius,x,y\n";
+      for (int k = 0; k < opt.slice_directions; ++k) {
+        const double ang = 2.0 * M_PI * k / opt.slice_directions, r = slice[k].radius;
+        o << io::format_double(ang) << "," << io::format_double(r) << "," << io::format_double(r * std::cos(ang)) << ","
+          << io::format_double(r * std::sin(ang)) << "\n";
+      }
+    });
+  json j;
+  j["ofc_version"] = OFC_VERSION;
+  j["scenario"] = opt.scenario;
+  j["name"] = sc.name;
+  j["directions"] = opt.directions;
+  j["seed"] = seed;
+  j["tolerance"] = ro.tolerance;
+  j["resolution"] = ro.resolution;
+  j["min_scale"] = ro.min_scale;
+  j["max_scale"] = ro.max_scale;
+  j["t_final"] = instance.options.t_final;
+  j["theorem_radius"] = number_or_null(theorem_radius);
+  j["rho"] = a.rho_max.exists ? json(a.rho_max.rho) : json(nullptr);
+  j["initial_norm"] = a.initial_norm;
+  j["min"] = s.min;
+  j["median"] = s.median;
+  j["max"] = s.max;
+  j["capped"] = std::count_if(radii.begin(), radii.end(), [](const auto& r) { return r.capped; });
+  j["labels"] = labels;
+  j["csv"] = std::filesystem::path(csv).filename().string();
+  if (opt.slice_directions > 0)
+    j["slice"] = {{"components", {si + 1, sj + 1}},
+                  {"labels", {labels[si], labels[sj]}},
+                  {"csv", std::filesystem::path(slice_csv).filename().string()}};
+  else
+    j["slice"] = nullptr;
+  io::write_atomically(json_path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+
+  if (!opt.quiet)
+    for (std::size_t k = 0; k < radii.size(); ++k)
+      std::cout << "  direction " << std::setw(3) << k + 1 << ": radius " << std::setw(10) << num(radii[k].radius)
+                << (radii[k].capped ? " (capped: " : " (") << radii[k].reason << ")\n";
+  std::cout << "radius of convergence over " << radii.size() << " directions: min " << num(s.min) << ", median "
+            << num(s.median) << ", max " << num(s.max) << "\n";
+  if (std::isfinite(theorem_radius))
+    std::cout << "Theorem 1's Omega_rho radius (rho = " << num(a.rho_max.rho) << "): " << num(theorem_radius)
+              << "; min / theorem = " << num(s.min / theorem_radius) << ", median / theorem = " << num(s.median / theorem_radius)
+              << "\n";
+  else
+    std::cout << "Theorem 1's Omega_rho: none ((B11)-(B14) hold at no rho)\n";
+  std::cout << "wrote " << csv << ", " << json_path << (opt.slice_directions > 0 ? ", " + slice_csv : std::string()) << "\n";
+  return s.max > 0 ? 0 : 1;
+}
+
+}  // namespace ofc::cli
