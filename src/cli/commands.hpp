@@ -91,6 +91,7 @@ struct MarginsOptions {
   double rms_factor = 2.0;   ///< bound: status ok and rms within this factor of the nominal run's
   int seeds = 3;             ///< seeds for noise-dependent stresses
   double resolution = 0.05;  ///< relative
+  double max_factor = 64.0;  ///< far end of the scale stresses and of T
   std::optional<double> t_final;
   int jobs = 0;
 };
