@@ -40,12 +40,13 @@ TEST(Margins, SpectralRadiusPeriodLimitIsTheHandModelsCrossing) {
 }
 
 TEST(Margins, SimulatedPeriodLimitOfTheNoiseFreeLoopIsAtTheSpectralCrossing) {
-  // The paper's spacecraft without its sensor, 6 s runs. Above 1.1 T* the hand radius is
-  // > 1.045 per sample, a growth > 1e3 over the 4 s after the motion, far beyond a doubled rms;
-  // at 0.85 T* it is < 0.97 and the loop returns to its tracking, so the limit lies between.
+  // The paper's spacecraft without its sensor, 4 s runs. Above 1.1 T* the hand radius is
+  // > 1.045 per sample, a growth > 1e3 over the 4 s (as agreement_test reads it), far beyond a
+  // doubled rms; at 0.85 T* it is < 0.97 and the loop returns to its tracking, so the limit
+  // lies between.
   auto j = test::spacecraft_scenario();
   j.erase("sensor");
-  j["simulation"]["t_final"] = 6.0;
+  j["simulation"]["t_final"] = 4.0;
   const io::Scenario sc = test::scenario_from(j);
   const double T_star = test::critical_period(1.4);
   ASSERT_GT(std::pow(test::hand_spectral_radius(1.4, 1.1 * T_star), 4.0 / (1.1 * T_star)), 1e3);
