@@ -2,7 +2,10 @@
 // statuses (0 done, 1 nothing converges / the nominal run fails, 2 bad input), --jobs invariance.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
@@ -52,6 +55,58 @@ TEST_F(RegionCli, WritesCsvJsonAndSliceAndIsTheSameForAnyJobs) {
   EXPECT_LE(j["min"].get<double>(), j["median"].get<double>());
   EXPECT_LE(j["median"].get<double>(), j["max"].get<double>());
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
+}
+
+/// The last row of a simulate CSV as name -> value.
+std::map<std::string, double> last_row(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::map<std::string, double> row;
+  std::istringstream h(header), v(last);
+  std::string name, value;
+  while (std::getline(h, name, ',') && std::getline(v, value, ',')) row[name] = std::stod(value);
+  return row;
+}
+
+TEST_F(RegionCli, SliceRadiusConvergesInASeparateSimulateAndTheNextScaleDoesNot) {
+  // The slice (sigma_d[1], e_d[1]) at angle 0 is a pure body-rate error sigma_d[1] = s with
+  // e_d = e_e = 0: by (28)-(29) the plant starts at v = v_d - s e_1 = -s e_1 (v_d(0) = 0 on
+  // the quintic) and the observer at v_e = v, which a scenario file can state
+  // (initial.velocity, controller.initial_velocity_estimate). So `ofc simulate` runs the same
+  // initial state independently of `region`'s own map: it must converge at the radius and not
+  // at radius x (1 + resolution).
+  const json base = short_spacecraft();
+  const auto r = test::run_ofc("region " + write_scenario(base) + " --directions 1 --slice 1,4 --slice-directions 4 " +
+                               "--max-scale 1000 --resolution 0.1 -q --csv " + path("r.csv") + " --json " + path("r.json") +
+                               " --slice-csv " + path("s.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string slice = test::read_text(path("s.csv"));
+  std::istringstream in(slice);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);  // angle 0
+  ASSERT_EQ(line.rfind("0,", 0), 0u) << slice;
+  const double radius = std::stod(line.substr(2, line.find(',', 2) - 2));
+  ASSERT_GT(radius, 1.0);  // far beyond Theorem 1's 0.00714
+  ASSERT_LT(radius, 1000.0 / 1.1);  // not capped, so the next scale up was seen to fail
+  auto converges = [&](double s, const std::string& name) {
+    json j = base;
+    j["initial"]["velocity"] = json::array({json::array({-s, 0.0, 0.0})});
+    j["controller"]["initial_velocity_estimate"] = {-s, 0.0, 0.0};
+    const auto run = test::run_ofc("simulate " + write_scenario(j, name + ".json") + " -q --csv " + path(name + ".csv") +
+                                   " --metrics " + path(name + ".m.json"));
+    if (run.status != 0) return false;
+    const json m = read_json(name + ".m.json");
+    const auto last = last_row(test::read_text(path(name + ".csv")));
+    const double e_e = std::sqrt(last.at("ee_1") * last.at("ee_1") + last.at("ee_2") * last.at("ee_2") +
+                                 last.at("ee_3") * last.at("ee_3"));
+    return m["status"] == "ok" && m["final_att"].get<double>() < 0.01 && e_e < 0.01;
+  };
+  EXPECT_TRUE(converges(radius, "at"));
+  EXPECT_FALSE(converges(radius * 1.1, "above"));
 }
 
 TEST_F(RegionCli, BadInputIsExitTwoAndNothingIsWritten) {
