@@ -315,7 +315,8 @@ class Report:
         return mod if hasattr(mod, "make_figures") else None
 
     def extra(self, kind, table):
-        files = sorted(glob.glob(os.path.join(self.results, f"*_{kind}.json")))
+        files = sorted(glob.glob(os.path.join(self.results, f"*_{kind}.json")) +
+                       glob.glob(os.path.join(self.results, "region", f"*_{kind}.json")))  # scripts/region_study.sh's folder
         if not files:
             self.missing.append((f"{kind} (ofc {kind})", f"no <name>_{kind}.json"))
             return []
@@ -334,7 +335,7 @@ class Report:
             else:
                 try:
                     figs = [(caption, figure_uri(fig)) for caption, fig in mod.make_figures(p)]
-                except Exception as e:  # another engineer's module: report its failure, keep the report
+                except Exception as e:  # a plot module's failure is reported on the page; the report is still written
                     self.problems.append(f"scripts/plot_{kind}.py on {rel(p, self.results)}: {type(e).__name__}: {e}")
             out.append({"name": os.path.basename(p)[: -len(f"_{kind}.json")], "file": rel(p, self.results),
                         "table": table(doc), "figures": figs})
