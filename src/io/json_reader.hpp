@@ -14,12 +14,24 @@ namespace ofc::io {
 
 using nlohmann::json;
 
+/// Caps on every input file ofc reads (scenario, robot, sweep, tune, sweep CSV): a file larger
+/// than kMaxInputBytes, or JSON nested deeper than kMaxJsonDepth arrays/objects, is an InputError
+/// before any document is built (ofc's own files nest at most 5 levels and weigh kilobytes).
+inline constexpr std::size_t kMaxInputBytes = 16u << 20;  // 16 MiB
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 /// Parse a JSON file; throws InputError for an unreadable file or a syntax error.
 json read_json_file(const std::string& path);
-/// The whole file as text; throws InputError for an unreadable file.
+/// The whole file as text; throws InputError for an unreadable file, a folder or a file over
+/// kMaxInputBytes.
 std::string read_text_file(const std::string& path);
-/// Parse JSON text that came from `file`; throws InputError naming it for any JSON error.
+/// Parse JSON text that came from `file` (the one text-to-JSON function of ofc): throws InputError
+/// naming the file for any JSON error, with line:column and, for a number out of double's range,
+/// the key path (`simulation.t_final: number 1e999 out of range at line 3, column 20`); nesting
+/// deeper than kMaxJsonDepth is refused while parsing, so no deep tree is ever built.
 json parse_json_text(const std::string& text, const std::string& file);
+/// The same parse, keeping the file's key order (sweep grids vary the last key fastest).
+nlohmann::ordered_json parse_ordered_json_text(const std::string& text, const std::string& file);
 
 class JsonNode {
  public:

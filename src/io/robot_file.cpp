@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "io/input_error.hpp"
+#include "io/json_reader.hpp"
 
 namespace ofc::io {
 
@@ -263,16 +264,6 @@ RobotModel parse_robot_model(const json& j, const std::string& file) {
   return model;
 }
 
-RobotModel load_robot_model(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the robot file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what());
-  }
-  return parse_robot_model(j, path);
-}
+RobotModel load_robot_model(const std::string& path) { return parse_robot_model(read_json_file(path), path); }
 
 }  // namespace ofc::io

@@ -81,7 +81,7 @@ std::string fingerprint(const std::string& text) {
 }
 
 std::vector<std::string> ordered_keys(const std::string& text, const std::vector<std::string>& keys) {
-  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  const nlohmann::ordered_json j = parse_ordered_json_text(text, "(a file read before)");
   const nlohmann::ordered_json* node = &j;
   for (const auto& k : keys) {
     if (!node->is_object() || !node->contains(k)) return {};
@@ -96,6 +96,10 @@ std::vector<std::string> ordered_keys(const std::string& text, const std::vector
 std::pair<std::string, json> read_base_scenario(const std::string& campaign_file, const std::string& base) {
   const fs::path bp(base);
   const std::string file = bp.is_absolute() ? base : (fs::path(campaign_file).parent_path() / bp).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError(campaign_file, "base", "expected an existing scenario file, got \"" + base + "\" (" + file + " " +
+                                                (fs::exists(file, ec) ? "is not a regular file" : "does not exist") + ")");
   json doc = read_json_file(file);
   if (!doc.is_object()) throw InputError(file, "", "expected a scenario object");
   return {file, std::move(doc)};
@@ -166,7 +170,7 @@ SweepSpec load_sweep(const std::string& path) {
   } else if (const auto l = root.get("list")) {
     s.mode = SweepSpec::Mode::list;
     if (!l->is_array() || l->size() == 0) l->fail("a non-empty array of {path: value} objects");
-    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
+    const nlohmann::ordered_json ordered = parse_ordered_json_text(text, path);
     for (std::size_t i = 0; i < l->size(); ++i) {
       const JsonNode item = (*l)[i];
       if (!item.is_object()) item.fail("an object {path: value}");
