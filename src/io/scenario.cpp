@@ -206,13 +206,17 @@ SensorSpec parse_sensor(const JsonNode& node) {
     else for (std::size_t i = 0; i < sd->size(); ++i) s.noise_std.push_back((*sd)[i].non_negative());
   }
   if (const auto b = node.get("bits")) {
-    auto one = [](const JsonNode& n) {
+    // One number: every channel is quantised, 1..52 bits (no quantiser: leave `bits` out). In a
+    // per-channel list, 0 marks a channel that is not quantised (e.g. positions beside quaternions).
+    auto one = [](const JsonNode& n, long lowest) {
       const long v = n.integer();
-      if (v < 0 || v > 52) n.fail("a number of bits between 0 and 52");
+      if (v < lowest || v > 52)
+        n.fail(lowest == 1 ? "a number of bits between 1 and 52 (leave `bits` out for no quantiser)"
+                           : "a number of bits between 0 (this channel not quantised) and 52");
       return v;
     };
-    if (b->is_number()) s.bits = {one(*b)};
-    else for (std::size_t i = 0; i < b->size(); ++i) s.bits.push_back(one((*b)[i]));
+    if (b->is_number()) s.bits = {one(*b, 1)};
+    else for (std::size_t i = 0; i < b->size(); ++i) s.bits.push_back(one((*b)[i], 0));
   }
   if (const auto r = node.get("range")) {
     auto one = [](const JsonNode& n) {
