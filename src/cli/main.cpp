@@ -1,9 +1,35 @@
 /// ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l.
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
+
+namespace {
+
+/// The command's input file, for a message about a JSON value that escaped io/'s checks.
+std::string input_file(const CLI::App& app, const ofc::cli::SimulateOptions& simulate, const ofc::cli::CheckOptions& check,
+                       const ofc::cli::SweepOptions& sweep, const ofc::cli::TuneOptions& tune) {
+  if (app.got_subcommand("simulate")) return simulate.scenario;
+  if (app.got_subcommand("check")) return check.scenario;
+  if (app.got_subcommand("sweep")) return sweep.sweep;
+  if (app.got_subcommand("tune")) return tune.tune;
+  return "(input)";
+}
+
+/// A library message without its internal tag, e.g. nlohmann's "[json.exception.type_error.302] ".
+std::string without_prefix(const std::string& what) {
+  if (!what.empty() && what.front() == '[') {
+    const std::size_t close = what.find("] ");
+    if (close != std::string::npos) return what.substr(close + 2);
+  }
+  return what;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
@@ -36,8 +62,26 @@ int main(int argc, char** argv) {
   } catch (const ofc::io::OutputError& e) {  // a result file named on the command line cannot be written
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Every file is parsed and read through io/ (InputError); a JSON exception here means a value
+    // of an input document was used without its check: still the input's fault, said in ofc's words.
+    std::cerr << "ofc: error: " << input_file(app, simulate, check, sweep, tune)
+              << ": a value of an unexpected type or range (" << without_prefix(e.what()) << ")\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {  // a path that cannot be read or created
+    std::cerr << "ofc: error: " << e.path1().string() << ": " << e.code().message() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ofc: error: out of memory (the run could not allocate what it needs)\n";
+    return 1;
+  } catch (const CLI::Error& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // a run that failed in a way no status describes
+    std::cerr << "ofc: error: the run failed: " << without_prefix(e.what()) << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "ofc: error: the run failed with an unknown exception\n";
     return 1;
   }
   return 2;
