@@ -33,6 +33,7 @@ std::vector<std::string> split_path(const std::string& path, const std::string& 
       if (close == std::string::npos || close == i + 1) flush();
       const std::string idx = path.substr(i + 1, close - i - 1);
       if (idx.find_first_not_of("0123456789") != std::string::npos) flush();
+      if (idx.size() > 9) throw InputError(file, key, "expected an array index below 10^9 in \"" + path + "\"");
       parts.push_back("[" + idx + "]");
       i = close;
     } else {
@@ -186,7 +187,8 @@ SweepSpec load_sweep(const std::string& path) {
     s.mode = SweepSpec::Mode::monte_carlo;
     mc.only_keys({"runs", "seed", "parameters"});
     s.mc_runs = mc["runs"].integer();
-    if (s.mc_runs < 1) mc["runs"].fail("a positive integer");
+    if (s.mc_runs < 1 || s.mc_runs > kMaxMonteCarloRuns)
+      mc["runs"].fail("a positive integer up to " + std::to_string(kMaxMonteCarloRuns));
     const long seed = mc.has("seed") ? mc["seed"].integer() : 0;
     if (seed < 0) mc["seed"].fail("a non-negative integer");
     s.mc_seed = static_cast<std::uint64_t>(seed);
@@ -205,6 +207,17 @@ SweepSpec load_sweep(const std::string& path) {
       s.seeds.push_back(static_cast<std::uint64_t>(v));
     }
   }
+  // points x seeds within kMaxSweepRuns, multiplied without overflow
+  long runs = s.mode == SweepSpec::Mode::monte_carlo ? s.mc_runs
+              : s.mode == SweepSpec::Mode::list      ? static_cast<long>(s.list.size())
+                                                     : 1;
+  for (const auto& [key, values] : s.grid) {
+    if (static_cast<long>(values.size()) > kMaxSweepRuns / runs)
+      throw InputError(path, "grid", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
+    runs *= static_cast<long>(values.size());
+  }
+  if (!s.seeds.empty() && static_cast<long>(s.seeds.size()) > kMaxSweepRuns / runs)
+    throw InputError(path, "seeds", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
   s.fingerprint = fingerprint(doc.dump() + "\n" + s.base_document.dump());
   return s;
 }

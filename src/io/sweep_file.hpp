@@ -51,6 +51,12 @@ struct SweepSpec {
 /// varied value are checked by the campaign, which knows how to assemble scenarios).
 SweepSpec load_sweep(const std::string& path);
 
+/// The most runs one sweep file may describe (points x seeds), and the most Monte Carlo draws
+/// (monte_carlo.runs, each drawn up front): 10^9 runs of 1 ms would take 11 days on one core, and
+/// beyond 10^7 draws the plan alone would hold 80 MB per parameter. Larger: an InputError.
+inline constexpr long kMaxSweepRuns = 1000000000L;
+inline constexpr long kMaxMonteCarloRuns = 10000000L;
+
 /// Puts `value` at the dotted `path` of a scenario document. Missing objects on the way are
 /// created. A gain written as a number (`"Kp": 1600`) that a path enters by `position` or
 /// `attitude` becomes {"position": 1600, "attitude": 1600} first (`position` only when the
