@@ -12,7 +12,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(OFC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OFC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(OFC_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(OFC_SANITIZE "Build everything with ASan + UBSan (-O1 -g; scripts/sanitize.sh)" OFF)
 option(OFC_SLURM_TEST "Add the SlurmSweep ctest (starts munged and a one-node Slurm as root; scripts/test_slurm.sh)" OFF)
+
+if(OFC_SANITIZE)  # before any target, so that the library, the CLI and the tests all get it
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Debian 12 packages only (scripts/install_deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -54,6 +61,17 @@ if(OFC_BUILD_TESTS)
     OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OFC_BINARY="$<TARGET_FILE:ofc>")
   add_dependencies(ofc_tests ofc)
+  # The loader tests alone (tests/io: bad-input corpus, scenario and robot readers), for the CI's
+  # ASan + UBSan pass (scripts/test.sh) that cannot afford to compile the whole suite twice.
+  file(GLOB OFC_IO_TEST_SOURCES CONFIGURE_DEPENDS tests/io/*_test.cpp)
+  add_executable(ofc_io_tests EXCLUDE_FROM_ALL ${OFC_IO_TEST_SOURCES})
+  target_include_directories(ofc_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(ofc_io_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofc_io_tests PRIVATE
+    OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+    OFC_BINARY="$<TARGET_FILE:ofc>")
+  add_dependencies(ofc_io_tests ofc)
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
@@ -72,4 +90,23 @@ if(OFC_BUILD_BENCHMARKS)
     target_compile_definitions(ofc_bench PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_libraries(ofc_bench PRIVATE ofc_core benchmark::benchmark benchmark::benchmark_main)
   endif()
+endif()
+
+# libFuzzer harnesses (fuzz/*_fuzz.cpp, one per loader; scripts/fuzz.sh): clang only. The library
+# gets coverage and sanitizer instrumentation, each harness links libFuzzer's main.
+if(OFC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OFC_FUZZ=ON needs clang (scripts/fuzz.sh uses clang++-14)")
+  endif()
+  target_compile_options(ofc_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  file(GLOB OFC_FUZZ_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
+  foreach(src ${OFC_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE ofc_core)
+  endforeach()
 endif()

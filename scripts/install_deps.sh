@@ -15,6 +15,8 @@ packages=(
   python3-matplotlib     # plots (scripts/plot_results.py, scripts/plot_sweep.py)
   parallel               # GNU parallel: the shard test runs sweep shards as separate processes
   time                   # /usr/bin/time -v: peak memory of a sweep (scripts/sweep_memory.sh)
+  clang-14               # libFuzzer harnesses (scripts/fuzz.sh)
+  libclang-rt-14-dev     # libFuzzer, ASan and UBSan runtimes for clang-14
 )
 missing=()
 for p in "${packages[@]}"; do
