@@ -101,8 +101,14 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
     const std::size_t slash = kn.find('/');
     if (shard_word != "shard" || slash == std::string::npos)
       throw InputError(path, "line 1", "expected ` shard K/N` after the run count");
-    h.shard = std::stoi(kn.substr(0, slash));
-    h.shards = std::stoi(kn.substr(slash + 1));
+    const std::string k = kn.substr(0, slash), n = kn.substr(slash + 1);
+    auto small_number = [](const std::string& t) {
+      return !t.empty() && t.size() <= 9 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!small_number(k) || !small_number(n))
+      throw InputError(path, "line 1", "expected ` shard K/N` with K and N whole numbers, got `" + kn + "`");
+    h.shard = std::stoi(k);
+    h.shards = std::stoi(n);
   }
   return h;
 }
