@@ -47,8 +47,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "ofc: error: command line: " << e.what() << " (ofc --help, ofc SUBCOMMAND --help)\n";
+    return 2;
   }
   try {
     if (app.got_subcommand("simulate")) return ofc::cli::run_simulate(simulate);

@@ -103,6 +103,16 @@ TEST_F(BadInputs, AFolderIsNotAnInputFile) {
   expect_refused(run_kind("scenario", path("input_folder.json")), path("input_folder.json"), "(top level)", "is a folder");
 }
 
+TEST_F(BadInputs, ACommandLineErrorIsInOfcsWordsWithStatusTwo) {
+  for (const std::string args : {std::string("sweep x.json --jobs many"), std::string("simulate"), std::string("no_such_command")}) {
+    SCOPED_TRACE(args);
+    const auto p = run_ofc(args);
+    EXPECT_EQ(p.status, 2) << p.output;
+    EXPECT_EQ(p.output.rfind("ofc: error: command line: ", 0), 0u) << p.output;
+  }
+  EXPECT_EQ(run_ofc("--help").status, 0);
+}
+
 // The parser itself: depth exactly at the cap is accepted, one more is not; an out-of-range
 // number names its key path, array indices included, and its line and column.
 TEST(JsonText, DepthCapIsExactAndOverflowNamesTheKeyPath) {
