@@ -120,12 +120,13 @@ TEST(JsonText, DepthCapIsExactAndOverflowNamesTheKeyPath) {
   EXPECT_NO_THROW(ofc::io::parse_json_text(std::string(cap, '[') + std::string(cap, ']'), "f.json"));
   EXPECT_THROW(ofc::io::parse_json_text(std::string(cap + 1, '[') + std::string(cap + 1, ']'), "f.json"), ofc::io::InputError);
   try {
+    // line 2 is `  {"c": -1e400}]}}`: the number starts in column 9
     ofc::io::parse_json_text("{\"a\": {\"b\": [1, 2,\n  {\"c\": -1e400}]}}", "f.json");
     FAIL() << "1e400 accepted";
   } catch (const ofc::io::InputError& e) {
     EXPECT_EQ(e.file(), "f.json");
     EXPECT_EQ(e.key_path(), "a.b[2].c");
-    EXPECT_NE(std::string(e.what()).find("-1e400 at line 2, column 10"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-1e400 at line 2, column 9"), std::string::npos) << e.what();
   }
   try {
     ofc::io::parse_json_text("[1e999]", "g.json");
