@@ -106,8 +106,14 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
   if (is >> word >> value && word == "shard") {
     const std::size_t slash = value.find('/');
     if (slash == std::string::npos) throw InputError(path, "line 1", "expected ` shard K/N` after the run count");
-    h.shard = std::stoi(value.substr(0, slash));
-    h.shards = std::stoi(value.substr(slash + 1));
+    const std::string k = value.substr(0, slash), n = value.substr(slash + 1);
+    auto small_number = [](const std::string& t) {
+      return !t.empty() && t.size() <= 9 && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!small_number(k) || !small_number(n))
+      throw InputError(path, "line 1", "expected ` shard K/N` with K and N whole numbers, got `" + value + "`");
+    h.shard = std::stoi(k);
+    h.shards = std::stoi(n);
     if (!(is >> word >> value)) return h;
   }
   if (!word.empty()) {

@@ -33,6 +33,7 @@ std::vector<std::string> split_path(const std::string& path, const std::string& 
       if (close == std::string::npos || close == i + 1) flush();
       const std::string idx = path.substr(i + 1, close - i - 1);
       if (idx.find_first_not_of("0123456789") != std::string::npos) flush();
+      if (idx.size() > 9) throw InputError(file, key, "expected an array index below 10^9 in \"" + path + "\"");
       parts.push_back("[" + idx + "]");
       i = close;
     } else {
@@ -81,7 +82,7 @@ std::string fingerprint(const std::string& text) {
 }
 
 std::vector<std::string> ordered_keys(const std::string& text, const std::vector<std::string>& keys) {
-  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  const nlohmann::ordered_json j = parse_ordered_json_text(text, "(a file read before)");
   const nlohmann::ordered_json* node = &j;
   for (const auto& k : keys) {
     if (!node->is_object() || !node->contains(k)) return {};
@@ -96,6 +97,10 @@ std::vector<std::string> ordered_keys(const std::string& text, const std::vector
 std::pair<std::string, json> read_base_scenario(const std::string& campaign_file, const std::string& base) {
   const fs::path bp(base);
   const std::string file = bp.is_absolute() ? base : (fs::path(campaign_file).parent_path() / bp).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError(campaign_file, "base", "expected an existing scenario file, got \"" + base + "\" (" + file + " " +
+                                                (fs::exists(file, ec) ? "is not a regular file" : "does not exist") + ")");
   json doc = read_json_file(file);
   if (!doc.is_object()) throw InputError(file, "", "expected a scenario object");
   return {file, std::move(doc)};
@@ -166,7 +171,7 @@ SweepSpec load_sweep(const std::string& path) {
   } else if (const auto l = root.get("list")) {
     s.mode = SweepSpec::Mode::list;
     if (!l->is_array() || l->size() == 0) l->fail("a non-empty array of {path: value} objects");
-    const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
+    const nlohmann::ordered_json ordered = parse_ordered_json_text(text, path);
     for (std::size_t i = 0; i < l->size(); ++i) {
       const JsonNode item = (*l)[i];
       if (!item.is_object()) item.fail("an object {path: value}");
@@ -182,7 +187,8 @@ SweepSpec load_sweep(const std::string& path) {
     s.mode = SweepSpec::Mode::monte_carlo;
     mc.only_keys({"runs", "seed", "parameters"});
     s.mc_runs = mc["runs"].integer();
-    if (s.mc_runs < 1) mc["runs"].fail("a positive integer");
+    if (s.mc_runs < 1 || s.mc_runs > kMaxMonteCarloRuns)
+      mc["runs"].fail("a positive integer up to " + std::to_string(kMaxMonteCarloRuns));
     const long seed = mc.has("seed") ? mc["seed"].integer() : 0;
     if (seed < 0) mc["seed"].fail("a non-negative integer");
     s.mc_seed = static_cast<std::uint64_t>(seed);
@@ -201,6 +207,17 @@ SweepSpec load_sweep(const std::string& path) {
       s.seeds.push_back(static_cast<std::uint64_t>(v));
     }
   }
+  // points x seeds within kMaxSweepRuns, multiplied without overflow
+  long runs = s.mode == SweepSpec::Mode::monte_carlo ? s.mc_runs
+              : s.mode == SweepSpec::Mode::list      ? static_cast<long>(s.list.size())
+                                                     : 1;
+  for (const auto& [key, values] : s.grid) {
+    if (static_cast<long>(values.size()) > kMaxSweepRuns / runs)
+      throw InputError(path, "grid", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
+    runs *= static_cast<long>(values.size());
+  }
+  if (!s.seeds.empty() && static_cast<long>(s.seeds.size()) > kMaxSweepRuns / runs)
+    throw InputError(path, "seeds", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
   s.fingerprint = fingerprint(doc.dump() + "\n" + s.base_document.dump());
   return s;
 }
