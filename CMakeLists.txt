@@ -80,6 +80,14 @@ if(OFC_BUILD_TESTS)
     OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OFC_BINARY="$<TARGET_FILE:ofc>")
   add_dependencies(ofc_io_tests ofc)
+  # The JSON layer alone under ASan + UBSan (two translation units), for every CI run
+  # (scripts/test.sh); the whole suite under the sanitizers is scripts/sanitize.sh.
+  add_executable(ofc_json_sanitized_tests EXCLUDE_FROM_ALL tests/io/json_layer_test.cpp src/io/json_reader.cpp)
+  target_include_directories(ofc_json_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_compile_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  target_link_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined)
+  target_link_libraries(ofc_json_sanitized_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofc_json_sanitized_tests PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   # SIGKILL at random moments (scripts/kill_stress.py; the README's figures use --kills 150).

@@ -6,8 +6,8 @@ bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOFC_BUILD_TESTS=ON -DOFC_BUILD_BENCHMARKS=ON > /dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
-# ASan + UBSan on the loaders (scripts/sanitize.sh runs the whole suite so): the sanitized `ofc`
-# and tests/io (the bad-input corpus through the binary, the scenario and robot readers).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DOFC_SANITIZE=ON -DOFC_BUILD_TESTS=ON -DOFC_BUILD_BENCHMARKS=OFF > /dev/null
-cmake --build build-asan -j"$(nproc)" --target ofc ofc_io_tests
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 build-asan/ofc_io_tests
+# ASan + UBSan on the JSON layer every input byte passes through (tests/io/json_layer_test.cpp:
+# every project input, seeded mutations, deep and huge inputs; two translation units, about a
+# minute). The whole suite under the sanitizers is scripts/sanitize.sh (README, Reliability).
+cmake --build build -j"$(nproc)" --target ofc_json_sanitized_tests
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 build/ofc_json_sanitized_tests
