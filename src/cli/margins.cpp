@@ -12,6 +12,7 @@
 
 #include "campaign/margins.hpp"
 #include "cli/commands.hpp"
+#include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
@@ -39,13 +40,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(5) << v;
-  return os.str();
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+std::string num(double v) { return num5(v); }
 
 std::string csv_text(std::string s) {
   for (char& c : s)

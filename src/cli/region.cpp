@@ -13,6 +13,7 @@
 #include "campaign/region.hpp"
 #include "campaign/region_initial_state.hpp"
 #include "cli/commands.hpp"
+#include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
@@ -50,13 +51,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(5) << v;
-  return os.str();
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+std::string num(double v) { return num5(v); }
 
 std::pair<int, int> parse_slice(const std::string& text, int K) {
   const std::string what = "expected two component indices I,J with 1 <= I, J <= " + std::to_string(K) + " and I != J";

@@ -83,9 +83,11 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
   return reg;
 }
 
-double initial_norm(simulation::Setup& setup) {
+double initial_norm(simulation::Setup& setup) { return initial_zeta(setup).norm(); }
+
+Vec initial_zeta(simulation::Setup& setup) {
   auto* of = dynamic_cast<controllers::OutputFeedback*>(setup.controller.get());
-  if (!of) throw std::invalid_argument("initial_norm: the output-feedback controller is required");
+  if (!of) throw std::invalid_argument("initial_zeta: the output-feedback controller is required");
   const systems::MechanicalSystem& plant = *setup.plant;
   const systems::Layout L = plant.layout();
   double y0[kMaxState], xc[2 * kMaxState], xc_dot[2 * kMaxState];
@@ -105,7 +107,7 @@ double initial_norm(simulation::Setup& setup) {
   auto point = setup.model->make_point();
   setup.model->evaluate(y0, *point);
   const controllers::LyapunovInputs in{&L, &setup.gains, &d, &X, &v, &X_e, &of->terms().v_e, &point->M};
-  return controllers::closed_loop_state(in).norm();  // (33)
+  return controllers::closed_loop_state(in);  // (33)
 }
 
 std::string condition_name(int i) { return "(B1" + std::to_string(i + 1) + ")"; }

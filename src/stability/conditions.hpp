@@ -73,6 +73,8 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
 /// output-feedback controller of `setup` (whose state it re-initialises). Throws
 /// std::invalid_argument for another controller.
 double initial_norm(simulation::Setup& setup);
+/// zeta(0) itself (33), whose norm initial_norm is (the same forward map, for ofc region's tests).
+Vec initial_zeta(simulation::Setup& setup);
 
 /// "(B11)" .. "(B14)".
 std::string condition_name(int i);

@@ -10,6 +10,8 @@
 //     resolution)) one where it does not; the same radii for 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include "stability/conditions.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -25,28 +27,9 @@ namespace {
 
 using nlohmann::json;
 
-/// zeta (33) at t = 0 of a setup, computed forward as stability::initial_norm does.
+/// zeta (33) at t = 0 of a setup, by the forward map `check` uses (stability::initial_zeta).
 std::vector<double> forward_zeta(simulation::Setup& setup) {
-  auto* of = dynamic_cast<controllers::OutputFeedback*>(setup.controller.get());
-  const systems::MechanicalSystem& plant = *setup.plant;
-  const systems::Layout L = plant.layout();
-  double y0[kMaxState], xc[2 * kMaxState], xc_dot[2 * kMaxState];
-  for (int j = 0; j < plant.coordinate_count(); ++j) y0[j] = setup.s0(j);
-  plant.normalise(y0);
-  of->init(0.0, y0, xc);
-  Vec v, u;
-  plant.velocity(setup.s0.data(), v);
-  of->derivative(0.0, y0, v, xc, u, xc_dot);
-  trajectory::DesiredState d;
-  setup.motion->evaluate(0.0, d);
-  systems::Configuration X, X_e;
-  plant.configuration(y0, X);
-  for (int i = 0; i < L.l; ++i) X.Q[i] = X.Q[i].in_hemisphere_of(d.X_d.Q[i]);
-  of->estimated_configuration(xc, X_e);
-  auto point = setup.model->make_point();
-  setup.model->evaluate(y0, *point);
-  const controllers::LyapunovInputs in{&L, &setup.gains, &d, &X, &v, &X_e, &of->terms().v_e, &point->M};
-  const auto z = controllers::closed_loop_state(in);
+  const Vec z = stability::initial_zeta(setup);
   return {z.data(), z.data() + z.size()};
 }
 
