@@ -81,6 +81,16 @@ TEST_F(TuneCli, ParetoWritesTheFrontWithTheBaseGainsAndOneScenarioPerPoint) {
     const auto sim = test::run_ofc("simulate " + path(f) + " --csv " + path("s.csv") + " -q");
     EXPECT_EQ(sim.status, 0) << f << ": " << sim.output;
   }
+  // Without --pareto-weights the front spans the file's chatter weight (4e-4 here) /8 .. x8.
+  const auto dflt = test::run_ofc("tune " + tune + " -q --pareto 3 --jobs 2 --out " + path("d/t.json") + " --evaluations " +
+                                  path("d/ev.csv") + " --front " + path("d/front.csv"));
+  ASSERT_EQ(dflt.status, 0) << dflt.output;
+  const std::string df = test::read_text(path("d/front.csv"));
+  for (const auto& [point, weight] : {std::pair{"0", 4e-4 / 8}, std::pair{"1", 4e-4}, std::pair{"2", 4e-4 * 8}}) {
+    const std::size_t at = df.find(std::string("\n") + point + ",");
+    ASSERT_NE(at, std::string::npos) << df;
+    EXPECT_NEAR(std::stod(df.substr(at + 3)), weight, 1e-15) << df;
+  }
   const auto bad = test::run_ofc("tune " + tune + " -q --pareto 2 --pareto-weights 1e-2,1e-4 --front " + path("f2.csv"));
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--pareto-weights"), std::string::npos) << bad.output;
