@@ -18,8 +18,6 @@ std::string num(double v) {
   return os.str();
 }
 
-bool any_friction(const systems::Friction& f) { return f.Fv.any() || f.Fc.any() || f.Fs.any(); }
-
 /// The controller model as a spec of its own (the scenario's, or the default of
 /// simulation::controller_model written out), so that it can be scaled.
 io::SystemSpec model_spec(const io::Scenario& sc) {
@@ -45,7 +43,7 @@ std::vector<Stress> stresses_for(const io::Scenario& sc, const MarginsOptions& o
   if (noisy && sc.sensor.bits.size() == 1 && sc.sensor.bits[0] > 1)
     s.push_back({"bits", "down", static_cast<double>(sc.sensor.bits[0]), 1.0, true, true});
   if (sc.period > 0) s.push_back({"period", "up", sc.period, sc.period * opt.max_factor, false, sc.sensor.present});
-  if (sc.system.type == "manipulator" && any_friction(sc.system.friction))
+  if (sc.system.type == "manipulator" && sc.system.friction.any())
     s.push_back({"friction", "up", 1.0, opt.max_factor, false, false});
   return s;
 }

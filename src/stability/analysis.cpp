@@ -14,15 +14,13 @@ std::string num(double v) {
   return os.str();
 }
 
-bool any_friction(const systems::Friction& f) { return f.Fv.any() || f.Fc.any() || f.Fs.any(); }
-
 std::vector<std::string> departures(const io::Scenario& sc) {
   std::vector<std::string> d;
   if (sc.period > 0) d.push_back("sampled data (T = " + num(sc.period) + " s)");
   if (sc.sensor.present) d.push_back("sensor noise / quantisation");
   if (sc.controller_model) d.push_back("a controller model that differs from the plant");
   const auto& cm = sc.controller_model;
-  if (sc.system.type == "manipulator" && any_friction(sc.system.friction) && !(cm && any_friction(cm->friction)))
+  if (sc.system.type == "manipulator" && sc.system.friction.any() && !(cm && cm->friction.any()))
     d.push_back("plant friction the controller does not model");
   return d;
 }

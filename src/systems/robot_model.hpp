@@ -35,6 +35,8 @@ struct Friction {
   Vector6d Fs = Vector6d::Zero();        ///< static (Stribeck peak) level [N m], >= 0
   Vector6d vs = Vector6d::Constant(1.0); ///< Stribeck velocity [rad/s], > 0
   Vector6d eps = Vector6d::Constant(1.0);///< sign-smoothing velocity of tanh [rad/s], > 0
+  /// Whether any joint has friction at all (vs and eps only shape it).
+  bool any() const { return Fv.any() || Fc.any() || Fs.any(); }
 };
 
 /// Joint travel limits in DH joint coordinates.
