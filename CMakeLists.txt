@@ -66,7 +66,6 @@ if(OFC_BUILD_TESTS)
   target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
   target_compile_definitions(ofc_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OFC_BINARY="$<TARGET_FILE:ofc>")
   add_dependencies(ofc_tests ofc)
   # The loader tests alone (tests/io: bad-input corpus, scenario and robot readers), for the CI's
@@ -77,7 +76,6 @@ if(OFC_BUILD_TESTS)
   target_link_libraries(ofc_io_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofc_io_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    OFC_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OFC_BINARY="$<TARGET_FILE:ofc>")
   add_dependencies(ofc_io_tests ofc)
   # The JSON layer alone under ASan + UBSan (two translation units), for every CI run

@@ -4,7 +4,7 @@
 #   bash scripts/fuzz.sh [SECONDS] [HARNESS...]      e.g.  bash scripts/fuzz.sh 1800
 #   PARALLEL=1 NO_BUILD=1 bash scripts/fuzz.sh 1800 scenario_fuzz   # one harness, no rebuild
 # Corpora grow in fuzz/corpus/<harness>/ (git-ignored) from seeds: configs/, configs/robots/,
-# the shared robot files (OFC_SHARED_DIR, default ../shared) and tests/io/bad_inputs/.
+# and tests/io/bad_inputs/.
 # Logs: fuzz/logs/<harness>.log; crash artefacts: fuzz/artifacts/. Exit 1 when any harness found one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +14,6 @@ shift || true
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzz robot_fuzz sweep_fuzz tune_fuzz)
 parallel_runs=${PARALLEL:-2}
-shared=${OFC_SHARED_DIR:-$root/../shared}
 
 if [ -z "${NO_BUILD:-}" ]; then  # NO_BUILD=1: run the harnesses already in build-fuzz
   command -v clang++-14 > /dev/null || bash scripts/install_deps.sh
@@ -34,7 +33,7 @@ shopt -s nullglob
 scenarios=()
 for f in configs/*.json; do case $(basename "$f") in sweep_*|tune_*) ;; *) scenarios+=("$f") ;; esac; done
 seed scenario_fuzz "${scenarios[@]}" tests/io/bad_inputs/scenario/*
-seed robot_fuzz configs/robots/*.json "$shared"/robots/*.json tests/io/bad_inputs/robot/*
+seed robot_fuzz configs/robots/*.json tests/io/bad_inputs/robot/*
 seed sweep_fuzz configs/sweep_*.json tests/io/bad_inputs/sweep/*
 seed tune_fuzz configs/tune_*.json tests/io/bad_inputs/tune/*
 

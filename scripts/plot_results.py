@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot ofc simulate CSVs (SPEC 5 columns) as in the paper's Figs. 1-2.
+"""Plot ofc simulate CSVs (columns of docs/reference/outputs.md) as in the paper's Figs. 1-2.
 
     /usr/bin/python3 scripts/plot_results.py results/A.csv [results/B.csv ...] --out results/plots/
 

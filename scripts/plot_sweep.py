@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot an `ofc sweep` CSV (one row per run: index, the varied paths, the SPEC 5 metrics, status,
+"""Plot an `ofc sweep` CSV (one row per run: index, the varied paths, the metrics of docs/reference/outputs.md, status,
 rho_max, binding).
 
     /usr/bin/python3 scripts/plot_sweep.py SWEEP.csv --heatmap X Y --metric M --out FILE.png
@@ -35,7 +35,7 @@ import matplotlib.colors as mcolors  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-# What each metric is, with its unit (SPEC 5). eps~_d: vector part of the attitude error quaternion.
+# What each metric is, with its unit (docs/reference/outputs.md). eps~_d: vector part of the attitude error quaternion.
 METRICS = {
     "rms_att": r"RMS attitude error  RMS $\|\tilde\epsilon_d\|$",
     "max_att": r"max attitude error  max $\|\tilde\epsilon_d\|$",

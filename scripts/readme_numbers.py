@@ -246,8 +246,8 @@ def check_details(run):
 
 
 def reference(run):
-    """ofc against the independent implementation's noise-free cases (../shared/reference-values)."""
-    ref_dir = os.path.join(ROOT, "..", "shared", "reference-values")
+    """ofc against the independent implementation's noise-free cases (tests/data/reference_values)."""
+    ref_dir = os.path.join(ROOT, "tests", "data", "reference_values")
     with open(os.path.join(ref_dir, "values.json")) as f:
         values = json.load(f)
     print("\n| case | max abs error e_d, e_e | max abs error u, tau / max abs u | metric max rel. error |\n|---|---|---|---|")

@@ -48,7 +48,7 @@ UNITS = {"rms_pos": "m", "max_pos": "m", "final_pos": "m", "rms_att": "-", "max_
 
 
 def chatter_unit(cols, n):
-    """Chatter is the RMS increment of the actuator command per sample (SPEC 5)."""
+    """Chatter is the RMS increment of the actuator command per sample (docs/reference/outputs.md)."""
     if cols is not None and "tau_1" in cols:
         return "N m per sample (joint torques tau)"
     return "N m per sample (moment u)" if n == 0 else "per sample, force [N] and moment [N m] together"

@@ -25,7 +25,7 @@ io::SystemSpec model_spec(const io::Scenario& sc) {
   io::SystemSpec spec = sc.system;
   spec.key = "controller_model";
   if (spec.type == "manipulator") {
-    spec.friction = systems::Friction{};  // SPEC 1.1: the controller does not know the friction
+    spec.friction = systems::Friction{};  // docs/model.md §1.1: the controller does not know the friction
     spec.friction_given = false;
   }
   return spec;

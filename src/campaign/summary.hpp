@@ -1,6 +1,6 @@
 #pragma once
 /// The summary of a sweep: one row per parameter set (the runs that differ only in their
-/// seed), with the number of runs and of failed ones, and for each SPEC 5 metric its mean, 95th
+/// seed), with the number of runs and of failed ones, and for each metric of docs/reference/outputs.md its mean, 95th
 /// percentile (nearest rank: the ceil(0.95 n)-th smallest) and maximum over that set's runs.
 /// Failed runs count in `failed` and their metrics (up to the failure) are left out.
 #include <functional>

@@ -3,7 +3,7 @@
 /// document with that run's overrides, parsed and validated like a file, assembled into an
 /// Instance (and into a Problem of its own only when the run varies the plant, the controller's
 /// model, the motion, or the arm's initial pose that the motion starts from), run without
-/// keeping rows, and reduced to one CSV row: the varied values, every SPEC 5 metric, the status,
+/// keeping rows, and reduced to one CSV row: the varied values, every metric of docs/reference/outputs.md, the status,
 /// and Theorem 1's verdict for the gain set (rho_max, the binding inequality; optionally the
 /// sampled spectral radius of `check`'s linearisation). Robot files are read once.
 /// `run` is const and thread-safe; runs are independent and deterministic.
@@ -75,7 +75,7 @@ class Sweep {
   std::vector<std::string> warnings_;
 };
 
-/// Metric columns of a sweep row, in order (SPEC 5).
+/// Metric columns of a sweep row, in order (docs/reference/outputs.md).
 const std::vector<std::string>& metric_columns();
 
 }  // namespace ofc::campaign

@@ -1,6 +1,6 @@
 #pragma once
 /// The runs of a sweep, by index, without materialising them: run i is parameter set
-/// point(i) = i / seeds, replicated once per seed (i % seeds), SPEC 6. A grid's point p is read
+/// point(i) = i / seeds, replicated once per seed (i % seeds), docs/reference/sweep.md. A grid's point p is read
 /// off p in the mixed radix of the value lists (last key fastest); Monte Carlo draws are made
 /// once at construction from their seed, in run order and then in the file's parameter order,
 /// with the compiler-independent generator of the sensors (mt19937_64 + written-out transforms).

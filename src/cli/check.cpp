@@ -1,5 +1,5 @@
 // `ofc check`: Theorem 1's gain conditions (B11)-(B14), the region estimate (B15)-(B16) and the
-// local linearisation about the end of the motion (SPEC 4, 7); `--synthesize` proposes gains.
+// local linearisation about the end of the motion (docs/model.md §4, docs/cli.md); `--synthesize` proposes gains.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -17,12 +17,12 @@
 namespace ofc::cli {
 
 void add_check(CLI::App& app, CheckOptions& opt) {
-  auto* sub = app.add_subcommand("check", "Check the gain conditions (B11)-(B14) of Theorem 1 and the local stability of a scenario (SPEC 4)");
+  auto* sub = app.add_subcommand("check", "Check the gain conditions (B11)-(B14) of Theorem 1 and the local stability of a scenario (docs/model.md §4)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file (output_feedback controller)")->required();
   auto* rho = sub->add_option_function<double>(
       "--rho", [&opt](double r) { opt.rho = r, opt.rho_given = true; },
       "Radius rho in (0, 1) of B_rho to check (default: the largest for which (B11)-(B14) hold)");
-  sub->add_option("--json", opt.json, "Write the report as JSON to this file (SPEC 7)");
+  sub->add_option("--json", opt.json, "Write the report as JSON to this file (docs/cli.md)");
   auto* syn = sub->add_flag("--synthesize", opt.synthesize,
                             "Propose the smallest K_p, K_v, L_p, L_v (each scaled by one factor, block ratios and "
                             "Lambda_d, Lambda_e kept) satisfying (B11)-(B14) at --rho, and write them as a scenario");

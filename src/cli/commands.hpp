@@ -25,7 +25,7 @@ struct CheckOptions {
   std::string scenario;
   double rho = 0.0;         ///< the radius to check; not given: the largest admissible one
   bool rho_given = false;
-  std::string json;         ///< optional JSON report (SPEC 7)
+  std::string json;         ///< optional JSON report (docs/cli.md)
   bool synthesize = false;  ///< propose the smallest scaled gains satisfying (B11)-(B14) at rho
   std::string out;          ///< synthesised scenario (default results/<name>_synthesized.json)
 };

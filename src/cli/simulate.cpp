@@ -10,7 +10,7 @@
 namespace ofc::cli {
 
 void add_simulate(CLI::App& app, SimulateOptions& opt) {
-  auto* sub = app.add_subcommand("simulate", "Run one closed-loop simulation of a scenario (SPEC 3, 5)");
+  auto* sub = app.add_subcommand("simulate", "Run one closed-loop simulation of a scenario (docs/model.md §3, docs/reference/outputs.md)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file")->required();
   sub->add_option("--csv", opt.csv, "Time histories (default: results/<name>.csv)");
   sub->add_option("--metrics", opt.metrics, "Write the run's metrics as JSON to this file");

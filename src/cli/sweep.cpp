@@ -20,7 +20,7 @@
 namespace ofc::cli {
 
 void add_sweep(CLI::App& app, SweepOptions& opt) {
-  auto* sub = app.add_subcommand("sweep", "Run every point of a sweep file (grid, list or Monte Carlo, times seeds) (SPEC 6)");
+  auto* sub = app.add_subcommand("sweep", "Run every point of a sweep file (grid, list or Monte Carlo, times seeds) (docs/reference/sweep.md)");
   sub->add_option("sweep", opt.sweep, "Sweep JSON file")->required();
   sub->add_option("--csv", opt.csv, "One row per run (default: results/<name>.csv, shards results/<name>.shardKofN.csv)");
   sub->add_option("--summary", opt.summary, "Per parameter set over its seeds: mean, p95, max (default: <csv stem>.summary.csv)");

@@ -1,4 +1,4 @@
-// `ofc tune`: NLopt over J(p) of a tune file (SPEC 6), then the tuned scenario, a CSV of every
+// `ofc tune`: NLopt over J(p) of a tune file (docs/reference/tune.md), then the tuned scenario, a CSV of every
 // evaluation, and a report of the best feasible point against the base gains on the search and
 // the held-out seeds, with Theorem 1's verdict for the tuned gains.
 #include <unistd.h>
@@ -25,7 +25,7 @@ namespace ofc::cli {
 
 
 void add_tune(CLI::App& app, TuneOptions& opt) {
-  auto* sub = app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (SPEC 6)");
+  auto* sub = app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (docs/reference/tune.md)");
   sub->add_option("tune", opt.tune, "Tune JSON file")->required();
   sub->add_option("--out", opt.out, "Tuned scenario (default: results/<name>_tuned.json)");
   sub->add_option("--evaluations", opt.evaluations, "Every evaluation of J (default: results/<name>.evaluations.csv)");

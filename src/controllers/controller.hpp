@@ -9,7 +9,7 @@
 
 namespace ofc::controllers {
 
-/// Diagonals of the block-diagonal gain matrices, each of size p (SPEC 6: a number times I, or
+/// Diagonals of the block-diagonal gain matrices, each of size p (docs/reference/scenario.md: a number times I, or
 /// per-block values). K_p, K_v, Lambda_d for the control law; L_p, L_v, Lambda_e for the observer.
 struct Gains {
   Vec Kp, Kv, Lambda_d;

@@ -96,7 +96,7 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
   const Vec M_a_r = M * a_r;
   const Vec C_o_v_r = C_o * v_r;
   Vec f;
-  model_.compensation(*point_, v_e, f);  // friction the model knows, at the estimate (SPEC 6)
+  model_.compensation(*point_, v_e, f);  // friction the model knows, at the estimate (docs/reference/scenario.md)
   u = M_a_r + C_o_v_r + G.Kv.cwiseProduct(v_r - v_o) + G.Kp.cwiseProduct(e_d) + point_->g + f;  // (22)
 
   if (xc_dot) {
@@ -112,7 +112,7 @@ void OutputFeedback::sample(double t, double T, const double* y, const Vec& /*v_
   const int size = state_size();
   double xc_dot[kMaxP + kMaxP + 4 * kMaxL];
   compute(t, y, xc, u, xc_dot);
-  for (int j = 0; j < size; ++j) xc_next[j] = xc[j] + T * xc_dot[j];  // forward Euler (SPEC 3)
+  for (int j = 0; j < size; ++j) xc_next[j] = xc[j] + T * xc_dot[j];  // forward Euler (docs/model.md §3)
   // Re-normalise Q_e after each update: otherwise its norm drifts and V (B1) stops at a floor.
   for (int i = 0; i < L_.l; ++i) Eigen::Map<Eigen::Vector4d>(xc_next + L_.p() + L_.n + 4 * i).normalize();
 }

@@ -5,7 +5,7 @@
 ///   zdot = M a_r - (L_p + L_v A(eta~_e, eps~_e) Lambda_e) e_e + K_p e_d
 ///          + C(X, v_o) v_r + C^T(X, v_r) v_o,   v_e = M^-1 (z - L_v e_e) - Lambda_e e_e   (24)
 /// with v_r = v_d + Lambda_d e_de (20), v_o = v_e + Lambda_e e_e (21), a_r = a_d + Lambda_d de_de/dt (23).
-/// Departures from the printed paper (SPEC 2.1): K_p e_d in (22) (printed K_v e_d); Q_e is
+/// Departures from the printed paper (docs/model.md §2.1): K_p e_d in (22) (printed K_v e_d); Q_e is
 /// propagated with the base-frame rate R w_e, Qdot_e = 1/2 {0, R w_e} * Q_e, so that
 /// Q~_e = Q^-1 * Q_e obeys (A4)-(A5) with w~_e = w_e - w. Only measured positions and attitudes
 /// enter: never the true velocity.

@@ -44,7 +44,7 @@ void Passivity::control_law(Vec& u) {
   Mat C;
   model_.C(*point_, v_hat_, C);
   Vec f;
-  model_.compensation(*point_, v_hat_, f);  // friction the model knows, at v^ (SPEC 6)
+  model_.compensation(*point_, v_hat_, f);  // friction the model knows, at v^ (docs/reference/scenario.md)
   u = point_->M * v_r_dot + C * v_r + G.Kv.cwiseProduct(v_r - v_hat_) + G.Kp.cwiseProduct(e_d.e) + point_->g + f;  // (37)/(42)
 }
 

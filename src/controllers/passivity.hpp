@@ -1,5 +1,5 @@
 #pragma once
-/// The full-state passivity baseline (37)/(42) fed with a velocity estimate v^ (SPEC 2.2):
+/// The full-state passivity baseline (37)/(42) fed with a velocity estimate v^ (docs/model.md §2.2):
 ///
 ///   u = M vdot_r + C(X, v^) v_r + K_v (v_r - v^) + K_p e_d + g,   v_r = v_d + Lambda_d e_d,
 ///   vdot_r = a_d + S_O(v_d - v^) v_d + Lambda_d de_d/dt  (by (9); de_d/dt from (A4)-(A5) at v^).

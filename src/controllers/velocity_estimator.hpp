@@ -1,5 +1,5 @@
 #pragma once
-/// Velocity estimates v^ for the full-state passivity baseline (SPEC 2.2), from measured
+/// Velocity estimates v^ for the full-state passivity baseline (docs/model.md §2.2), from measured
 /// coordinates y only (except `true`, the unrealisable ideal).
 ///
 ///  - true:              v^ = v (the plant's velocity);

@@ -45,7 +45,7 @@ class JsonNode {
   JsonNode operator[](const std::string& key) const;  ///< required key
   JsonNode operator[](std::size_t index) const;        ///< array element
   std::optional<JsonNode> get(const std::string& key) const;
-  /// Every key of this object must be among `known` (SPEC 6: an unknown key is an error).
+  /// Every key of this object must be among `known` (docs/reference/scenario.md: an unknown key is an error).
   void only_keys(std::initializer_list<const char*> known) const;
 
   bool is_number() const { return j_->is_number(); }

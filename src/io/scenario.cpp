@@ -40,7 +40,7 @@ Quaternion quaternion(const JsonNode& node) {
   return q.normalized();
 }
 
-/// A list with one entry per body; a single bare entry is accepted (SPEC 6).
+/// A list with one entry per body; a single bare entry is accepted (docs/reference/scenario.md).
 template <class F>
 auto per_body(const JsonNode& node, F&& one) -> std::vector<decltype(one(node))> {
   std::vector<decltype(one(node))> out;
@@ -91,7 +91,7 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, const Syst
       s.model_path = resolve(dir, node["model"].string());
       s.robot = robots.get(s.model_path);
     }
-    // SPEC 1.1: the plant has its robot file's friction; a controller model knows none unless told.
+    // docs/model.md §1.1: the plant has its robot file's friction; a controller model knows none unless told.
     if (!is_controller_model) s.friction = s.robot->friction;
     if (const auto f = node.get("friction")) {
       if (!(f->is_string() && f->string() == "none") && !f->is_object()) f->fail("\"none\" or a friction object");

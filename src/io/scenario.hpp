@@ -1,5 +1,5 @@
 #pragma once
-/// A scenario file (SPEC 6) as plain structs. `load_scenario` checks every key's shape and sign
+/// A scenario file (docs/reference/scenario.md) as plain structs. `load_scenario` checks every key's shape and sign
 /// and rejects unknown keys; `simulation/setup` turns the structs into immutable objects and
 /// performs the checks that need the system's block structure.
 #include <cstdint>

@@ -6,7 +6,7 @@ namespace ofc::io {
 
 namespace {
 
-/// x * factor for a number, or each number of an array / object (a gain as written, SPEC 6).
+/// x * factor for a number, or each number of an array / object (a gain as written, docs/reference/scenario.md).
 json scaled(const json& x, double factor) {
   if (x.is_number()) return x.get<double>() * factor;
   json out = x;

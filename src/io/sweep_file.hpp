@@ -1,5 +1,5 @@
 #pragma once
-/// Sweep files (SPEC 6): a base scenario and what to vary by dotted paths into it.
+/// Sweep files (docs/reference/sweep.md): a base scenario and what to vary by dotted paths into it.
 ///
 ///   { "base": "spacecraft_output_feedback.json",
 ///     "grid": { "controller.Kp": [800, 1600, 3200], "controller.Lv": [60, 120, 240] },

@@ -1,6 +1,6 @@
 #pragma once
-/// Tune files (SPEC 6): a base scenario, the parameters to tune by dotted path, an NLopt
-/// algorithm and budget, an objective over the SPEC 5 metrics, search and held-out seeds, and
+/// Tune files (docs/reference/tune.md): a base scenario, the parameters to tune by dotted path, an NLopt
+/// algorithm and budget, an objective over the metrics of docs/reference/outputs.md, search and held-out seeds, and
 /// constraints.
 ///
 ///   { "base": "spacecraft_output_feedback.json",
@@ -71,7 +71,7 @@ struct TuneSpec {
   ConstraintMethod constraint_method = ConstraintMethod::automatic;
 };
 
-/// The SPEC 5 metrics an objective may weigh.
+/// The docs/reference/outputs.md metrics an objective may weigh.
 const std::vector<std::string>& tune_metric_names();
 
 /// Read and check a tune file and its base scenario document. Throws InputError.

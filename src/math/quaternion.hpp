@@ -30,7 +30,7 @@ struct Quaternion {
   Quaternion inverse() const { return {eta, -eps}; }  ///< conjugate: the inverse of a unit quaternion
   double dot(const Quaternion& o) const { return eta * o.eta + eps.dot(o.eps); }
   Quaternion operator-() const { return {-eta, -eps}; }
-  /// The same rotation in the hemisphere of `ref` (this . ref >= 0); SPEC 3.
+  /// The same rotation in the hemisphere of `ref` (this . ref >= 0); docs/model.md §3.
   Quaternion in_hemisphere_of(const Quaternion& ref) const { return dot(ref) < 0.0 ? -*this : *this; }
 
   /// R(Q) = (eta^2 - eps'eps) I + 2 eps eps' + 2 eta S(eps): maps frame coordinates to base.

@@ -1,5 +1,5 @@
 #pragma once
-/// Measurement of the plant's coordinates y, channel by channel (SPEC 3):
+/// Measurement of the plant's coordinates y, channel by channel (docs/model.md §3):
 ///   y_meas = quantise(y + n),  n ~ N(0, sigma^2), sigma^2 = P / T for a noise power spectral
 ///   density P at sampling period T (a band-limited white-noise block), or a given sigma;
 ///   quantise(x) = lo + round((x - lo) / q) q clamped to [lo, hi], q = (hi - lo) / 2^bits (mid-tread).

@@ -141,7 +141,7 @@ class Runner {
   void measure(const double* s, double* y) {
     if (!loop_.sensor) return exact_measurement(plant_, s, y);
     loop_.sensor->measure(s, y);
-    plant_.normalise(y);  // the measured quaternion is re-normalised (SPEC 3)
+    plant_.normalise(y);  // the measured quaternion is re-normalised (docs/model.md §3)
   }
 
   bool check(double t, const double* s, const double* y, const Vec& u) {

@@ -47,7 +47,7 @@ struct ClosedLoop {
   RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
 };
 
-/// How a run ended (SPEC 5 `status`): the kind, for code to branch on, and the text users read.
+/// How a run ended (docs/reference/outputs.md `status`): the kind, for code to branch on, and the text users read.
 enum class Outcome {
   ok,                  ///< reached t_final
   diverged,            ///< a plant state beyond the divergence limit, or a non-finite command
@@ -63,7 +63,7 @@ struct RunResult {
   long rows = 0;             ///< rows logged (stored, streamed or dropped)
   Metrics metrics;
   Outcome outcome = Outcome::ok;
-  std::string status = "ok";  ///< the text of SPEC 5: `ok` or why the run ended early, with the time
+  std::string status = "ok";  ///< the text of docs/reference/outputs.md: `ok` or why the run ended early, with the time
   IntegratorStats stats;
   long samples = 0;           ///< control samples computed
   double seconds = 0.0;       ///< in-process wall time of the run
@@ -71,7 +71,7 @@ struct RunResult {
   std::size_t row_count() const { return static_cast<std::size_t>(rows); }
 };
 
-/// Column names of SPEC 5 for this loop.
+/// Column names of docs/reference/outputs.md for this loop.
 std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, bool has_observer);
 
 RunResult run(ClosedLoop& loop, const LoopOptions& options);

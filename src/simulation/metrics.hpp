@@ -1,5 +1,5 @@
 #pragma once
-/// Run metrics of SPEC 5: RMS and maximum of ||x~_d|| and of the stacked eps~_d over the logged
+/// Run metrics of docs/reference/outputs.md: RMS and maximum of ||x~_d|| and of the stacked eps~_d over the logged
 /// instants, and `chatter` = sqrt(mean over successive control samples of ||c_k - c_k-1||^2) of
 /// the actuator command c; `final_pos`, `final_att` = ||x~_d|| and ||eps~_d|| at the last logged
 /// instant (whether the run settled).

@@ -82,7 +82,7 @@ IntegratorOptions integrator_options(const io::SimulationSpec& s) {
 std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scenario& sc,
                                                                   std::shared_ptr<const systems::MechanicalSystem> plant) {
   if (sc.controller_model) return make_system(sc, *sc.controller_model, &sc.system);
-  // No `controller_model`: the controller knows the plant exactly, except for what SPEC 1.1 says
+  // No `controller_model`: the controller knows the plant exactly, except for what docs/model.md §1.1 says
   // it never knows unless told: the arm's joint friction. Handing it the plant object would make
   // Manipulator::compensation cancel the plant's own friction, so the arm gets a model of its
   // own: the plant's robot file, no friction (as `"controller_model": {"type": "manipulator"}`).

@@ -80,9 +80,9 @@ RunResult run(const Problem& problem, const Instance& instance, RowSink* sink = 
 /// reported in RunResult::status.
 RunResult simulate(const io::Scenario& scenario);
 
-/// The model the controller believes (SPEC 6 `controller_model`): the given block, or else the
+/// The model the controller believes (docs/reference/scenario.md `controller_model`): the given block, or else the
 /// plant itself for free bodies and, for the arm, the plant's robot file without friction
-/// (SPEC 1.1: plant friction is unknown to the controller unless `controller_model.friction`
+/// (docs/model.md §1.1: plant friction is unknown to the controller unless `controller_model.friction`
 /// says otherwise).
 std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scenario& scenario,
                                                                   std::shared_ptr<const systems::MechanicalSystem> plant);

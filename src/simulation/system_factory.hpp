@@ -1,6 +1,6 @@
 #pragma once
 /// Systems, desired motion and initial plant state from a scenario's `system`,
-/// `controller_model`, `trajectory` and `initial` blocks (SPEC 6).
+/// `controller_model`, `trajectory` and `initial` blocks (docs/reference/scenario.md).
 #include <memory>
 
 #include "io/scenario.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// The model bounds of Theorem 1 (SPEC 4), from the CONTROLLER's model (the theorem assumes it)
+/// The model bounds of Theorem 1 (docs/model.md §4), from the CONTROLLER's model (the theorem assumes it)
 /// over the commanded motion:
 ///   M_m <= eig M(X) <= M_M (Property 1),  ||C(X, a)|| <= C_M ||a|| (Property 3),
 ///   v_dM = max_t ||v_d(t)||.

@@ -9,7 +9,7 @@
 
 namespace ofc::stability {
 
-// Worked example, the paper's spacecraft (SPEC 6), by hand: Lambda_d = Lambda_e = 0.01 I,
+// Worked example, the paper's spacecraft (docs/reference/scenario.md), by hand: Lambda_d = Lambda_e = 0.01 I,
 // K_p = 1600 I, K_v = 35 I, L_p = 2400 I, L_v = 120 I, so k_pm = k_pM = 16, l_pm = 24; the
 // controller's inertia diag{1.4, 0.882, 1.19} gives M_M = C_M = 1.4; v_dM = 15/(8 * 2) * pi/6 =
 // 0.49087 rad/s, beta = 0.68722. (B13) reads 24 > 16 / sqrt(1 - rho^2), i.e. rho < sqrt(5)/3 =
@@ -18,7 +18,7 @@ namespace ofc::stability {
 // would allow rho up to about 0.775. So rho_max = sqrt(5)/3 with (B13) binding.
 
 GainEigenvalues gain_eigenvalues(const controllers::Gains& G) {
-  // Every gain matrix is diagonal (SPEC 6), so the eigenvalues of a product are the products of
+  // Every gain matrix is diagonal (docs/reference/scenario.md), so the eigenvalues of a product are the products of
   // the diagonals.
   GainEigenvalues e;
   const Vec LdKp = G.Lambda_d.cwiseProduct(G.Kp), LeLp = G.Lambda_e.cwiseProduct(G.Lp);
@@ -93,7 +93,7 @@ Vec initial_zeta(simulation::Setup& setup) {
   double y0[kMaxState], xc[2 * kMaxState], xc_dot[2 * kMaxState];
   for (int j = 0; j < plant.coordinate_count(); ++j) y0[j] = setup.s0(j);
   plant.normalise(y0);
-  // The observer's state at t = 0 (SPEC 2.1), and v_e(0) from (24).
+  // The observer's state at t = 0 (docs/model.md §2.1), and v_e(0) from (24).
   of->init(0.0, y0, xc);
   Vec v, u;
   plant.velocity(setup.s0.data(), v);

@@ -1,5 +1,5 @@
 #pragma once
-/// The gain conditions of Theorem 1 (SPEC 4, paper Appendix B). For rho in (0, 1), with
+/// The gain conditions of Theorem 1 (docs/model.md §4, paper Appendix B). For rho in (0, 1), with
 /// s = sqrt(1 - rho^2), alpha = (1 + 2 lambda_dM) rho + v_dM and beta = M_M v_dM:
 ///   (B11) k_pm > beta lambda_dM / s
 ///   (B12) k_vm > C_M (alpha + rho) + beta (1 + lambda_dM)
@@ -19,7 +19,7 @@
 
 namespace ofc::stability {
 
-/// The eigenvalue quantities of SPEC 4 from the (diagonal) gain matrices.
+/// The eigenvalue quantities of docs/model.md §4 from the (diagonal) gain matrices.
 struct GainEigenvalues {
   double lambda_dM = 0;      ///< max eig Lambda_d
   double k_pm = 0, k_pM = 0;  ///< min / max eig Lambda_d K_p

@@ -78,7 +78,7 @@ void Manipulator::C(const ModelPoint& point, const Vec& a, Mat& C_out) const {
   const Matrix6d& Jinv = pt.J_inv;
   const Vector6d qa = Jinv * a;  // J^-1 a
   const Matrix6d inner = RobotDynamics::C_q(pt.dyn, qa) - pt.dyn.M_q * Jinv * RobotDynamics::Jdot(pt.dyn, qa);
-  C_out = Jinv.transpose() * inner * Jinv;  // SPEC 1.1
+  C_out = Jinv.transpose() * inner * Jinv;  // docs/model.md §1.1
 }
 
 void Manipulator::compensation(const ModelPoint& point, const Vec& v, Vec& f) const {

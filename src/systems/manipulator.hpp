@@ -1,5 +1,5 @@
 #pragma once
-/// The 6R arm in operational space (SPEC 1.1), behind the same interface as the free bodies.
+/// The 6R arm in operational space (docs/model.md §1.1), behind the same interface as the free bodies.
 ///
 /// Plant, in joint space: M_q qddot + C_q(q, qdot) qdot + g_q + tau_f(qdot) = tau, s = [q; qdot].
 /// Model seen by the controller, with X = {p, R} = FK(q), v = [pdot (base); w (flange)] = J qdot,

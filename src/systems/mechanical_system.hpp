@@ -60,7 +60,7 @@ class MechanicalSystem {
   virtual ChannelRange default_range(int channel) const = 0;
   /// X from coordinates y (quaternions normalised; sign as stored in y).
   virtual void configuration(const double* y, Configuration& X) const = 0;
-  /// Flip the quaternion blocks of y into the hemisphere of the desired attitudes (SPEC 3).
+  /// Flip the quaternion blocks of y into the hemisphere of the desired attitudes (docs/model.md §3).
   virtual void align_coordinates(double* y, const Configuration& X_d) const = 0;
   /// v from y and its time derivative y_dot (rigid bodies: (38); arm: J(q) qdot).
   virtual void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const = 0;
@@ -80,7 +80,7 @@ class MechanicalSystem {
   /// C(X, a) at the evaluated point (Property 3: linear in a; Property 2: Mdot - 2C skew).
   virtual void C(const ModelPoint& point, const Vec& a, Mat& C_out) const = 0;
   /// Forces the controller's model adds to u at the velocity estimate v (friction it knows of,
-  /// SPEC 6 `controller_model.friction`); zero for models without such terms.
+  /// docs/reference/scenario.md `controller_model.friction`); zero for models without such terms.
   virtual void compensation(const ModelPoint& /*point*/, const Vec& v, Vec& f) const { f.setZero(v.size()); }
 
   // -- plant --------------------------------------------------------------------------------

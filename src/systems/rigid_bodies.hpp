@@ -1,6 +1,6 @@
 #pragma once
 /// k free rigid bodies, optionally translating: the `rigid_body` (k = 1, attitude only) and
-/// `rigid_bodies` systems of SPEC 1.
+/// `rigid_bodies` systems of docs/model.md §1.
 ///
 /// Attitude: Euler's equation (34), M_i wdot_i + C(w_i) w_i = u_i with C(w) = -S(M_i w), body frame.
 /// Translation (optional): m_i xddot_i = f_i in the base frame. Then n = 3k (0 without

@@ -1,5 +1,5 @@
 #pragma once
-/// Exact joint-space dynamics of the 6R arm (SPEC 1.1):
+/// Exact joint-space dynamics of the 6R arm (docs/model.md §1.1):
 ///   M_q(q) qddot + C_q(q, qdot) qdot + g_q(q) + tau_f(qdot) = tau,
 /// with C_q the Christoffel-symbol factorisation C_q(q, a)_kj = sum_i G_kij a_i,
 /// G_kij = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k), from exact (analytic) dM_q/dq_i.

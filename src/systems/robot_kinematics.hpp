@@ -1,6 +1,6 @@
 #pragma once
 /// Exact kinematics of the 6R arm: DH frames, flange pose, geometric and operational-space
-/// Jacobians and the analytic time derivative of the latter (SPEC 1.1).
+/// Jacobians and the analytic time derivative of the latter (docs/model.md §1.1).
 ///
 /// The end effector is DH frame 6 (the flange): X = {p, R}, v = [pdot (base frame); w (flange
 /// frame)] = J(q) qdot with J = blockdiag(I, R^T) J_geometric.

@@ -1,5 +1,5 @@
 #pragma once
-/// The data of a 6R serial arm (SPEC 1.1), as read from a robot file under `configs/robots/`.
+/// The data of a 6R serial arm (docs/model.md §1.1), as read from a robot file under `configs/robots/`.
 /// Plain values: no behaviour beyond what the numbers mean. RobotKinematics and RobotDynamics
 /// turn them into frames, Jacobians and the joint-space model; io::load_robot_model reads them.
 #include <array>

@@ -1,6 +1,6 @@
 #pragma once
 /// The commanded motion: a quintic time law shared by all parts, straight-line positions and
-/// rotations about base-frame axes (SPEC 6, `trajectory`).
+/// rotations about base-frame axes (docs/reference/scenario.md, `trajectory`).
 ///
 /// s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = t / duration, clamped to [0, 1] (rest after the
 /// motion). x_d(t) = x_start + s(t) dx; R_d(t) = Rot(axis, s(t) angle) R_start, so that

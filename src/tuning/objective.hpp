@@ -2,7 +2,7 @@
 /// The tuning objective J(p), which knows nothing of NLopt (STYLE: one pure cost function,
 /// tested alone). Given values p of the tune file's parameters, the base scenario with them
 /// (and their tied paths) is run once per search seed, in parallel, without keeping rows; each
-/// SPEC 5 metric is aggregated over the seeds (mean, p95 = the ceil(0.95 N)-th smallest, or max,
+/// docs/reference/outputs.md metric is aggregated over the seeds (mean, p95 = the ceil(0.95 N)-th smallest, or max,
 /// as `ofc sweep`'s summary), and
 ///   J(p) = sum_k w_k aggregate_k(p).
 /// Constraints are values g_i(p), feasible when g_i <= 0 (strict for the stability ones):

@@ -1,4 +1,4 @@
-// `ofc check` as a user runs it: the report, the JSON of SPEC 7, exit statuses, --synthesize.
+// `ofc check` as a user runs it: the report, the JSON of docs/cli.md, exit statuses, --synthesize.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -86,7 +86,7 @@ Csv read_csv(const std::string& file) {
   return c;
 }
 
-/// SPEC 5, by hand: sqrt of the mean over successive rows of ||c_k - c_k-1||^2.
+/// docs/reference/outputs.md, by hand: sqrt of the mean over successive rows of ||c_k - c_k-1||^2.
 double chatter_of(const Csv& c, const std::vector<std::size_t>& cols, std::size_t stride = 1) {
   double sum = 0.0;
   long n = 0;
@@ -134,7 +134,7 @@ TEST_F(SimulateCli, ChatterUsesEveryControlSampleWhateverIsLogged) {
 }
 
 TEST_F(SimulateCli, FinalErrorsAreThoseOfTheLastLoggedRow) {
-  // SPEC 5: final_pos = ||x~_d||, final_att = ||eps~_d|| at the last logged instant. With
+  // docs/reference/outputs.md: final_pos = ||x~_d||, final_att = ||eps~_d|| at the last logged instant. With
   // log_every = 7 over 600 samples the last logged row is t = 2.975 s, not t_final: the metric
   // must follow the log. Two translating bodies: x~_d = ed_1..ed_6, eps~_d = ed_7..ed_12. The
   // norms of the same doubles: 1e-15 relative.

@@ -92,7 +92,7 @@ struct Composite {
 
 TEST(OutputFeedback, EstimationErrorQuaternionObeysA5WithRelativeRate) {
   // With Qdot_e = 1/2 {0, R w_e} * Q_e, Q~_e = Q^-1 * Q_e obeys (A4)-(A5) with w~_e = w_e - w
-  // (SPEC 2.1), which the proof needs. Checked along the closed-loop solution by a second-order
+  // (docs/model.md §2.1), which the proof needs. Checked along the closed-loop solution by a second-order
   // one-sided difference, h = 1e-4: truncation ~h^2 |Q'''| ~ 1e-7 on O(1e-1) rates.
   const Matrix3d I = Vector3d(1.0, 0.63, 0.85).asDiagonal();
   const systems::RigidBodies plant({{I, 1.0}}, false);

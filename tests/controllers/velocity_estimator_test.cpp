@@ -1,4 +1,4 @@
-// The `difference` velocity source (SPEC 2.2) against hand computations on known motions:
+// The `difference` velocity source (docs/model.md §2.2) against hand computations on known motions:
 //   v^_k = J(q_k) (q_k - q_k-1) / T with q_-1 = q_0 for the arm, and for a free body the
 //   difference quotient of the measured configuration mapped through (38),
 //   w = 2 vec(Q^-1 * Qdot) (body frame), positions differenced as they are.

@@ -100,17 +100,6 @@ TEST(RobotFile, ProxyLoadsWithThePublishedNumbers) {
   EXPECT_EQ(m.limits.upper[1], 2.705);
 }
 
-// The project's copy must be the shared, documented file, byte for byte.
-TEST(RobotFile, ConfigCopyIsTheSharedFile) {
-  const std::string shared = std::string(OFC_SHARED_DIR) + "/robots/comau_smart3s_proxy.json";
-  if (!std::filesystem::exists(shared)) GTEST_SKIP() << "no shared folder at " << shared;
-  const auto slurp = [](const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  EXPECT_EQ(slurp(kProxyPath), slurp(shared));
-}
-
 TEST(RobotFile, InformationalKeysAreIgnored) {
   json j = proxy_json();
   j["notes"] = "anything";

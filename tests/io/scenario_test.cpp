@@ -1,4 +1,4 @@
-// Scenario contract (SPEC 6): every bad input is an InputError whose message names the file, the
+// Scenario contract (docs/reference/scenario.md): every bad input is an InputError whose message names the file, the
 // key path and what was expected; good input parses to the stated defaults.
 #include "io/scenario.hpp"
 

@@ -39,7 +39,7 @@ TEST(Quaternion, RotationMatrixMatchesEigenAndComposes) {
   for (int k = 0; k < 100; ++k) {
     const Quaternion a = rnd.quaternion(), b = rnd.quaternion();
     EXPECT_LT((a.rotation_matrix() - to_eigen(a).toRotationMatrix()).norm(), 1e-14);
-    // SPEC 1: R(Q_a^-1 * Q_b) = R_a^T R_b.
+    // docs/model.md §1: R(Q_a^-1 * Q_b) = R_a^T R_b.
     EXPECT_LT(((a.inverse() * b).rotation_matrix() - a.rotation_matrix().transpose() * b.rotation_matrix()).norm(), 1e-14);
     // From a matrix back to the same rotation (up to sign).
     const Quaternion c = Quaternion::from_rotation_matrix(a.rotation_matrix()).in_hemisphere_of(a);

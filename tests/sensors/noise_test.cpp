@@ -1,4 +1,4 @@
-// The noise stream is part of the contract (SPEC 3: the same scenario gives the same result with
+// The noise stream is part of the contract (docs/model.md §3: the same scenario gives the same result with
 // any compiler). The generator is std::mt19937_64, whose output the standard fixes; the uniform
 // (53 top bits + half an ulp, in (0, 1)) and the normal transform (Marsaglia's polar method, u f
 // first, then the spare v f) are written out in the README. Here the stream is recomputed from
@@ -122,7 +122,7 @@ TEST(NoiseStream, SensorDrawsOneNormalPerNoisyChannelInChannelOrder) {
 }
 
 TEST(NoiseStream, BandLimitedWhiteNoiseHasVariancePOverTAndNoMemory) {
-  // SPEC 3: a noise power spectral density P at period T gives independent samples of variance
+  // docs/model.md §3: a noise power spectral density P at period T gives independent samples of variance
   // P / T. N = 200000 samples of one channel (P = 1e-12, T = 5 ms: sigma = 1.41e-5). Statistical
   // bounds at ~4-5 standard deviations, so that a correct generator fails with probability < 1e-4
   // per check while a wrong scale (e.g. P instead of P / T, or sqrt(P T)) or a correlated stream

@@ -1,4 +1,4 @@
-// Sensors (SPEC 3): mid-tread quantisation, seeded Gaussian noise with the stated variance.
+// Sensors (docs/model.md §3): mid-tread quantisation, seeded Gaussian noise with the stated variance.
 #include "sensors/sensor.hpp"
 
 #include <gtest/gtest.h>

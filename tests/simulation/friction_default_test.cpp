@@ -1,4 +1,4 @@
-// The arm's controller model and the plant's friction (SPEC 1.1, SPEC 6 `controller_model`): the
+// The arm's controller model and the plant's friction (docs/model.md §1.1, docs/reference/scenario.md `controller_model`): the
 // controller knows no friction unless `controller_model.friction` says so, whether or not a
 // `controller_model` block is present. An earlier build handed the plant object itself to the
 // controller, which then cancelled the plant's own friction; every test here would have failed.
@@ -32,7 +32,7 @@ KDL::Chain kdl_chain(const systems::RobotModel& m) {
   return chain;
 }
 
-// Quintic time law s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (SPEC 6): at the middle of the motion
+// Quintic time law s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (docs/reference/scenario.md): at the middle of the motion
 // s = 1/2, s_dot = 15/8 / duration and s_ddot = 0.
 constexpr double kDuration = 10.0;
 constexpr double kFc = 40.0;     // [N m] Coulomb level on joints 1-3
@@ -112,7 +112,7 @@ TEST(ArmFriction, CoulombSteadyErrorFollowsTheGainsInClosedForm) {
   Eigen::Matrix3d R;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) R(a, b) = Fd.M(a, b);
-  J.bottomRows<3>() = R.transpose() * J.bottomRows<3>();  // w in the flange frame (SPEC 1.1)
+  J.bottomRows<3>() = R.transpose() * J.bottomRows<3>();  // w in the flange frame (docs/model.md §1.1)
 
   Eigen::Matrix<double, 6, 1> v_d;
   v_d << kDisp[0] * s_dot, kDisp[1] * s_dot, kDisp[2] * s_dot, 0, 0, 0;

@@ -1,4 +1,4 @@
-// The arm's closed loop in continuous time (SPEC 3: the mode that checks Theorem 1): exact model,
+// The arm's closed loop in continuous time (docs/model.md §3: the mode that checks Theorem 1): exact model,
 // no friction, exact measurements, the paper's gains, starting 1 cm off the commanded line.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The metrics of SPEC 5 against hand computations: over the logged rows for the tracking
+// The metrics of docs/reference/outputs.md against hand computations: over the logged rows for the tracking
 // errors, over every control sample for `chatter`, and the last logged row for final_pos/att.
 #include "simulation/metrics.hpp"
 
@@ -47,7 +47,7 @@ std::size_t column(const RunResult& r, const std::string& name) {
   return static_cast<std::size_t>(it - r.columns.begin());
 }
 
-/// SPEC 5 by hand over the logged rows of the columns prefix1..prefix_count.
+/// docs/reference/outputs.md by hand over the logged rows of the columns prefix1..prefix_count.
 double chatter_of(const RunResult& r, const std::string& prefix, int count) {
   const std::size_t w = r.columns.size();
   double sum = 0.0;
@@ -65,7 +65,7 @@ nlohmann::json arm_scenario() {
 }
 
 TEST(Metrics, ArmChatterIsThatOfTheJointTorquesAtEverySample) {
-  // SPEC 5: the actuator command of the manipulator is tau, not u. 0.3 s of the paper's arm
+  // docs/reference/outputs.md: the actuator command of the manipulator is tau, not u. 0.3 s of the paper's arm
   // (16-bit noisy encoders, 1 ms): chatter by hand from the tau_1..tau_6 columns of a log_every = 1
   // run equals the metric of that run and of a log_every = 5 run (same run, other logging), to
   // 1e-12 relative (the same sums in another order). The u columns (N, N m in operational space)
@@ -88,7 +88,7 @@ TEST(Metrics, ArmChatterIsThatOfTheJointTorquesAtEverySample) {
 }
 
 TEST(Metrics, ContinuousTimeChatterIsOverTheLoggedRows) {
-  // SPEC 3: in continuous time the command is evaluated at the logged instants (log_period), and
+  // docs/model.md §3: in continuous time the command is evaluated at the logged instants (log_period), and
   // chatter is taken over those rows. Paper's spacecraft without sampling, 1 s, rows every 2 ms.
   nlohmann::json j = test::spacecraft_scenario();
   j["sampling"]["period"] = 0.0;

@@ -1,5 +1,5 @@
-// Regression against ../shared/reference-values: noise-free scenarios computed by an independent
-// implementation of SPEC.md (Python/scipy, no shared code). Its README states the agreement a
+// Regression against tests/data/reference_values (its README gives the provenance): noise-free
+// scenarios computed by an independent implementation of docs/model.md (Python/scipy, no shared code). Its README states the agreement a
 // correct implementation reaches: ~1e-9 absolute in e_d and e_e, 1e-7 of max |u| in u and tau,
 // 1e-6 relative in the metrics. These come after the first-principles tests of the other files.
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@
 namespace ofc::simulation {
 namespace {
 
-const std::string kDir = std::string(OFC_SHARED_DIR) + "/reference-values/";
+const std::string kDir = std::string(OFC_SOURCE_DIR) + "/tests/data/reference_values/";
 
 void check_reference(const std::string& name) {
   std::ifstream f(kDir + "values.json");

@@ -21,7 +21,7 @@ double C_norm(const systems::MechanicalSystem& model, const systems::ModelPoint&
 }
 
 TEST(StabilityBounds, PaperSpacecraftUsesTheControllersInertiaAndCMEqualsMM) {
-  // SPEC 4: the controller's inertia diag{1.4, 0.882, 1.19}; v_dM = peak sdot * angle =
+  // docs/model.md §4: the controller's inertia diag{1.4, 0.882, 1.19}; v_dM = peak sdot * angle =
   // 15 / (8 * 2 s) * pi/6 (the quintic's mid-point).
   const simulation::Setup st = simulation::build_setup(test::scenario_from(test::spacecraft_scenario()));
   const ModelBounds b = model_bounds(*st.model, *st.motion, st.s0.data());

@@ -1,4 +1,4 @@
-// (B11)-(B16) against values worked out by hand from SPEC 4 for the paper's spacecraft.
+// (B11)-(B16) against values worked out by hand from docs/model.md §4 for the paper's spacecraft.
 #include "stability/conditions.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 #pragma once
 /// The rigid body's closed loop (output feedback (22) + observer (24)) linearised by hand about
 /// the rest at the end of the motion, one principal axis at a time, for the linearisation and
-/// agreement tests. Independent of src/: written from SPEC 2.1 and 3.
+/// agreement tests. Independent of src/: written from docs/model.md §2.1 and §3.
 ///
 /// Per axis, with plant inertia m and the controller's model inertia m_c (both diagonal in the
 /// same axes, so the axes decouple), small angles: plant Q = Q_d * {1, theta/2}, rate w; observer
@@ -13,7 +13,7 @@
 ///   u = m_c a_r + k_v (v_r - v_o) + k_p e_d,
 ///   z' = m_c a_r - (l_p + l_v l_e / 2) e_e + k_p e_d,
 ///   plant: theta' = w, m w' = u.
-/// Sampled data (SPEC 3): u held over [t_k, t_k+1) and the plant integrated exactly,
+/// Sampled data (docs/model.md §3): u held over [t_k, t_k+1) and the plant integrated exactly,
 /// theta+ = theta + T w + T^2 u / (2 m), w+ = w + T u / m; the observer by forward Euler,
 /// theta_e+ = theta_e + T v_e, z+ = z + T z'.
 #include <Eigen/Dense>

@@ -1,4 +1,4 @@
-// The arm in operational space (SPEC 1.1): the model the controller sees must have the
+// The arm in operational space (docs/model.md §1.1): the model the controller sees must have the
 // structure of (5) — M SPD, Property 2 (Mdot - 2C skew) and Property 3 — and be consistent with
 // the joint-space plant: tau = J^T u maps the same power, and the plant driven by
 // tau = J^T (M vdot + C(X, v) v + g) moves with acceleration vdot.

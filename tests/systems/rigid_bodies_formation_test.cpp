@@ -1,4 +1,4 @@
-// The general class R^n x SO(3)^l through the `rigid_bodies` system (SPEC 1): the controllers,
+// The general class R^n x SO(3)^l through the `rigid_bodies` system (docs/model.md §1): the controllers,
 // observer, sensor and loop are generic in n and l. The facts:
 //  1. k bodies flown together are k independent closed loops: every column of a k = 2 run equals,
 //     body by body, the columns of the two k = 1 runs of the same bodies; and `rigid_body` is
@@ -58,7 +58,7 @@ std::vector<Body> two_bodies() {
 const json kOutputFeedback = {{"type", "output_feedback"}};
 const json kPassivityFilter = {{"type", "passivity"}, {"velocity", "quaternion_filter"}, {"filter_tau", 0.005}};
 
-/// A scenario flying `bodies` together, stacked in the layout of SPEC 6: positions of all bodies
+/// A scenario flying `bodies` together, stacked in the layout of docs/reference/scenario.md: positions of all bodies
 /// first, then one attitude per body; position gains one per coordinate, attitude gains one per
 /// body. Sampled at 5 ms with exact measurements; `simulation` as given.
 json formation(const std::vector<Body>& bodies, bool translation, const json& controller, const json& simulation) {
@@ -304,7 +304,7 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
 
 
 /// Per-channel sensor lists for two translating bodies: 6 position channels, then 2 x 4
-/// quaternion components (SPEC 6: `range`, `bits`, `noise_std` one per channel).
+/// quaternion components (docs/reference/scenario.md: `range`, `bits`, `noise_std` one per channel).
 template <class T>
 json per_channel(const T& position, const T& quaternion) {
   json v = json::array();
@@ -393,7 +393,7 @@ TEST(Formation, PositionsAreQuantisedWithTheirOwnStep) {
 
 
 /// The translational loop of one position coordinate of a rigid_bodies scenario, sampled, by
-/// hand from SPEC 2.1 and 3 (positions: C = 0, g = 0, A(.) = I): plant mass m, model mass m_c,
+/// hand from docs/model.md §2.1 and §3 (positions: C = 0, g = 0, A(.) = I): plant mass m, model mass m_c,
 /// desired x_d(t) = start + disp s(t / D) with the quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
 /// At t_k, from the exact measurement x_k (x~_d = x_d - x, x~_e = x_e - x, x~_de = x_d - x_e):
 ///   v_e = (z - l_v x~_e) / m_c - l_e x~_e,  v_r = xdot_d + l_d x~_de,  v_o = v_e + l_e x~_e,

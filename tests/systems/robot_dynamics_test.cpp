@@ -358,7 +358,7 @@ TEST_F(RobotDynamicsTest, EvaluationLevelsAndConveniencesAgree) {
   }
 }
 
-// SPEC 1.1's law, written out here from the robot file's own numbers (read as raw JSON, not
+// docs/model.md §1.1's law, written out here from the robot file's own numbers (read as raw JSON, not
 // through the loader): tau_f = Fv qd + (Fc + (Fs - Fc) exp(-(qd/vs)^2)) tanh(qd/eps), joint by
 // joint, at rates across the Stribeck band (vs = 0.02), both signs and zero. The same formula in
 // double precision: 1e-13 relative to the value plus 1e-15 N m absolute allows for a different
