@@ -4,23 +4,24 @@
 #include <benchmark/benchmark.h>
 
 #include "io/scenario.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
+#include "scenario/knob.hpp"
 
 namespace {
 
 using namespace ofc;
 
-io::Scenario scenario(const std::string& config, const char* integrator, bool friction = true) {
-  io::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/" + config);
-  sc.simulation.integrator = integrator;
+scenario::Scenario scenario(const std::string& config, const char* integrator, bool friction = true) {
+  scenario::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/" + config);
+  scenario::Knob::compile("simulation.integrator", sc).apply(sc, scenario::KnobValue::of_word(integrator));
   if (!friction) sc.system.friction = systems::Friction{};  // as `"friction": "none"`
   return sc;
 }
 
-void run_scenario(benchmark::State& state, const io::Scenario& sc) {
+void run_scenario(benchmark::State& state, const scenario::Scenario& sc) {
   simulation::RunResult r;
   for (auto _ : state) {
-    r = simulation::simulate(sc);  // setup + run, as `ofc simulate` does minus parsing and CSV
+    r = scenario::simulate(sc);  // setup + run, as `ofc simulate` does minus parsing and CSV
     benchmark::DoNotOptimize(r.data.data());
   }
   state.counters["samples"] = static_cast<double>(r.samples);
@@ -41,7 +42,7 @@ void BM_ArmOutputFeedback(benchmark::State& st, const char* integ, bool friction
 /// The arm with other integrator settings than the config's (docs/arm_speed.md): `table` empty
 /// for ARKODE's default table of `order`.
 void BM_ArmOutputFeedbackWith(benchmark::State& st, const char* table, int order, double rtol, double atol) {
-  io::Scenario sc = scenario("manipulator_output_feedback.json", "arkode_erk");
+  scenario::Scenario sc = scenario("manipulator_output_feedback.json", "arkode_erk");
   sc.simulation.table = table;
   sc.simulation.order = order;
   sc.simulation.rtol = rtol;

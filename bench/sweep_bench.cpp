@@ -56,7 +56,7 @@ std::map<std::string, double>& one_thread_rate() {
 
 void BM_Sweep(benchmark::State& state, const std::string& name, const std::string& file) {
   const int jobs = static_cast<int>(state.range(0));
-  const io::SweepSpec spec = io::load_sweep(file);
+  const campaign::SweepSpec spec = io::load_sweep(file);
   const campaign::Sweep sweep(spec);
   sweep.validate();
   const long runs = sweep.plan().run_count();
@@ -64,7 +64,7 @@ void BM_Sweep(benchmark::State& state, const std::string& name, const std::strin
   long failed = 0, bytes = 0;
   const std::function<campaign::SweepRow(long)> work = [&](long k) { return sweep.run(k); };
   const std::function<void(long, campaign::SweepRow&)> emit = [&](long, campaign::SweepRow& row) {
-    bytes += static_cast<long>(io::csv_line(sweep.fields(row)).size());
+    bytes += static_cast<long>(io::csv_line(io::sweep_row_fields(row, false)).size());
     failed += row.outcome != simulation::Outcome::ok;
   };
   const auto t0 = std::chrono::steady_clock::now();

@@ -35,7 +35,7 @@ std::string write_tune(const char* integrator) {
 }
 
 void BM_SpacecraftTuning1000Runs(benchmark::State& state, const char* integrator) {
-  const io::TuneSpec spec = io::load_tune(write_tune(integrator));
+  const tuning::TuneSpec spec = io::load_tune(write_tune(integrator)).spec;
   const tuning::Objective J(spec, 2);
   tuning::TuneResult r;
   for (auto _ : state) r = tuning::tune(J);

@@ -5,7 +5,7 @@
 #include "fuzz/fuzz_support.hpp"
 #include "io/input_error.hpp"
 #include "io/scenario.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   ofc::fuzz::initialise();
@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = ofc::fuzz::write_input(data, size, "scenario_input.json");
   try {
-    const ofc::io::Scenario scenario = ofc::io::load_scenario(path);
-    const ofc::simulation::Setup setup = ofc::simulation::build_setup(scenario);
+    const ofc::scenario::Scenario scenario = ofc::io::load_scenario(path);
+    const ofc::scenario::Setup setup = ofc::scenario::build_setup(scenario);
     (void)setup;
   } catch (const ofc::io::InputError&) {
   }

@@ -2,7 +2,7 @@
 /// in the harness's copy of configs/), then what `ofc sweep` does before its first run, bounded:
 /// the campaign (base problem and model bounds) and, for sweeps of up to 64 runs (a fuzzed grid
 /// may hold 10^9), every run's scenario with its overrides applied, parsed and assembled
-/// (Sweep::validate). Only io::InputError may escape; anything else is a finding.
+/// (Sweep::validate). Only InputError may escape; anything else is a finding.
 #include "fuzz/fuzz_support.hpp"
 #include "io/input_error.hpp"
 #include "campaign/sweep.hpp"
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = ofc::fuzz::write_input(data, size, "sweep_input.json");
   try {
-    const ofc::io::SweepSpec spec = ofc::io::load_sweep(path);
+    const ofc::campaign::SweepSpec spec = ofc::io::load_sweep(path);
     const ofc::campaign::Sweep sweep(spec, {});
     if (sweep.plan().run_count() <= 64) sweep.validate();  // every run's scenario, as `ofc sweep` before its first run
   } catch (const ofc::io::InputError&) {

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = ofc::fuzz::write_input(data, size, "tune_input.json");
   try {
-    const ofc::io::TuneSpec spec = ofc::io::load_tune(path);
+    const ofc::tuning::TuneSpec spec = ofc::io::load_tune(path).spec;
     ofc::tuning::check_algorithms(spec);
     const ofc::tuning::Objective J(spec, 1);
     (void)ofc::io::parse_scenario(J.document(J.start()), spec.base_file);

@@ -4,7 +4,8 @@
 #include <sstream>
 
 #include "campaign/ordered_pool.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
+#include "scenario/knob.hpp"
 #include "stability/linearisation.hpp"
 
 namespace ofc::campaign {
@@ -18,22 +19,18 @@ std::string num(double v) {
   return os.str();
 }
 
-/// The controller model as a spec of its own (the scenario's, or the default of
-/// simulation::controller_model written out), so that it can be scaled.
-io::SystemSpec model_spec(const io::Scenario& sc) {
-  if (sc.controller_model) return *sc.controller_model;
-  io::SystemSpec spec = sc.system;
-  spec.key = "controller_model";
-  if (spec.type == "manipulator") {
-    spec.friction = systems::Friction{};  // docs/model.md §1.1: the controller does not know the friction
-    spec.friction_given = false;
-  }
-  return spec;
+/// The knob that applies a stress.
+scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
+  if (st.name == "model_scale") return scenario::Knob::model_scale(sc);
+  if (st.name == "friction") return scenario::Knob::friction_scale(sc);
+  if (st.name == "noise_power") return scenario::Knob::compile("sensor.noise_power", sc);
+  if (st.name == "bits") return scenario::Knob::compile("sensor.bits", sc);
+  return scenario::Knob::compile("sampling.period", sc);
 }
 
 }  // namespace
 
-std::vector<Stress> stresses_for(const io::Scenario& sc, const MarginsOptions& opt) {
+std::vector<Stress> stresses_for(const scenario::Scenario& sc, const MarginsOptions& opt) {
   std::vector<Stress> s;
   s.push_back({"model_scale", "down", 1.0, 1.0 / opt.max_factor, false, false});
   s.push_back({"model_scale", "up", 1.0, opt.max_factor, false, false});
@@ -43,69 +40,37 @@ std::vector<Stress> stresses_for(const io::Scenario& sc, const MarginsOptions& o
   if (noisy && sc.sensor.bits.size() == 1 && sc.sensor.bits[0] > 1)
     s.push_back({"bits", "down", static_cast<double>(sc.sensor.bits[0]), 1.0, true, true});
   if (sc.period > 0) s.push_back({"period", "up", sc.period, sc.period * opt.max_factor, false, sc.sensor.present});
-  if (sc.system.type == "manipulator" && sc.system.friction.any())
+  if (sc.manipulator() && sc.system.friction.any())
     s.push_back({"friction", "up", 1.0, opt.max_factor, false, false});
   return s;
 }
 
-io::Scenario stressed(const io::Scenario& sc, const Stress& st, double value) {
-  io::Scenario out = sc;
-  if (st.name == "model_scale") {
-    io::SystemSpec spec = model_spec(sc);
-    for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
-      io::BodySpec& b = spec.bodies[i];
-      // A controller model's missing mass is the plant's (make_system): write it out to scale it.
-      const double mass = b.mass_given || i >= sc.system.bodies.size() ? b.mass : sc.system.bodies[i].mass;
-      b.inertia *= value;
-      b.mass = mass * value;
-      b.mass_given = true;
-    }
-    if (spec.robot) {
-      systems::RobotModel robot = *spec.robot;
-      for (auto& link : robot.links) {
-        link.m *= value;
-        link.I *= value;
-      }
-      robot.rotor_inertia *= value;
-      spec.robot = std::make_shared<const systems::RobotModel>(std::move(robot));
-    }
-    out.controller_model = spec;
-  } else if (st.name == "noise_power") {
-    out.sensor.noise_power = value;
-  } else if (st.name == "bits") {
-    out.sensor.bits = {static_cast<long>(std::lround(value))};
-  } else if (st.name == "period") {
-    out.period = value;
-  } else if (st.name == "friction") {
-    out.system.friction.Fv *= value;
-    out.system.friction.Fc *= value;
-    out.system.friction.Fs *= value;
-    // The controller's default model is the plant's robot without friction; keep it so.
-    if (!out.controller_model) out.controller_model = model_spec(sc);
-  }
+scenario::Scenario stressed(const scenario::Scenario& sc, const Stress& st, double value) {
+  scenario::Scenario out = sc;
+  knob_of(sc, st).apply(out, st.integer ? static_cast<double>(std::lround(value)) : value);
   return out;
 }
 
-NominalRun nominal_run(const io::Scenario& sc) {
-  const simulation::Problem p = simulation::build_problem(sc);
-  simulation::Instance in = simulation::build_instance(sc, p);
+NominalRun nominal_run(const scenario::Scenario& sc) {
+  const scenario::Problem p = scenario::build_problem(sc);
+  scenario::Instance in = scenario::build_instance(sc, p);
   in.options.keep_rows = false;
-  const simulation::RunResult r = simulation::run(p, in);
+  const simulation::RunResult r = scenario::run(p, in);
   return {r.status, r.metrics};
 }
 
-std::vector<MarginPoint> evaluate(const io::Scenario& sc, const Stress& st, double value, const NominalRun& nominal,
+std::vector<MarginPoint> evaluate(const scenario::Scenario& sc, const Stress& st, double value, const NominalRun& nominal,
                                   const MarginsOptions& opt) {
-  const io::Scenario s = stressed(sc, st, value);
-  const simulation::Problem p = simulation::build_problem(s);
-  simulation::Instance in = simulation::build_instance(s, p);
+  const scenario::Scenario s = stressed(sc, st, value);
+  const scenario::Problem p = scenario::build_problem(s);
+  scenario::Instance in = scenario::build_instance(s, p);
   in.options.keep_rows = false;
   std::vector<std::uint64_t> seeds{sc.sensor.seed};
   if (st.noise_dependent && !opt.seeds.empty()) seeds = opt.seeds;
   std::vector<MarginPoint> points;
   for (std::uint64_t seed : seeds) {
     in.seed = seed;
-    const simulation::RunResult r = simulation::run(p, in);
+    const simulation::RunResult r = scenario::run(p, in);
     MarginPoint m{st.name + "/" + st.direction, value, seed, r.status, r.metrics, false, {}};
     const double bound_pos = opt.rms_factor * nominal.metrics.rms_pos, bound_att = opt.rms_factor * nominal.metrics.rms_att;
     if (!r.ok()) {
@@ -122,7 +87,7 @@ std::vector<MarginPoint> evaluate(const io::Scenario& sc, const Stress& st, doub
   return points;
 }
 
-MarginRow margin_of(const io::Scenario& sc, const Stress& st, const NominalRun& nominal, const MarginsOptions& opt) {
+MarginRow margin_of(const scenario::Scenario& sc, const Stress& st, const NominalRun& nominal, const MarginsOptions& opt) {
   MarginRow row;
   row.stress = st;
   row.resolution = st.integer ? 0.0 : opt.resolution;
@@ -187,7 +152,7 @@ MarginRow margin_of(const io::Scenario& sc, const Stress& st, const NominalRun& 
   return row;
 }
 
-std::vector<MarginRow> margins(const io::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt,
+std::vector<MarginRow> margins(const scenario::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt,
                                const std::atomic<bool>& stop) {
   const std::vector<Stress> list = stresses_for(sc, opt);
   std::vector<MarginRow> rows;
@@ -197,14 +162,14 @@ std::vector<MarginRow> margins(const io::Scenario& sc, const NominalRun& nominal
   return rows;
 }
 
-std::optional<PeriodLimit> spectral_radius_period_limit(const io::Scenario& sc, double relative, double t_max) {
-  if (!(sc.period > 0) || sc.controller.type != "output_feedback") return std::nullopt;
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance nominal = simulation::build_instance(sc, p);
+std::optional<PeriodLimit> spectral_radius_period_limit(const scenario::Scenario& sc, double relative, double t_max) {
+  if (!(sc.period > 0) || !sc.output_feedback()) return std::nullopt;
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Knob period = scenario::Knob::compile("sampling.period", sc);
   auto radius = [&](double T) {
-    simulation::Instance in = nominal;
-    in.options.T = T;
-    simulation::Setup setup = simulation::make_setup(p, in);
+    scenario::Scenario at = sc;
+    period.apply(at, T);  // the sensor channels follow T (noise variance P / T)
+    scenario::Setup setup = scenario::make_setup(p, scenario::build_instance(at, p));
     return stability::linearise(setup).spectral_radius;
   };
   PeriodLimit out;

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scenario.hpp"
+#include "scenario/spec.hpp"
 #include "simulation/metrics.hpp"
 
 namespace ofc::campaign {
@@ -47,10 +47,10 @@ struct Stress {
 };
 
 /// The stresses that apply to this scenario.
-std::vector<Stress> stresses_for(const io::Scenario& scenario, const MarginsOptions& options);
+std::vector<Stress> stresses_for(const scenario::Scenario& scenario, const MarginsOptions& options);
 
-/// The scenario with `stress` set to `value` (everything else nominal).
-io::Scenario stressed(const io::Scenario& scenario, const Stress& stress, double value);
+/// The scenario with `stress` set to `value` by its knob (everything else nominal).
+scenario::Scenario stressed(const scenario::Scenario& scenario, const Stress& stress, double value);
 
 /// One evaluated run.
 struct MarginPoint {
@@ -78,18 +78,18 @@ struct NominalRun {
   simulation::Metrics metrics;
 };
 
-/// The nominal run (the scenario as given). Throws io::InputError for invalid input.
-NominalRun nominal_run(const io::Scenario& scenario);
+/// The nominal run (the scenario as given). Throws InputError for invalid input.
+NominalRun nominal_run(const scenario::Scenario& scenario);
 
 /// Whether the scenario with `stress` at `value` meets the bound for every seed.
-std::vector<MarginPoint> evaluate(const io::Scenario& scenario, const Stress& stress, double value,
+std::vector<MarginPoint> evaluate(const scenario::Scenario& scenario, const Stress& stress, double value,
                                   const NominalRun& nominal, const MarginsOptions& options);
 
-MarginRow margin_of(const io::Scenario& scenario, const Stress& stress, const NominalRun& nominal,
+MarginRow margin_of(const scenario::Scenario& scenario, const Stress& stress, const NominalRun& nominal,
                     const MarginsOptions& options);
 
 /// Every stress's margin, each on its own thread (options.jobs at a time), in stresses_for's order.
-std::vector<MarginRow> margins(const io::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options,
+std::vector<MarginRow> margins(const scenario::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options,
                                const std::atomic<bool>& stop);
 
 /// The sampling period at which the linearisation's sampled spectral radius (as `check` computes
@@ -100,7 +100,7 @@ struct PeriodLimit {
   double lo = 0, hi = 0;  ///< spectral radius < 1 at lo, >= 1 at hi
   double spectral_radius_nominal = 0;
 };
-std::optional<PeriodLimit> spectral_radius_period_limit(const io::Scenario& scenario, double relative = 1e-3,
+std::optional<PeriodLimit> spectral_radius_period_limit(const scenario::Scenario& scenario, double relative = 1e-3,
                                                         double t_max = 1.0);
 
 }  // namespace ofc::campaign

@@ -32,14 +32,14 @@ std::string num(double v) {
 
 }  // namespace
 
-Convergence converges_from(const simulation::Problem& problem, const simulation::Instance& nominal,
+Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& nominal,
                            const std::vector<double>& zeta, double tolerance) {
-  simulation::Instance in = nominal;
+  scenario::Instance in = nominal;
   if (const InitialStateError e = set_initial_zeta(problem, in, zeta); !e.ok()) return {false, e.reason};
   in.options.keep_rows = false;
   const std::vector<std::string> columns = simulation::csv_columns(*problem.plant, in.controller.output_feedback);
   LastRow last(columns.size());
-  const simulation::RunResult r = simulation::run(problem, in, &last);
+  const simulation::RunResult r = scenario::run(problem, in, &last);
   if (!r.ok()) return {false, r.status};
   double e_e = 0;  // ||e_e|| at the last logged instant, from the ee_* columns
   for (std::size_t k = 0; k < columns.size(); ++k)
@@ -82,7 +82,7 @@ std::vector<std::vector<double>> slice_directions(int K, int i, int j, int count
   return dirs;
 }
 
-RegionRadius radius_along(const simulation::Problem& problem, const simulation::Instance& instance,
+RegionRadius radius_along(const scenario::Problem& problem, const scenario::Instance& instance,
                           const std::vector<double>& direction, const RegionOptions& opt) {
   RegionRadius out;
   auto at = [&](double s) {
@@ -130,7 +130,7 @@ RegionRadius radius_along(const simulation::Problem& problem, const simulation::
   return out;
 }
 
-std::vector<RegionRadius> radii_along(const simulation::Problem& problem, const simulation::Instance& instance,
+std::vector<RegionRadius> radii_along(const scenario::Problem& problem, const scenario::Instance& instance,
                                       const std::vector<std::vector<double>>& directions, const RegionOptions& opt,
                                       const std::atomic<bool>& stop) {
   std::vector<RegionRadius> out;

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::campaign {
 
@@ -43,7 +43,7 @@ struct Convergence {
   std::string reason;
 };
 
-Convergence converges_from(const simulation::Problem& problem, const simulation::Instance& instance,
+Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& instance,
                            const std::vector<double>& zeta, double tolerance);
 
 /// `count` unit vectors of R^K, uniform on the sphere (normalised standard Gaussians from
@@ -53,13 +53,13 @@ std::vector<std::vector<double>> sphere_directions(int K, int count, std::uint64
 /// Unit directions in the plane of components i, j (0-based) at angles 2 pi k / count.
 std::vector<std::vector<double>> slice_directions(int K, int i, int j, int count);
 
-RegionRadius radius_along(const simulation::Problem& problem, const simulation::Instance& instance,
+RegionRadius radius_along(const scenario::Problem& problem, const scenario::Instance& instance,
                           const std::vector<double>& direction, const RegionOptions& options);
 
 /// radius_along for each direction on options.jobs threads; results in direction order, the
 /// same for any number of threads. Stops starting new directions when `stop` is set (the
 /// result is then shorter).
-std::vector<RegionRadius> radii_along(const simulation::Problem& problem, const simulation::Instance& instance,
+std::vector<RegionRadius> radii_along(const scenario::Problem& problem, const scenario::Instance& instance,
                                       const std::vector<std::vector<double>>& directions, const RegionOptions& options,
                                       const std::atomic<bool>& stop);
 

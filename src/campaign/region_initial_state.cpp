@@ -60,7 +60,7 @@ std::vector<std::string> zeta_labels(const systems::Layout& L) {
   return labels;
 }
 
-InitialStateError set_initial_zeta(const simulation::Problem& problem, simulation::Instance& instance,
+InitialStateError set_initial_zeta(const scenario::Problem& problem, scenario::Instance& instance,
                                    const std::vector<double>& zeta) {
   const systems::MechanicalSystem& plant = *problem.plant;
   const systems::Layout L = plant.layout();

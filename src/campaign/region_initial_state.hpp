@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::campaign {
 
@@ -28,7 +28,7 @@ struct InitialStateError {
 /// Set instance.s0, instance.controller.v_e0 and instance.controller.X_e0 so that the run starts
 /// at zeta(0) = `zeta` (size 4p). On failure (|eps~| > 1, unreachable pose, a joint limit or a
 /// singularity at t = 0) the instance is left unchanged and the reason returned.
-InitialStateError set_initial_zeta(const simulation::Problem& problem, simulation::Instance& instance,
+InitialStateError set_initial_zeta(const scenario::Problem& problem, scenario::Instance& instance,
                                    const std::vector<double>& zeta);
 
 /// The largest s with |eps~| <= 1 in every attitude block of s * direction's e_d and e_e parts

@@ -7,9 +7,9 @@
 
 namespace ofc::campaign {
 
-using Mode = io::SweepSpec::Mode;
+using Mode = SweepSpec::Mode;
 
-SweepPlan::SweepPlan(const io::SweepSpec& spec) : spec_(&spec) {
+SweepPlan::SweepPlan(const SweepSpec& spec) : spec_(&spec) {
   switch (spec.mode) {
     case Mode::grid:
       points_ = 1;
@@ -33,11 +33,11 @@ SweepPlan::SweepPlan(const io::SweepSpec& spec) : spec_(&spec) {
         for (const auto& [path, d] : spec.mc_parameters) {
           double x = 0;
           switch (d.kind) {
-            case io::Distribution::Kind::uniform: x = d.a + (d.b - d.a) * rng.uniform(); break;
-            case io::Distribution::Kind::log_uniform:
+            case Distribution::Kind::uniform: x = d.a + (d.b - d.a) * rng.uniform(); break;
+            case Distribution::Kind::log_uniform:
               x = std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * rng.uniform());
               break;
-            case io::Distribution::Kind::normal: x = d.a + d.b * rng.next(); break;
+            case Distribution::Kind::normal: x = d.a + d.b * rng.next(); break;
           }
           draws_.push_back(x);
         }
@@ -47,9 +47,9 @@ SweepPlan::SweepPlan(const io::SweepSpec& spec) : spec_(&spec) {
   if (!spec.seeds.empty()) paths_.push_back("sensor.seed");
 }
 
-std::vector<io::Override> SweepPlan::overrides(long run) const {
+std::vector<Override> SweepPlan::overrides(long run) const {
   const long p = point_of(run);
-  std::vector<io::Override> out;
+  std::vector<Override> out;
   switch (spec_->mode) {
     case Mode::grid: {
       long rest = p;
@@ -57,7 +57,7 @@ std::vector<io::Override> SweepPlan::overrides(long run) const {
       for (std::size_t k = spec_->grid.size(); k-- > 0;) {  // last key fastest
         const auto& [path, values] = spec_->grid[k];
         const long n = static_cast<long>(values.size());
-        out[k] = {path, values[static_cast<std::size_t>(rest % n)]};
+        out[k] = {path, values[static_cast<std::size_t>(rest % n)], true};
         rest /= n;
       }
       break;
@@ -66,18 +66,21 @@ std::vector<io::Override> SweepPlan::overrides(long run) const {
       for (const auto& path : paths_) {
         if (path == "sensor.seed" && !spec_->seeds.empty()) continue;
         const auto& point = spec_->list[static_cast<std::size_t>(p)];
-        const auto it = std::find_if(point.begin(), point.end(), [&](const io::Override& o) { return o.path == path; });
-        out.push_back({path, it == point.end() ? io::json() : it->value});
+        const auto it = std::find_if(point.begin(), point.end(), [&](const Override& o) { return o.path == path; });
+        out.push_back(it == point.end() ? Override{path, {}, false} : *it);
       }
       break;
     case Mode::monte_carlo: {
       const std::size_t m = spec_->mc_parameters.size();
       for (std::size_t k = 0; k < m; ++k)
-        out.push_back({spec_->mc_parameters[k].first, draws_[static_cast<std::size_t>(p) * m + k]});
+        out.push_back({spec_->mc_parameters[k].first, {draws_[static_cast<std::size_t>(p) * m + k], ""}, true});  // text: the CSV formats the number
       break;
     }
   }
-  if (!spec_->seeds.empty()) out.push_back({"sensor.seed", spec_->seeds[static_cast<std::size_t>(run % seed_count())]});
+  if (!spec_->seeds.empty()) {
+    const std::uint64_t seed = spec_->seeds[static_cast<std::size_t>(run % seed_count())];
+    out.push_back({"sensor.seed", {static_cast<double>(seed), std::to_string(seed)}, true});
+  }
   return out;
 }
 

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "io/sweep_file.hpp"
+#include "campaign/sweep_spec.hpp"
 
 namespace ofc::campaign {
 
 class SweepPlan {
  public:
-  explicit SweepPlan(const io::SweepSpec& spec);
+  explicit SweepPlan(const SweepSpec& spec);
 
   long point_count() const { return points_; }
   long run_count() const { return points_ * seed_count(); }
@@ -23,13 +23,13 @@ class SweepPlan {
   /// The dotted paths that vary, in column order (`sensor.seed` last when `seeds` is given).
   const std::vector<std::string>& paths() const { return paths_; }
   /// The overrides of run `run`, one per path (in `paths()` order; a `list` point that leaves a
-  /// path out has a null value there and no override for it).
-  std::vector<io::Override> overrides(long run) const;
+  /// path out has `set` false there).
+  std::vector<Override> overrides(long run) const;
   /// Where in the sweep file run `run`'s value of path k comes from, for error messages.
   std::string source_key(long run, std::size_t k) const;
 
  private:
-  const io::SweepSpec* spec_;
+  const SweepSpec* spec_;
   long points_ = 0;
   std::vector<std::string> paths_;
   std::vector<double> draws_;  ///< monte_carlo: runs x parameters

@@ -7,10 +7,11 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario_edit.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "stability/analysis.hpp"
 #include "stability/synthesis.hpp"
 
@@ -36,10 +37,10 @@ using nlohmann::json;
 
 /// What `check` prints: the analysis and the scenario it is of.
 struct Report : stability::Analysis {
-  io::Scenario scenario;
+  scenario::Scenario scenario;
 };
 
-Report make_report(const io::Scenario& sc, std::optional<double> rho) {
+Report make_report(const scenario::Scenario& sc, std::optional<double> rho) {
   Report r;
   static_cast<stability::Analysis&>(r) = stability::analyse(sc, {rho, true});
   r.scenario = sc;
@@ -140,8 +141,8 @@ json to_json(const Report& r) {
 
 /// The synthesised scenario document: scaled gains, a new name, and paths inside it (robot
 /// model files) rewritten relative to the folder of the new file.
-json synthesised_document(const io::Scenario& sc, const stability::Synthesis& syn, const std::string& out) {
-  json doc = io::scaled_gains_document(sc.document, syn.factor);
+json synthesised_document(const json& document, const scenario::Scenario& sc, const stability::Synthesis& syn, const std::string& out) {
+  json doc = io::scaled_gains_document(document, syn.factor);
   doc["name"] = sc.name + "_synthesized";
   std::ostringstream d;
   d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
@@ -154,19 +155,20 @@ json synthesised_document(const io::Scenario& sc, const stability::Synthesis& sy
 }  // namespace
 
 int run_check(const CheckOptions& opt) {
-  const io::Scenario sc = io::load_scenario(opt.scenario);
+  const json document = io::read_json_file(opt.scenario);
+  const scenario::Scenario sc = io::parse_scenario(document, opt.scenario);
   for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
   if (opt.rho_given && !(opt.rho > 0.0 && opt.rho < 1.0))
-    throw io::InputError("command line", "--rho", "expected a number in (0, 1), got " + num(opt.rho));
+    throw InputError("command line", "--rho", "expected a number in (0, 1), got " + num(opt.rho));
   const Report r = make_report(sc, opt.rho_given ? std::optional<double>(opt.rho) : std::nullopt);
   print_report(r, std::cout);
   if (!opt.json.empty()) io::write_atomically(opt.json, [&](std::ostream& o) { o << to_json(r).dump(2) << "\n"; });
   if (!opt.synthesize) return r.ok() ? 0 : 1;
 
-  simulation::Setup setup = simulation::build_setup(sc);
+  scenario::Setup setup = scenario::build_setup(sc);
   const stability::Synthesis syn = stability::synthesize(r.bounds, setup.gains, opt.rho);
   const std::string out = opt.out.empty() ? "results/" + sc.name + "_synthesized.json" : opt.out;
-  const json doc = synthesised_document(sc, syn, out);
+  const json doc = synthesised_document(document, sc, syn, out);
   io::write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
   const char* names[4] = {"K_p", "K_v", "L_p", "L_v"};
   std::cout << "\nSynthesis at rho = " << num(opt.rho) << " (Lambda_d, Lambda_e kept; each of K_p, K_v, L_p, L_v scaled by one factor):\n";

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("tune")) return ofc::cli::run_tune(tune);
     if (app.got_subcommand("region")) return ofc::cli::run_region(region);
     if (app.got_subcommand("margins")) return ofc::cli::run_margins(margins);
-  } catch (const ofc::io::InputError& e) {
+  } catch (const ofc::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;
   } catch (const ofc::io::OutputError& e) {  // a result file named on the command line cannot be written

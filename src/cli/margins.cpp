@@ -12,6 +12,7 @@
 
 #include "campaign/margins.hpp"
 #include "cli/commands.hpp"
+#include "io/scenario.hpp"
 #include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
 #include "io/input_error.hpp"
@@ -66,9 +67,9 @@ std::string curves_path(const std::string& csv) {
 }  // namespace
 
 int run_margins(const MarginsOptions& opt) {
-  io::Scenario sc = io::load_scenario(opt.scenario);
+  scenario::Scenario sc = io::load_scenario(opt.scenario);
   if (opt.t_final) {
-    if (!(*opt.t_final > 0)) throw io::InputError("--t-final", num(*opt.t_final), "expected a positive time");
+    if (!(*opt.t_final > 0)) throw InputError("--t-final", num(*opt.t_final), "expected a positive time");
     sc.simulation.t_final = *opt.t_final;
   }
   const std::string csv = opt.csv.empty() ? "results/" + sc.name + "_margins.csv" : opt.csv;

@@ -13,6 +13,7 @@
 #include "campaign/region.hpp"
 #include "campaign/region_initial_state.hpp"
 #include "cli/commands.hpp"
+#include "io/scenario.hpp"
 #include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
 #include "io/input_error.hpp"
@@ -56,7 +57,7 @@ std::string num(double v) { return num5(v); }
 std::pair<int, int> parse_slice(const std::string& text, int K) {
   const std::string what = "expected two component indices I,J with 1 <= I, J <= " + std::to_string(K) + " and I != J";
   const auto comma = text.find(',');
-  if (comma == std::string::npos) throw io::InputError("--slice", text, what);
+  if (comma == std::string::npos) throw InputError("--slice", text, what);
   int i = 0, j = 0;
   try {
     std::size_t a = 0, b = 0;
@@ -64,26 +65,26 @@ std::pair<int, int> parse_slice(const std::string& text, int K) {
     j = std::stoi(text.substr(comma + 1), &b);
     if (a != comma || b != text.size() - comma - 1) throw std::invalid_argument(text);
   } catch (const std::exception&) {
-    throw io::InputError("--slice", text, what);
+    throw InputError("--slice", text, what);
   }
-  if (i < 1 || j < 1 || i > K || j > K || i == j) throw io::InputError("--slice", text, what);
+  if (i < 1 || j < 1 || i > K || j > K || i == j) throw InputError("--slice", text, what);
   return {i - 1, j - 1};
 }
 
 }  // namespace
 
 int run_region(const RegionOptions& opt) {
-  io::Scenario sc = io::load_scenario(opt.scenario);
-  if (sc.controller.type != "output_feedback")
-    throw io::InputError(sc.file, "controller.type", "expected \"output_feedback\": zeta (33) includes the observer's error");
+  scenario::Scenario sc = io::load_scenario(opt.scenario);
+  if (!sc.output_feedback())
+    throw InputError(sc.file, "controller.type", "expected \"output_feedback\": zeta (33) includes the observer's error");
   if (opt.t_final) {
-    if (!(*opt.t_final > 0)) throw io::InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
+    if (!(*opt.t_final > 0)) throw InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
     sc.simulation.t_final = *opt.t_final;
   }
   if (!(opt.min_scale < opt.max_scale))
-    throw io::InputError("--min-scale", num(opt.min_scale), "expected less than --max-scale (" + num(opt.max_scale) + ")");
-  const simulation::Problem problem = simulation::build_problem(sc);
-  const simulation::Instance instance = simulation::build_instance(sc, problem);
+    throw InputError("--min-scale", num(opt.min_scale), "expected less than --max-scale (" + num(opt.max_scale) + ")");
+  const scenario::Problem problem = scenario::build_problem(sc);
+  const scenario::Instance instance = scenario::build_instance(sc, problem);
   const systems::Layout L = problem.plant->layout();
   const int K = 4 * L.p();
   // Default slice: the first component of e_d against the same component of sigma_d (a phase

@@ -2,10 +2,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/csv_stream.hpp"
 #include "io/output_file.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::cli {
 
@@ -38,7 +39,7 @@ nlohmann::json metrics_json(const simulation::RunResult& r) {
 }  // namespace
 
 int run_simulate(const SimulateOptions& opt) {
-  const io::Scenario sc = io::load_scenario(opt.scenario);
+  const scenario::Scenario sc = io::load_scenario(opt.scenario);
   for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
   const std::string csv = opt.csv.empty() ? "results/" + sc.name + ".csv" : opt.csv;
   // Before the run: a target that cannot be written fails now, not after a long simulation,
@@ -47,14 +48,14 @@ int run_simulate(const SimulateOptions& opt) {
   if (!opt.metrics.empty()) io::check_writable(opt.metrics);
   // Rows stream to the CSV as the run produces them (nothing is held in memory); the file is
   // renamed into place only once the run has ended, whatever its status.
-  const simulation::Problem problem = simulation::build_problem(sc);
-  const simulation::Instance instance = simulation::build_instance(sc, problem);
+  const scenario::Problem problem = scenario::build_problem(sc);
+  const scenario::Instance instance = scenario::build_instance(sc, problem);
   struct Sink : simulation::RowSink {
     io::CsvStreamWriter out;
     Sink(const std::string& path, const std::vector<std::string>& columns) : out(path, columns) {}
     void row(const double* v, std::size_t n) override { out.row(v, n); }
   } sink(csv, simulation::csv_columns(*problem.plant, instance.controller.output_feedback));
-  const simulation::RunResult r = simulation::run(problem, instance, &sink);
+  const simulation::RunResult r = scenario::run(problem, instance, &sink);
   sink.out.commit();
   const nlohmann::json m = metrics_json(r);
   if (!opt.metrics.empty()) io::write_atomically(opt.metrics, [&](std::ostream& o) { o << m.dump(2) << "\n"; });

@@ -9,13 +9,14 @@
 #include <thread>
 
 #include "campaign/ordered_pool.hpp"
-#include "campaign/summary.hpp"
 #include "campaign/sweep.hpp"
 #include "cli/commands.hpp"
 #include "cli/version.hpp"
 #include "cli/interrupt.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
+#include "io/sweep_file.hpp"
+#include "io/sweep_summary.hpp"
 
 namespace ofc::cli {
 
@@ -53,21 +54,9 @@ void parse_shard(const std::string& s, int& k, int& n) {
     k = std::stoi(s.substr(0, slash));
     n = std::stoi(s.substr(slash + 1));
   } catch (const std::exception&) {
-    throw io::InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
+    throw InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
   }
-  if (n < 1 || k < 1 || k > n) throw io::InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
-}
-
-void summarise(const std::string& csv, const std::string& out, long seeds_per_point) {
-  const io::SweepFileHeader h = io::read_sweep_file(csv, [](const std::vector<std::string>&, const std::string&) {});
-  // Streamed: each parameter set's row is written when its last seed has been read.
-  io::write_atomically(out, [&](std::ostream& o) {
-    campaign::SummaryBuilder builder(h.columns, seeds_per_point, [&](const std::vector<std::string>& r) { o << io::csv_line(r); });
-    o << "# ofc " << h.version << " sweep summary " << h.fingerprint << " runs " << h.runs << " per_point " << seeds_per_point << "\n"
-      << io::csv_line(builder.columns());
-    io::read_sweep_file(csv, [&](const std::vector<std::string>& f, const std::string&) { builder.add(f); });
-    builder.finish();
-  });
+  if (n < 1 || k < 1 || k > n) throw InputError("command line", "--shard", "expected K/N with 1 <= K <= N, got \"" + s + "\"");
 }
 
 class Progress {
@@ -97,7 +86,7 @@ class Progress {
 }  // namespace
 
 int run_sweep(const SweepOptions& opt) {
-  const io::SweepSpec spec = io::load_sweep(opt.sweep);
+  const campaign::SweepSpec spec = io::load_sweep(opt.sweep);
   int shard = 0, shards = 0;
   if (!opt.shard.empty()) parse_shard(opt.shard, shard, shards);
   const campaign::Sweep sweep(spec, {opt.check});
@@ -122,7 +111,7 @@ int run_sweep(const SweepOptions& opt) {
   if (opt.resume && io::sweep_file_complete(csv, header)) {
     // A sweep killed between its CSV's rename and its summary's: write the summary again (it
     // is a function of the CSV, so an existing one gets the same bytes).
-    if (!shards) summarise(csv, summary, sweep.plan().seed_count());
+    if (!shards) io::write_sweep_summary(csv, summary, sweep.plan().seed_count());
     if (!opt.quiet) std::cout << csv << ": already complete (" << mine << " runs)\n";
     return 0;
   }
@@ -135,7 +124,7 @@ int run_sweep(const SweepOptions& opt) {
     return sweep.run(io::shard_run_index(kept + k, shard, shards));
   };
   const std::function<void(long, campaign::SweepRow&)> emit = [&](long, campaign::SweepRow& row) {
-    journal.append(io::csv_line(sweep.fields(row)));
+    journal.append(io::csv_line(io::sweep_row_fields(row, opt.check)));
     progress.tick(row.outcome != simulation::Outcome::ok);
   };
   const long emitted = campaign::ordered_parallel<campaign::SweepRow>(mine - kept, jobs, stop, work, emit);
@@ -146,7 +135,7 @@ int run_sweep(const SweepOptions& opt) {
     return interrupt_status() ? interrupt_status() : 1;
   }
   journal.commit();
-  if (!shards) summarise(csv, summary, sweep.plan().seed_count());
+  if (!shards) io::write_sweep_summary(csv, summary, sweep.plan().seed_count());
   if (!opt.quiet) {
     std::cout << spec.name << ": " << mine << " runs" << (kept ? " (" + std::to_string(kept) + " resumed)" : "") << ", "
               << progress.failed() << " failed this session -> " << csv << (shards ? "" : " (summary " + summary + ")") << "\n";
@@ -157,7 +146,7 @@ int run_sweep(const SweepOptions& opt) {
 int run_merge(const MergeOptions& opt) {
   const io::SweepFileHeader h = io::merge_sweep_shards(opt.shards, opt.csv);
   const long per_point = h.per_point;
-  summarise(opt.csv, opt.summary.empty() ? summary_path(opt.csv) : opt.summary, per_point);
+  io::write_sweep_summary(opt.csv, opt.summary.empty() ? summary_path(opt.csv) : opt.summary, per_point);
   std::cout << "merged " << opt.shards.size() << " shards, " << h.runs << " runs -> " << opt.csv << "\n";
   return 0;
 }

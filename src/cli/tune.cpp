@@ -18,6 +18,8 @@
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
 #include "io/csv_stream.hpp"
+#include "io/tune_file.hpp"
+#include "simulation/metric_table.hpp"
 #include "tuning/pareto.hpp"
 #include "tuning/tuner.hpp"
 
@@ -52,7 +54,7 @@ std::string short_num(double x) {
 std::vector<std::string> csv_columns(const tuning::Objective& J) {
   std::vector<std::string> c{"eval"};
   for (const auto& p : J.spec().parameters) c.push_back(p.path);
-  for (const auto& m : io::tune_metric_names()) c.push_back(m);
+  for (const auto& m : simulation::metric_table()) c.push_back(m.name);
   c.push_back("J");
   for (const auto& g : J.constraint_names()) c.push_back("g_" + g);
   c.insert(c.end(), {"feasible", "failed", "rho_max", "max_command"});
@@ -75,9 +77,9 @@ std::vector<std::string> csv_fields(std::size_t k, const tuning::Evaluation& e) 
   return f;
 }
 
-io::json tuned_document(const tuning::Objective& J, const tuning::Evaluation& best, const tuning::TuneResult& r, const std::string& out,
-                        const std::string& suffix = "_tuned") {
-  io::json doc = J.document(best.p);
+io::json tuned_document(const io::json& base_document, const tuning::Objective& J, const tuning::Evaluation& best, const tuning::TuneResult& r,
+                        const std::string& out, const std::string& suffix = "_tuned") {
+  io::json doc = io::with_tuned_values(base_document, J.spec(), best.p);
   doc["name"] = J.base().name + suffix;
   std::ostringstream d;
   d << "ofc tune " << J.spec().file << ": " << J.spec().algorithm << (J.spec().local_algorithm.empty() ? "" : " + " + J.spec().local_algorithm)
@@ -85,23 +87,22 @@ io::json tuned_document(const tuning::Objective& J, const tuning::Evaluation& be
     << " search seeds (ofc " << version_string() << ")";  // provenance in the one free-text key the scenario reader accepts
   doc["description"] = d.str();
   // Robot files are named relative to the scenario file: re-anchor them at the output folder.
-  const io::Scenario sc = io::parse_scenario(doc, J.spec().base_file);
+  const scenario::Scenario& sc = J.base();  // knobs vary no model path
   io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   return doc;
 }
 
 void print_metrics_row(std::ostream& o, const char* label, const tuning::Evaluation& e, const std::vector<std::string>& shown) {
-  const auto& names = io::tune_metric_names();
   o << "  " << std::left << std::setw(22) << label << std::right;
   for (const auto& m : shown) {
-    const std::size_t k = static_cast<std::size_t>(std::find(names.begin(), names.end(), m) - names.begin());
+    const std::size_t k = *simulation::metric_index(m);
     o << std::setw(12) << (e.metrics[k] ? short_num(*e.metrics[k]) : "-");
   }
   o << std::setw(12) << short_num(e.J) << std::setw(8) << e.failed << "\n";
 }
 
 /// What a tuning prints before it starts: the problem and how its constraints reach NLopt.
-void print_plan(const io::TuneSpec& spec, const tuning::Objective& J) {
+void print_plan(const tuning::TuneSpec& spec, const tuning::Objective& J) {
   std::cout << spec.name << ": " << spec.parameters.size() << " parameters, " << spec.algorithm
             << (spec.local_algorithm.empty() ? "" : " then " + spec.local_algorithm) << ", max_evals " << spec.max_evals << ", "
             << spec.seeds.size() << " search seeds, " << spec.holdout_seeds.size() << " held-out seeds\n"
@@ -115,7 +116,7 @@ std::string verdict(const tuning::Evaluation& e) {
   return e.rho_max ? "rho_max " + short_num(*e.rho_max) + " (binding " + e.binding + ")" : "(B11)-(B14) hold for no rho (" + e.binding + " fails)";
 }
 
-const char* aggregate_name(io::Aggregate a) { return a == io::Aggregate::mean ? "mean" : a == io::Aggregate::p95 ? "p95" : "max"; }
+const char* aggregate_name(simulation::Aggregate a) { return a == simulation::Aggregate::mean ? "mean" : a == simulation::Aggregate::p95 ? "p95" : "max"; }
 
 /// `path` with "_<k>" before its extension: results/x_tuned.json -> results/x_tuned_3.json.
 std::string numbered(const std::string& path, std::size_t k) {
@@ -148,7 +149,8 @@ class Progress {
   double best_J_ = HUGE_VAL;
 };
 
-int tune_once(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
+int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
+  const tuning::TuneSpec& spec = file.spec;
   const tuning::Objective J(spec, jobs);
   for (const auto& w : J.warnings()) std::cerr << "warning: " << w << "\n";
   const std::string out = opt.out.empty() ? "results/" + spec.name + "_tuned.json" : opt.out;
@@ -181,7 +183,7 @@ int tune_once(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
     return r.interrupted ? interrupt_status() : 1;
   }
   const tuning::Evaluation& best = r.evaluations[*r.best];
-  io::json doc = tuned_document(J, best, r, out);
+  io::json doc = tuned_document(file.base_document, J, best, r, out);
   io::write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
 
   std::cout << "\nbest feasible point (evaluation " << *r.best << ") -> " << out << ":\n";
@@ -214,14 +216,15 @@ int tune_once(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
 }
 
 /// `--pareto K`: K tunings over chatter weights, the front's CSV and one tuned scenario per point.
-int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
+int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
+  const tuning::TuneSpec& spec = file.spec;
   double w_file = 0.0;
   for (const auto& [m, w] : spec.objective.weights)
     if (m == "chatter") w_file = w;
   if (!opt.pareto_weights.empty() && !(opt.pareto_weights[0] > 0 && opt.pareto_weights[0] <= opt.pareto_weights[1]))
-    throw io::InputError("command line", "--pareto-weights", "LO,HI with 0 < LO <= HI");
+    throw InputError("command line", "--pareto-weights", "LO,HI with 0 < LO <= HI");
   if (opt.pareto_weights.empty() && !(w_file > 0))
-    throw io::InputError(spec.file, "objective.weights.chatter", "a positive chatter weight (the front spans it /8 .. x8), or --pareto-weights LO,HI");
+    throw InputError(spec.file, "objective.weights.chatter", "a positive chatter weight (the front spans it /8 .. x8), or --pareto-weights LO,HI");
   const double lo = opt.pareto_weights.empty() ? w_file / 8 : opt.pareto_weights[0];
   const double hi = opt.pareto_weights.empty() ? w_file * 8 : opt.pareto_weights[1];
   const std::vector<double> weights = tuning::front_weights(lo, hi, opt.pareto);
@@ -276,7 +279,7 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
     const tuning::Evaluation& best = pt.result.evaluations[*pt.result.best];
     rows.push_back({std::to_string(k), pt.chatter_weight, &best.p, &best, &*pt.holdout, static_cast<long>(pt.result.evaluations.size())});
     const tuning::Objective Jk(pt.spec, 1);
-    io::json doc = tuned_document(Jk, best, pt.result, numbered(out, k), "_tuned_" + std::to_string(k));
+    io::json doc = tuned_document(file.base_document, Jk, best, pt.result, numbered(out, k), "_tuned_" + std::to_string(k));
     io::write_atomically(numbered(out, k), [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
   }
   // Front membership on the held-out seeds, the base included.
@@ -290,7 +293,7 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
   std::vector<std::string> fc{"point", "chatter_weight"};
   for (const auto& p : spec.parameters) fc.push_back(p.path);
   fc.insert(fc.end(), {"evaluations", "J_search", "error_search", "chatter_search", "error_holdout", "chatter_holdout"});
-  for (const auto& m : io::tune_metric_names()) fc.push_back(m + "_holdout");
+  for (const auto& m : simulation::metric_table()) fc.push_back(std::string(m.name) + "_holdout");
   fc.insert(fc.end(), {"rho_max", "binding", "feasible", "non_dominated"});
   const std::vector<double> base_p = J.base_values();
   io::write_atomically(front_csv, [&](std::ostream& o) {
@@ -350,10 +353,10 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
 }  // namespace
 
 int run_tune(const TuneOptions& opt) {
-  const io::TuneSpec spec = io::load_tune(opt.tune);
-  tuning::check_algorithms(spec);
+  const io::TuneFile file = io::load_tune(opt.tune);
+  tuning::check_algorithms(file.spec);
   const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return opt.pareto > 0 ? tune_front(opt, spec, jobs) : tune_once(opt, spec, jobs);
+  return opt.pareto > 0 ? tune_front(opt, file, jobs) : tune_once(opt, file, jobs);
 }
 
 }  // namespace ofc::cli

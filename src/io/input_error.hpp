@@ -1,25 +1,9 @@
 #pragma once
-/// Input errors: a scenario, sweep, tune or robot file that cannot be used as written.
-/// The CLI maps them to exit status 2. Every message names the file, the key path and what was
-/// expected, e.g. `configs/x.json: controller.Lv.attitude: expected a positive number, got -3`.
-#include <stdexcept>
-#include <string>
+/// io/'s name for the input error of scenario/input_error.hpp.
+#include "scenario/input_error.hpp"
 
 namespace ofc::io {
 
-class InputError : public std::runtime_error {
- public:
-  InputError(const std::string& file, const std::string& key_path, const std::string& what)
-      : std::runtime_error(file + ": " + (key_path.empty() ? std::string("(top level)") : key_path) +
-                           ": " + what),
-        file_(file),
-        key_path_(key_path) {}
-  const std::string& file() const { return file_; }
-  const std::string& key_path() const { return key_path_; }
-
- private:
-  std::string file_;
-  std::string key_path_;
-};
+using ofc::InputError;
 
 }  // namespace ofc::io

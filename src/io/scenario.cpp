@@ -3,12 +3,13 @@
 #include <cmath>
 #include <filesystem>
 
-#include <Eigen/Cholesky>
-
 #include "io/robot_file.hpp"
 #include "io/robot_library.hpp"
+#include "math/inertia.hpp"
 
 namespace ofc::io {
+
+using namespace scenario;
 
 namespace {
 
@@ -27,8 +28,7 @@ Matrix3d inertia(const JsonNode& node) {
   } else {
     node.fail("a diagonal [Ixx, Iyy, Izz] or a 3x3 array");
   }
-  Eigen::LLT<Matrix3d> llt(I);
-  if ((I - I.transpose()).norm() > 1e-12 * I.norm() || llt.info() != Eigen::Success)
+  if (!symmetric_positive_definite(I))
     node.fail("a symmetric positive-definite inertia");
   return I;
 }
@@ -55,15 +55,19 @@ auto per_body(const JsonNode& node, F&& one) -> std::vector<decltype(one(node))>
 
 SystemSpec parse_system(const JsonNode& node, const std::string& dir, const SystemSpec* plant, RobotLibrary& robots) {
   const bool is_controller_model = plant != nullptr;
-  const std::string type_hint = plant ? plant->type : "";
   SystemSpec s;
   s.key = node.path();
-  s.type = is_controller_model && !node.has("type") ? type_hint : node["type"].one_of({"rigid_body", "rigid_bodies", "manipulator"});
-  if (is_controller_model && s.type != type_hint) node["type"].fail("the plant's type \"" + type_hint + "\"");
-  if (s.type == "rigid_body") {
+  if (is_controller_model && !node.has("type")) {
+    s.type = plant->type;
+  } else {
+    const std::string t = node["type"].one_of({"rigid_body", "rigid_bodies", "manipulator"});
+    s.type = t == "rigid_body" ? SystemType::rigid_body : t == "rigid_bodies" ? SystemType::rigid_bodies : SystemType::manipulator;
+    if (is_controller_model && s.type != plant->type) node["type"].fail(std::string("the plant's type \"") + name(plant->type) + "\"");
+  }
+  if (s.type == SystemType::rigid_body) {
     node.only_keys({"type", "inertia"});
     s.bodies.push_back({inertia(node["inertia"]), 1.0, false});
-  } else if (s.type == "rigid_bodies") {
+  } else if (s.type == SystemType::rigid_bodies) {
     node.only_keys({"type", "bodies", "translation"});
     // A controller model may leave out `translation` and the masses: they are the plant's then.
     if (const auto t = node.get("translation")) s.translation = t->boolean();
@@ -97,6 +101,8 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, const Syst
       if (!(f->is_string() && f->string() == "none") && !f->is_object()) f->fail("\"none\" or a friction object");
       s.friction = parse_friction(f->raw(), s.robot->friction, node.file(), f->path());
       s.friction_given = true;
+      s.friction_none = f->is_string();
+      s.friction_Fs_given = f->is_object() && f->has("Fs");
     }
   }
   return s;
@@ -127,8 +133,9 @@ GainSpec parse_gain(const JsonNode& node) {
 
 ControllerSpec parse_controller(const JsonNode& node) {
   ControllerSpec c;
-  c.type = node["type"].one_of({"output_feedback", "passivity"});
-  if (c.type == "output_feedback") {
+  c.type = node["type"].one_of({"output_feedback", "passivity"}) == "output_feedback" ? ControllerType::output_feedback
+                                                                                      : ControllerType::passivity;
+  if (c.type == ControllerType::output_feedback) {
     node.only_keys({"type", "Kp", "Kv", "Lambda_d", "Lp", "Lv", "Lambda_e", "initial_velocity_estimate"});
     c.Lp = parse_gain(node["Lp"]);
     c.Lv = parse_gain(node["Lv"]);
@@ -136,8 +143,11 @@ ControllerSpec parse_controller(const JsonNode& node) {
     if (const auto v = node.get("initial_velocity_estimate")) c.initial_velocity_estimate = v->numbers();
   } else {
     node.only_keys({"type", "velocity", "filter_tau", "Kp", "Kv", "Lambda_d"});
-    c.velocity = node["velocity"].one_of({"true", "quaternion_filter", "difference"});
-    if (c.velocity == "quaternion_filter") c.filter_tau = node["filter_tau"].positive();
+    const std::string v = node["velocity"].one_of({"true", "quaternion_filter", "difference"});
+    c.velocity = v == "true" ? controllers::VelocitySource::true_velocity
+                 : v == "difference" ? controllers::VelocitySource::difference
+                                     : controllers::VelocitySource::quaternion_filter;
+    if (c.velocity == controllers::VelocitySource::quaternion_filter) c.filter_tau = node["filter_tau"].positive();
     else if (node.has("filter_tau")) node["filter_tau"].positive();
   }
   c.Kp = parse_gain(node["Kp"]);
@@ -198,6 +208,7 @@ InitialSpec parse_initial(const JsonNode& node, bool manipulator) {
 SensorSpec parse_sensor(const JsonNode& node) {
   node.only_keys({"noise_power", "noise_std", "bits", "range", "seed"});
   SensorSpec s;
+  s.given = true;
   s.present = true;
   if (node.has("noise_power") && node.has("noise_std")) node["noise_std"].fail("either `noise_power` or `noise_std`, not both");
   if (const auto p = node.get("noise_power")) s.noise_power = p->non_negative();
@@ -239,8 +250,12 @@ SimulationSpec parse_simulation(const JsonNode& node) {
   node.only_keys({"integrator", "method", "order", "table", "t_final", "rtol", "atol", "log_every", "log_period",
                   "min_singular_value", "max_step"});
   SimulationSpec s;
-  if (const auto v = node.get("integrator")) s.integrator = v->one_of({"cvode", "arkode_erk"});
-  if (const auto v = node.get("method")) s.method = v->one_of({"adams", "bdf"});
+  std::string integrator = "cvode", method = "adams";
+  if (const auto v = node.get("integrator")) integrator = v->one_of({"cvode", "arkode_erk"});
+  if (const auto v = node.get("method")) method = v->one_of({"adams", "bdf"});
+  s.integrator = integrator == "arkode_erk" ? simulation::Method::arkode_erk
+                 : method == "bdf"          ? simulation::Method::cvode_bdf
+                                            : simulation::Method::cvode_adams;
   if (const auto v = node.get("order")) {
     const long o = v->integer();
     if (o < 2 || o > 8) v->fail("an explicit Runge-Kutta order between 2 and 8");
@@ -249,7 +264,7 @@ SimulationSpec parse_simulation(const JsonNode& node) {
   // ARKODE 6.4's embedded ERK tables (ARKODE_ERKTableID without KNOTH_WOLKE_3_3, which has no
   // embedding for adaptive steps); the integrator checks the same list.
   if (const auto v = node.get("table")) {
-    if (s.integrator != "arkode_erk") v->fail("no table: it applies to \"integrator\": \"arkode_erk\" only");
+    if (s.integrator != simulation::Method::arkode_erk) v->fail("no table: it applies to \"integrator\": \"arkode_erk\" only");
     s.table = v->one_of({"ARKODE_HEUN_EULER_2_1_2", "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
                          "ARKODE_ZONNEVELD_5_3_4", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_SAYFY_ABURUB_6_3_4",
                          "ARKODE_CASH_KARP_6_4_5", "ARKODE_FEHLBERG_6_4_5", "ARKODE_DORMAND_PRINCE_7_4_5",
@@ -278,7 +293,6 @@ Scenario parse_scenario(const json& document, const std::string& file, RobotLibr
   Scenario sc;
   sc.file = file;
   sc.dir = std::filesystem::path(file).parent_path().string();
-  sc.document = document;
   const JsonNode root(document, file);
   root.only_keys({"name", "description", "system", "controller_model", "trajectory", "initial", "controller",
                   "sampling", "sensor", "simulation"});
@@ -288,8 +302,7 @@ Scenario parse_scenario(const json& document, const std::string& file, RobotLibr
   sc.system = parse_system(root["system"], sc.dir, nullptr, lib);
   if (const auto cm = root.get("controller_model")) sc.controller_model = parse_system(*cm, sc.dir, &sc.system, lib);
   sc.trajectory = parse_trajectory(root["trajectory"]);
-  const bool manipulator = sc.system.type == "manipulator";
-  if (const auto init = root.get("initial")) sc.initial = parse_initial(*init, manipulator);
+  if (const auto init = root.get("initial")) sc.initial = parse_initial(*init, sc.manipulator());
   sc.controller = parse_controller(root["controller"]);
   if (const auto smp = root.get("sampling")) {
     smp->only_keys({"period"});
@@ -303,7 +316,7 @@ Scenario parse_scenario(const json& document, const std::string& file, RobotLibr
     }
   }
   if (const auto sim = root.get("simulation")) sc.simulation = parse_simulation(*sim);
-  if (sc.controller.velocity == "difference" && sc.period == 0.0)
+  if (sc.controller.velocity == controllers::VelocitySource::difference && sc.period == 0.0)
     root["controller"]["velocity"].fail("`true` or `quaternion_filter` in continuous time (`difference` needs sampling.period > 0)");
   return sc;
 }

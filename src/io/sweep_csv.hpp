@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "campaign/sweep.hpp"
+
 namespace ofc::io {
 
 struct SweepFileHeader {
@@ -29,6 +31,11 @@ struct SweepFileHeader {
   std::string identity_line() const;
   std::string header_row() const;
 };
+
+/// The CSV fields of a sweep row, in campaign::Sweep::columns() order: the varied values as the
+/// sweep file wrote them (a Monte Carlo draw as its shortest round-trip text), the metrics (empty
+/// where the system has no such part), status, rho_max, binding [, spectral_radius].
+std::vector<std::string> sweep_row_fields(const campaign::SweepRow& row, bool check);
 
 /// Joins fields into one CSV line (with '\n'); a field with a comma, a quote or a newline is
 /// quoted, quotes doubled (RFC 4180).

@@ -7,6 +7,11 @@
 #include <sstream>
 #include <tuple>
 
+#include "io/output_file.hpp"
+#include "io/robot_library.hpp"
+#include "io/scenario.hpp"
+#include "scenario/dotted_path.hpp"
+
 namespace ofc::io {
 
 namespace fs = std::filesystem;
@@ -14,41 +19,25 @@ namespace fs = std::filesystem;
 namespace {
 
 
-/// Splits `a.b[2].c` into keys and indices; an index is kept as "[2]".
-std::vector<std::string> split_path(const std::string& path, const std::string& file, const std::string& key) {
-  std::vector<std::string> parts;
-  std::string cur;
-  auto flush = [&] {
-    if (cur.empty()) throw InputError(file, key, "expected a dotted path like controller.Kp or controller_model.inertia[1], got \"" + path + "\"");
-    parts.push_back(cur);
-    cur.clear();
-  };
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const char c = path[i];
-    if (c == '.') {
-      if (!cur.empty() || parts.empty() || parts.back().front() != '[') flush();
-    } else if (c == '[') {
-      if (!cur.empty()) flush();
-      const std::size_t close = path.find(']', i);
-      if (close == std::string::npos || close == i + 1) flush();
-      const std::string idx = path.substr(i + 1, close - i - 1);
-      if (idx.find_first_not_of("0123456789") != std::string::npos) flush();
-      if (idx.size() > 9) throw InputError(file, key, "expected an array index below 10^9 in \"" + path + "\"");
-      parts.push_back("[" + idx + "]");
-      i = close;
-    } else {
-      cur += c;
-    }
+/// The path's parts (scenario/dotted_path.hpp), or InputError(file, key).
+std::vector<scenario::PathPart> split_path(const std::string& path, const std::string& file, const std::string& key) {
+  try {
+    return scenario::parse_dotted_path(path);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, key, e.what());
   }
-  if (!cur.empty()) parts.push_back(cur);
-  if (parts.empty()) flush();
-  return parts;
 }
 
-Distribution distribution(const JsonNode& node) {
+std::string text_of(const json& v) {
+  if (v.is_number_float()) return format_double(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+campaign::Distribution distribution(const JsonNode& node) {
   if (!node.is_object() || node.raw().size() != 1)
     node.fail("one of {\"uniform\": [a, b]}, {\"log_uniform\": [a, b]}, {\"normal\": [mean, std]}");
-  Distribution d;
+  campaign::Distribution d;
   const std::string kind = node.raw().begin().key();
   node.only_keys({"uniform", "log_uniform", "normal"});
   const JsonNode args = node[kind];
@@ -56,13 +45,13 @@ Distribution distribution(const JsonNode& node) {
   d.a = v[0];
   d.b = v[1];
   if (kind == "uniform") {
-    d.kind = Distribution::Kind::uniform;
+    d.kind = campaign::Distribution::Kind::uniform;
     if (!(d.a < d.b)) args.fail("[a, b] with a < b");
   } else if (kind == "log_uniform") {
-    d.kind = Distribution::Kind::log_uniform;
+    d.kind = campaign::Distribution::Kind::log_uniform;
     if (!(d.a > 0 && d.a < d.b)) args.fail("[a, b] with 0 < a < b");
   } else {
-    d.kind = Distribution::Kind::normal;
+    d.kind = campaign::Distribution::Kind::normal;
     if (!(d.b > 0)) args.fail("[mean, std] with std > 0");
   }
   return d;
@@ -106,24 +95,46 @@ std::pair<std::string, json> read_base_scenario(const std::string& campaign_file
   return {file, std::move(doc)};
 }
 
-bool has_position_coordinates(const json& sc) {
-  const auto sys = sc.find("system");
-  if (sys == sc.end() || !sys->is_object()) return false;
-  const std::string type = sys->value("type", "");
-  if (type == "manipulator") return true;
-  return type == "rigid_bodies" && sys->value("translation", false);
+campaign::SweepValue sweep_value(const json& v, const std::string& file, const std::string& key) {
+  auto numbers = [&](const json& a) {
+    std::vector<double> out;
+    for (const auto& x : a) {
+      if (!x.is_number()) throw InputError(file, key, "expected a number, an array of numbers, an array of such arrays or a string, got " + v.dump());
+      out.push_back(x.get<double>());
+    }
+    return out;
+  };
+  campaign::SweepValue out;
+  out.text = text_of(v);
+  if (v.is_number()) {
+    out.value = scenario::KnobValue(v.get<double>());
+  } else if (v.is_string()) {
+    out.value = scenario::KnobValue::of_word(v.get<std::string>());
+  } else if (v.is_array() && !v.empty() && v[0].is_array()) {
+    std::vector<std::vector<double>> rows;
+    for (const auto& r : v) {
+      if (!r.is_array()) throw InputError(file, key, "expected an array of arrays of numbers, got " + v.dump());
+      rows.push_back(numbers(r));
+    }
+    out.value = scenario::KnobValue::of_rows(std::move(rows));
+  } else if (v.is_array()) {
+    out.value = scenario::KnobValue::of_numbers(numbers(v));
+  } else {
+    throw InputError(file, key, "expected a number, an array of numbers, an array of such arrays or a string, got " + v.dump());
+  }
+  return out;
 }
 
 void apply_override(json& doc, const std::string& path, const json& value, bool has_position, const std::string& file,
                     const std::string& key) {
-  const std::vector<std::string> parts = split_path(path, file, key);
+  const std::vector<scenario::PathPart> parts = split_path(path, file, key);
   json* node = &doc;
   std::string at;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string& p = parts[i];
+    const std::string p = parts[i].element() ? "[" + std::to_string(parts[i].index) + "]" : parts[i].key;
     const bool last = i + 1 == parts.size();
-    if (p.front() == '[') {
-      const std::size_t idx = std::stoul(p.substr(1, p.size() - 2));
+    if (parts[i].element()) {
+      const std::size_t idx = static_cast<std::size_t>(parts[i].index);
       if (!node->is_array() || idx >= node->size())
         throw InputError(file, key, "cannot apply \"" + path + "\": " + (at.empty() ? "the scenario" : at) +
                                         " is not an array with an element " + std::to_string(idx) + " in the base scenario");
@@ -145,7 +156,8 @@ void apply_override(json& doc, const std::string& path, const json& value, bool 
   }
 }
 
-SweepSpec load_sweep(const std::string& path) {
+campaign::SweepSpec load_sweep(const std::string& path) {
+  using campaign::SweepSpec;
   const std::string text = read_text_file(path);
   const json doc = parse_json_text(text, path);
   SweepSpec s;
@@ -155,7 +167,7 @@ SweepSpec load_sweep(const std::string& path) {
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
-  std::tie(s.base_file, s.base_document) = read_base_scenario(path, root["base"].string());
+  const auto [base_file, base_document] = read_base_scenario(path, root["base"].string());
 
   const int modes = root.has("grid") + root.has("list") + root.has("monte_carlo");
   if (modes != 1) root.fail("exactly one of `grid`, `list` or `monte_carlo`");
@@ -166,7 +178,9 @@ SweepSpec load_sweep(const std::string& path) {
       const JsonNode values = (*g)[k];
       if (!values.is_array() || values.size() == 0) values.fail("a non-empty array of values");
       split_path(k, path, values.path());
-      s.grid.emplace_back(k, std::vector<json>(values.raw().begin(), values.raw().end()));
+      std::vector<campaign::SweepValue> typed;
+      for (std::size_t i = 0; i < values.size(); ++i) typed.push_back(sweep_value(values.raw()[i], path, values[i].path()));
+      s.grid.emplace_back(k, std::move(typed));
     }
   } else if (const auto l = root.get("list")) {
     s.mode = SweepSpec::Mode::list;
@@ -175,10 +189,10 @@ SweepSpec load_sweep(const std::string& path) {
     for (std::size_t i = 0; i < l->size(); ++i) {
       const JsonNode item = (*l)[i];
       if (!item.is_object()) item.fail("an object {path: value}");
-      std::vector<Override> point;
+      std::vector<campaign::Override> point;
       for (const auto& kv : ordered["list"][i].items()) {
         split_path(kv.key(), path, item.path() + "." + kv.key());
-        point.push_back({kv.key(), item.raw()[kv.key()]});
+        point.push_back({kv.key(), sweep_value(item.raw()[kv.key()], path, item.path() + "." + kv.key()), true});
       }
       s.list.push_back(std::move(point));
     }
@@ -187,8 +201,8 @@ SweepSpec load_sweep(const std::string& path) {
     s.mode = SweepSpec::Mode::monte_carlo;
     mc.only_keys({"runs", "seed", "parameters"});
     s.mc_runs = mc["runs"].integer();
-    if (s.mc_runs < 1 || s.mc_runs > kMaxMonteCarloRuns)
-      mc["runs"].fail("a positive integer up to " + std::to_string(kMaxMonteCarloRuns));
+    if (s.mc_runs < 1 || s.mc_runs > campaign::kMaxMonteCarloRuns)
+      mc["runs"].fail("a positive integer up to " + std::to_string(campaign::kMaxMonteCarloRuns));
     const long seed = mc.has("seed") ? mc["seed"].integer() : 0;
     if (seed < 0) mc["seed"].fail("a non-negative integer");
     s.mc_seed = static_cast<std::uint64_t>(seed);
@@ -207,18 +221,19 @@ SweepSpec load_sweep(const std::string& path) {
       s.seeds.push_back(static_cast<std::uint64_t>(v));
     }
   }
-  // points x seeds within kMaxSweepRuns, multiplied without overflow
+  // points x seeds within campaign::kMaxSweepRuns, multiplied without overflow
   long runs = s.mode == SweepSpec::Mode::monte_carlo ? s.mc_runs
               : s.mode == SweepSpec::Mode::list      ? static_cast<long>(s.list.size())
                                                      : 1;
   for (const auto& [key, values] : s.grid) {
-    if (static_cast<long>(values.size()) > kMaxSweepRuns / runs)
-      throw InputError(path, "grid", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
+    if (static_cast<long>(values.size()) > campaign::kMaxSweepRuns / runs)
+      throw InputError(path, "grid", "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
     runs *= static_cast<long>(values.size());
   }
-  if (!s.seeds.empty() && static_cast<long>(s.seeds.size()) > kMaxSweepRuns / runs)
-    throw InputError(path, "seeds", "expected at most " + std::to_string(kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
-  s.fingerprint = fingerprint(doc.dump() + "\n" + s.base_document.dump());
+  if (!s.seeds.empty() && static_cast<long>(s.seeds.size()) > campaign::kMaxSweepRuns / runs)
+    throw InputError(path, "seeds", "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
+  s.fingerprint = fingerprint(doc.dump() + "\n" + base_document.dump());
+  s.base = parse_scenario(base_document, base_file);  // after the sweep's own keys, so theirs are reported first
   return s;
 }
 

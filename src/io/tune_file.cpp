@@ -6,11 +6,14 @@
 #include <sstream>
 #include <tuple>
 
+#include "io/scenario.hpp"
 #include "io/sweep_file.hpp"
 
 namespace ofc::io {
 
 namespace fs = std::filesystem;
+using tuning::TuneParameter;
+using tuning::TuneSpec;
 
 namespace {
 
@@ -57,11 +60,6 @@ TuneParameter parameter(const std::string& path, const JsonNode& node, const jso
 
 }  // namespace
 
-const std::vector<std::string>& tune_metric_names() {
-  static const std::vector<std::string> names{"rms_pos", "max_pos", "rms_att", "max_att", "final_pos", "final_att", "chatter"};
-  return names;
-}
-
 std::optional<double> number_at_path(const json& doc, const std::string& path) {
   const json* node = &doc;
   std::size_t i = 0;
@@ -95,10 +93,11 @@ std::optional<double> number_at_path(const json& doc, const std::string& path) {
   return node->get<double>();
 }
 
-TuneSpec load_tune(const std::string& path) {
+TuneFile load_tune(const std::string& path) {
   const std::string text = read_text_file(path);
   const json doc = parse_json_text(text, path);
-  TuneSpec s;
+  TuneFile file;
+  TuneSpec& s = file.spec;
   s.file = path;
   const JsonNode root(doc, path);
   if (!root.is_object()) root.fail("a tune object");
@@ -108,11 +107,12 @@ TuneSpec load_tune(const std::string& path) {
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
-  std::tie(s.base_file, s.base_document) = read_base_scenario(path, root["base"].string());
+  const auto [base_file, base_document] = read_base_scenario(path, root["base"].string());
+  file.base_document = base_document;
 
   const JsonNode params = root["parameters"];
   if (!params.is_object() || params.raw().empty()) params.fail("an object {path: {\"min\": a, \"max\": b, ...}}");
-  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(parameter(k, params[k], s.base_document));
+  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(parameter(k, params[k], base_document));
 
   s.algorithm = root["algorithm"].string();
   if (const auto l = root.get("local_algorithm")) s.local_algorithm = l->string();
@@ -132,22 +132,21 @@ TuneSpec load_tune(const std::string& path) {
   obj.only_keys({"weights", "aggregate"});
   const JsonNode w = obj["weights"];
   if (!w.is_object() || w.raw().empty()) w.fail("an object {metric: weight} with at least one metric");
-  const auto& names = tune_metric_names();
   for (const std::string& k : ordered_keys(text, {"objective", "weights"})) {
-    if (std::find(names.begin(), names.end(), k) == names.end())
+    if (!simulation::metric_index(k))
       throw InputError(path, w.path() + "." + k,
                        "unknown metric; expected one of rms_pos, max_pos, rms_att, max_att, final_pos, final_att, chatter");
     s.objective.weights.emplace_back(k, w[k].non_negative());
   }
   if (const auto a = obj.get("aggregate")) {
     const std::string v = a->one_of({"mean", "p95", "max"});
-    s.objective.aggregate = v == "mean" ? Aggregate::mean : v == "p95" ? Aggregate::p95 : Aggregate::max;
+    s.objective.aggregate = v == "mean" ? simulation::Aggregate::mean : v == "p95" ? simulation::Aggregate::p95 : simulation::Aggregate::max;
   }
 
   if (const auto sd = root.get("seeds")) {
     s.seeds = seed_list(*sd);
   } else {
-    const std::optional<double> base_seed = number_at_path(s.base_document, "sensor.seed");
+    const std::optional<double> base_seed = number_at_path(base_document, "sensor.seed");
     s.seeds.push_back(base_seed ? static_cast<std::uint64_t>(*base_seed) : 0);
   }
   if (const auto h = root.get("holdout_seeds")) {
@@ -173,12 +172,25 @@ TuneSpec load_tune(const std::string& path) {
   }
   if (const auto m = root.get("constraint_method")) {
     const std::string v = m->one_of({"auto", "native", "auglag", "penalty"});
-    s.constraint_method = v == "native"   ? ConstraintMethod::native
-                          : v == "auglag" ? ConstraintMethod::auglag
-                          : v == "penalty" ? ConstraintMethod::penalty
-                                           : ConstraintMethod::automatic;
+    s.constraint_method = v == "native"   ? tuning::ConstraintMethod::native
+                          : v == "auglag" ? tuning::ConstraintMethod::auglag
+                          : v == "penalty" ? tuning::ConstraintMethod::penalty
+                                           : tuning::ConstraintMethod::automatic;
   }
-  return s;
+  for (const auto& p : s.parameters) s.base_values.push_back(number_at_path(base_document, p.path).value_or(p.start));
+  s.base = parse_scenario(base_document, base_file);  // after the tune file's own keys, so theirs are reported first
+  return file;
+}
+
+json with_tuned_values(const json& base_document, const TuneSpec& spec, const std::vector<double>& p) {
+  json doc = base_document;
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const auto& par = spec.parameters[i];
+    const std::string key = "parameters." + par.path;
+    apply_override(doc, par.path, p[i], spec.base.has_position(), spec.file, key);
+    for (const auto& t : par.tie) apply_override(doc, t, p[i], spec.base.has_position(), spec.file, key + ".tie");
+  }
+  return doc;
 }
 
 }  // namespace ofc::io

@@ -14,20 +14,20 @@ std::string num(double v) {
   return os.str();
 }
 
-std::vector<std::string> departures(const io::Scenario& sc) {
+std::vector<std::string> departures(const scenario::Scenario& sc) {
   std::vector<std::string> d;
   if (sc.period > 0) d.push_back("sampled data (T = " + num(sc.period) + " s)");
   if (sc.sensor.present) d.push_back("sensor noise / quantisation");
   if (sc.controller_model) d.push_back("a controller model that differs from the plant");
   const auto& cm = sc.controller_model;
-  if (sc.system.type == "manipulator" && sc.system.friction.any() && !(cm && cm->friction.any()))
+  if (sc.manipulator() && sc.system.friction.any() && !(cm && cm->friction.any()))
     d.push_back("plant friction the controller does not model");
   return d;
 }
 
 }  // namespace
 
-std::vector<double> initial_coordinates(const simulation::Problem& p, const simulation::Instance& in) {
+std::vector<double> initial_coordinates(const scenario::Problem& p, const scenario::Instance& in) {
   std::vector<double> y0(in.s0.data(), in.s0.data() + p.plant->coordinate_count());
   p.plant->normalise(y0.data());
   return y0;
@@ -37,10 +37,10 @@ RhoMax verdict(const ModelBounds& bounds, const controllers::Gains& gains) {
   return largest_rho(bounds, gain_eigenvalues(gains));
 }
 
-Analysis analyse(const io::Scenario& sc, const simulation::Problem& p, const simulation::Instance& in,
+Analysis analyse(const scenario::Scenario& sc, const scenario::Problem& p, const scenario::Instance& in,
                  const AnalysisOptions& opt, const ModelBounds* known) {
   if (!in.controller.output_feedback)
-    throw io::InputError(sc.file, "controller.type",
+    throw InputError(sc.file, "controller.type",
                          "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
   Analysis a;
   const std::vector<double> y0 = initial_coordinates(p, in);
@@ -52,7 +52,7 @@ Analysis analyse(const io::Scenario& sc, const simulation::Problem& p, const sim
   const double at = opt.rho ? *opt.rho : a.rho_max.rho;
   a.conditions = evaluate_conditions(a.bounds, a.eig, at);
   a.region = region_of_attraction(a.bounds, a.eig, at);
-  simulation::Setup setup = simulation::make_setup(p, in);
+  scenario::Setup setup = scenario::make_setup(p, in);
   a.initial_norm = initial_norm(setup);
   a.departures = departures(sc);
   if (opt.linearise) {
@@ -65,12 +65,12 @@ Analysis analyse(const io::Scenario& sc, const simulation::Problem& p, const sim
   return a;
 }
 
-Analysis analyse(const io::Scenario& sc, const AnalysisOptions& opt) {
-  if (sc.controller.type != "output_feedback")
-    throw io::InputError(sc.file, "controller.type",
+Analysis analyse(const scenario::Scenario& sc, const AnalysisOptions& opt) {
+  if (!sc.output_feedback())
+    throw InputError(sc.file, "controller.type",
                          "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
-  const simulation::Problem p = simulation::build_problem(sc);
-  return analyse(sc, p, simulation::build_instance(sc, p), opt);
+  const scenario::Problem p = scenario::build_problem(sc);
+  return analyse(sc, p, scenario::build_instance(sc, p), opt);
 }
 
 }  // namespace ofc::stability

@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scenario.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "stability/bounds.hpp"
 #include "stability/conditions.hpp"
 #include "stability/linearisation.hpp"
@@ -35,19 +34,19 @@ struct AnalysisOptions {
   bool linearise = true;       ///< also linearise the loop (the costly part)
 };
 
-/// Theorem 1's conditions need the output-feedback controller: throws io::InputError naming
+/// Theorem 1's conditions need the output-feedback controller: throws InputError naming
 /// `controller.type` otherwise.
-Analysis analyse(const io::Scenario& scenario, const AnalysisOptions& options = {});
+Analysis analyse(const scenario::Scenario& scenario, const AnalysisOptions& options = {});
 
 /// The same from an assembled problem and instance; `bounds` when already known for this
 /// problem (they do not depend on gains), so a campaign computes them once.
-Analysis analyse(const io::Scenario& scenario, const simulation::Problem& problem, const simulation::Instance& instance,
+Analysis analyse(const scenario::Scenario& scenario, const scenario::Problem& problem, const scenario::Instance& instance,
                  const AnalysisOptions& options, const ModelBounds* bounds = nullptr);
 
 /// (B11)-(B14) only: rho_max and the binding inequality for gains on known bounds (cheap).
 RhoMax verdict(const ModelBounds& bounds, const controllers::Gains& gains);
 
 /// Plant coordinates at t = 0 of an instance, quaternions normalised.
-std::vector<double> initial_coordinates(const simulation::Problem& problem, const simulation::Instance& instance);
+std::vector<double> initial_coordinates(const scenario::Problem& problem, const scenario::Instance& instance);
 
 }  // namespace ofc::stability

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "controllers/controller.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "stability/bounds.hpp"
 
 namespace ofc::stability {
@@ -72,9 +72,9 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
 /// (x_e(0), Q_e(0) from the exact first measurement, v_e(0) as the scenario sets it), from the
 /// output-feedback controller of `setup` (whose state it re-initialises). Throws
 /// std::invalid_argument for another controller.
-double initial_norm(simulation::Setup& setup);
+double initial_norm(scenario::Setup& setup);
 /// zeta(0) itself (33), whose norm initial_norm is (the same forward map, for ofc region's tests).
-Vec initial_zeta(simulation::Setup& setup);
+Vec initial_zeta(scenario::Setup& setup);
 
 /// "(B11)" .. "(B14)".
 std::string condition_name(int i);

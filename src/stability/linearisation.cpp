@@ -109,7 +109,7 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, b
 
 }  // namespace
 
-Linearisation linearise(simulation::Setup& setup, const LinearisationOptions& opt) {
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt) {
   const systems::MechanicalSystem& plant = *setup.plant;
   const int nc = plant.coordinate_count(), ns = plant.state_size();
   Linearisation lin;

@@ -21,7 +21,7 @@
 #include <complex>
 #include <vector>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::stability {
 
@@ -47,6 +47,6 @@ struct Linearisation {
 /// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of
 /// `setup`). Throws std::runtime_error when no equilibrium is found or the integrator fails, and
 /// std::logic_error for a controller without a continuous-time form (the `difference` estimator).
-Linearisation linearise(simulation::Setup& setup, const LinearisationOptions& options = {});
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& options = {});
 
 }  // namespace ofc::stability

@@ -1,5 +1,7 @@
 #include "systems/rigid_bodies.hpp"
 
+#include "math/inertia.hpp"
+
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -15,11 +17,10 @@ RigidBodies::RigidBodies(std::vector<RigidBodyParameters> bodies, bool translati
                                 " translating or " + std::to_string(kMaxL) + " rotating bodies");
   layout_ = {translation_ ? 3 * k : 0, k};
   for (const auto& b : bodies_) {
-    Eigen::LLT<Matrix3d> llt(b.inertia);
-    if (!b.inertia.allFinite() || llt.info() != Eigen::Success || (b.inertia - b.inertia.transpose()).norm() > 1e-12 * b.inertia.norm())
+    if (!symmetric_positive_definite(b.inertia))
       throw std::invalid_argument("rigid bodies: inertia must be finite, symmetric and positive definite");
     if (translation_ && !(b.mass > 0.0 && std::isfinite(b.mass))) throw std::invalid_argument("rigid bodies: mass must be positive");
-    inertia_inverse_.push_back(llt.solve(Matrix3d::Identity()));
+    inertia_inverse_.push_back(Eigen::LLT<Matrix3d>(b.inertia).solve(Matrix3d::Identity()));
   }
 }
 

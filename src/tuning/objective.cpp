@@ -4,42 +4,16 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <sstream>
 
 #include "campaign/ordered_pool.hpp"
-#include "io/sweep_file.hpp"
 #include "stability/analysis.hpp"
 #include "stability/conditions.hpp"
+#include "simulation/metric_table.hpp"
 
 namespace ofc::tuning {
 
 namespace {
-
-bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
-
-/// The aggregate of `v` (non-empty) as `ofc sweep`'s summary computes it.
-double aggregate(std::vector<double> v, io::Aggregate a) {
-  std::sort(v.begin(), v.end());
-  if (a == io::Aggregate::max) return v.back();
-  if (a == io::Aggregate::p95) {
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
-    return v[std::max<std::size_t>(rank, 1) - 1];
-  }
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return sum / static_cast<double>(v.size());
-}
-
-double metric(const simulation::Metrics& m, std::size_t k) {
-  switch (k) {
-    case 0: return m.rms_pos;
-    case 1: return m.max_pos;
-    case 2: return m.rms_att;
-    case 3: return m.max_att;
-    case 4: return m.final_pos;
-    case 5: return m.final_att;
-    default: return m.chatter;
-  }
-}
 
 /// max over (B11)-(B14) at rho of (rhs - lhs) / rhs: < 0 iff all hold.
 double stability_margin(const stability::ModelBounds& b, const controllers::Gains& gains, double rho) {
@@ -51,37 +25,38 @@ double stability_margin(const stability::ModelBounds& b, const controllers::Gain
 
 }  // namespace
 
-Objective::Objective(const io::TuneSpec& spec, int jobs) : spec_(&spec), jobs_(std::max(1, jobs)) {
-  has_position_ = io::has_position_coordinates(spec.base_document);
-  base_ = io::parse_scenario(spec.base_document, spec.base_file, &robots_);
-  base_problem_ = simulation::build_problem(base_);
-  const simulation::Instance base_in = simulation::build_instance(base_, base_problem_);
+Objective::Objective(const TuneSpec& spec, int jobs) : spec_(&spec), jobs_(std::max(1, jobs)) {
+  const scenario::Scenario& base = spec.base;
+  base_problem_ = scenario::build_problem(base);
+  const scenario::Instance base_in = scenario::build_instance(base, base_problem_);
   const bool of = base_in.controller.output_feedback;
-  auto paths_of = [](const io::TuneParameter& p) {
-    std::vector<std::string> all{p.path};
-    all.insert(all.end(), p.tie.begin(), p.tie.end());
-    return all;
-  };
-  for (const auto& p : spec.parameters)
-    for (const auto& path : paths_of(p)) {
-      if (starts_with(path, "sensor.seed"))
-        throw io::InputError(spec.file, "parameters." + p.path, "sensor.seed is not tunable (the search seeds are `seeds`)");
-      if (starts_with(path, "system") || starts_with(path, "controller_model") || starts_with(path, "trajectory") ||
-          (starts_with(path, "initial") && base_.system.type == "manipulator"))
-        varies_problem_ = true;
+  for (const auto& p : spec.parameters) {
+    std::vector<std::string> paths{p.path};
+    paths.insert(paths.end(), p.tie.begin(), p.tie.end());
+    knobs_.emplace_back();
+    for (const auto& path : paths) {
+      if (path.rfind("sensor.seed", 0) == 0)
+        throw InputError(spec.file, "parameters." + p.path, "sensor.seed is not tunable (the search seeds are `seeds`)");
+      try {
+        knobs_.back().push_back(scenario::Knob::compile(path, base));
+      } catch (const InputError& e) {
+        throw InputError(spec.file, "parameters." + p.path + (path == p.path ? "" : ".tie"), std::string("cannot tune this path: ") + e.what());
+      }
+      varies_problem_ = varies_problem_ || knobs_.back().back().touches_problem();
     }
+  }
   if (of && !varies_problem_) {
     const std::vector<double> y0 = stability::initial_coordinates(base_problem_, base_in);
     base_bounds_ = stability::model_bounds(*base_problem_.model, *base_problem_.motion, y0.data());
   }
   for (std::size_t k = 0; k < spec.objective.weights.size(); ++k) {
     const std::string& m = spec.objective.weights[k].first;
-    if (!has_position_ && (m == "rms_pos" || m == "max_pos" || m == "final_pos"))
-      throw io::InputError(spec.file, "objective.weights." + m, "the base scenario has no position coordinates");
+    if (!base.has_position() && simulation::metric_table()[*simulation::metric_index(m)].position_only())
+      throw InputError(spec.file, "objective.weights." + m, "the base scenario has no position coordinates");
   }
   const auto& c = spec.constraints;
   auto need_of = [&](const char* key) {
-    if (!of) throw io::InputError(spec.file, std::string("constraints.") + key, "needs the output_feedback controller (Theorem 1)");
+    if (!of) throw InputError(spec.file, std::string("constraints.") + key, "needs the output_feedback controller (Theorem 1)");
   };
   if (c.stability_rho) {
     need_of("stability_rho");
@@ -93,8 +68,8 @@ Objective::Objective(const io::TuneSpec& spec, int jobs) : spec_(&spec), jobs_(s
   }
   if (c.spectral_radius) {
     need_of("spectral_radius");
-    if (!(base_.period > 0))
-      throw io::InputError(spec.file, "constraints.spectral_radius", "needs a sampled-data base scenario (sampling.period > 0)");
+    if (!(base.period > 0))
+      throw InputError(spec.file, "constraints.spectral_radius", "needs a sampled-data base scenario (sampling.period > 0)");
     constraint_names_.push_back("spectral_radius");
   }
   if (c.max_command) constraint_names_.push_back("max_command");
@@ -107,14 +82,16 @@ Objective::Objective(const io::TuneSpec& spec, int jobs) : spec_(&spec), jobs_(s
       p[i] = v;
       const std::string key = "parameters." + spec.parameters[i].path;
       try {
-        const io::Scenario sc = io::parse_scenario(document(p), spec.base_file, &robots_);
-        const simulation::Problem own = varies_problem_ ? simulation::build_problem(sc) : simulation::Problem{};
-        simulation::build_instance(sc, varies_problem_ ? own : base_problem_);
-      } catch (const io::InputError& e) {
-        throw io::InputError(spec.file, key, "the value " + io::json(v).dump() + " makes an invalid scenario: " + e.what());
+        const scenario::Scenario sc = spec_with(p);
+        const scenario::Problem own = varies_problem_ ? scenario::build_problem(sc) : scenario::Problem{};
+        scenario::build_instance(sc, varies_problem_ ? own : base_problem_);
+      } catch (const InputError& e) {
+        std::ostringstream shown;
+        shown.precision(17);
+        shown << v;
+        throw InputError(spec.file, key, "the value " + shown.str() + " makes an invalid scenario: " + e.what());
       }
     }
-  for (const auto& p : spec.parameters) base_values_.push_back(io::number_at_path(spec.base_document, p.path).value_or(p.start));
 }
 
 std::vector<double> Objective::start() const {
@@ -123,24 +100,18 @@ std::vector<double> Objective::start() const {
   return x;
 }
 
-io::json Objective::document(const std::vector<double>& p) const {
-  io::json doc = spec_->base_document;
-  for (std::size_t i = 0; i < spec_->parameters.size(); ++i) {
-    const auto& par = spec_->parameters[i];
-    const std::string key = "parameters." + par.path;
-    io::apply_override(doc, par.path, p[i], has_position_, spec_->file, key);
-    for (const auto& t : par.tie) io::apply_override(doc, t, p[i], has_position_, spec_->file, key + ".tie");
-  }
-  return doc;
+scenario::Scenario Objective::spec_with(const std::vector<double>& p) const {
+  scenario::Scenario sc = spec_->base;
+  for (std::size_t i = 0; i < knobs_.size(); ++i)
+    for (const scenario::Knob& k : knobs_[i]) k.apply(sc, p[i]);
+  return sc;
 }
-
-io::Scenario Objective::scenario(const io::json& doc) const { return io::parse_scenario(doc, spec_->base_file, &robots_); }
 
 Evaluation Objective::evaluate(const std::vector<double>& p, const std::vector<std::uint64_t>& seeds) const {
   Evaluation e;
   try {
-    e = run(scenario(document(p)), seeds);
-  } catch (const io::InputError& bad) {
+    e = run(spec_with(p), seeds);
+  } catch (const InputError& bad) {
     // A candidate the bounds allow can still make an invalid scenario (a NaN from the optimiser,
     // a gain combination the scenario rejects): every run of it fails with the reason, J takes
     // the failure penalty and the point is infeasible; the search goes on.
@@ -151,7 +122,7 @@ Evaluation Objective::evaluate(const std::vector<double>& p, const std::vector<s
       e.runs[k].status = std::string("invalid input: ") + bad.what();
     }
     e.failed = static_cast<long>(seeds.size());
-    e.metrics.assign(io::tune_metric_names().size(), std::nullopt);
+    e.metrics.assign(simulation::metric_table().size(), std::nullopt);
     e.J = kFailurePenalty + static_cast<double>(e.failed);
     e.constraints.assign(constraint_names_.size(), 1.0);  // violated, as when every run fails
     e.feasible = false;
@@ -161,50 +132,46 @@ Evaluation Objective::evaluate(const std::vector<double>& p, const std::vector<s
 }
 
 Evaluation Objective::evaluate_base(const std::vector<std::uint64_t>& seeds) const {
-  Evaluation e = run(base_, seeds);
-  e.p = base_values_;
+  Evaluation e = run(spec_->base, seeds);
+  e.p = spec_->base_values;
   return e;
 }
 
-Evaluation Objective::run(const io::Scenario& sc, const std::vector<std::uint64_t>& seeds) const {
-  const simulation::Problem own = varies_problem_ ? simulation::build_problem(sc) : simulation::Problem{};
-  const simulation::Problem& problem = varies_problem_ ? own : base_problem_;
-  simulation::Instance in = simulation::build_instance(sc, problem);
+Evaluation Objective::run(const scenario::Scenario& sc, const std::vector<std::uint64_t>& seeds) const {
+  const scenario::Problem own = varies_problem_ ? scenario::build_problem(sc) : scenario::Problem{};
+  const scenario::Problem& problem = varies_problem_ ? own : base_problem_;
+  scenario::Instance in = scenario::build_instance(sc, problem);
   in.options.keep_rows = false;
 
   Evaluation e;
   e.runs.resize(seeds.size());
   static const std::atomic<bool> never{false};  // an evaluation always completes; the tuner stops between them
   const std::function<SeedRun(long)> work = [&](long k) {
-    simulation::Instance mine = in;
+    scenario::Instance mine = in;
     mine.seed = seeds[static_cast<std::size_t>(k)];  // what build_instance reads from sensor.seed
-    const simulation::RunResult r = simulation::run(problem, mine);
+    const simulation::RunResult r = scenario::run(problem, mine);
     return SeedRun{mine.seed, r.metrics, r.outcome, r.status};
   };
   const std::function<void(long, SeedRun&)> emit = [&](long k, SeedRun& r) { e.runs[static_cast<std::size_t>(k)] = std::move(r); };
   campaign::ordered_parallel<SeedRun>(static_cast<long>(seeds.size()), std::min<int>(jobs_, static_cast<int>(seeds.size())), never,
                                       work, emit);
 
-  const auto& names = io::tune_metric_names();
+  const auto& table = simulation::metric_table();
   double max_command = 0.0;
   for (const auto& r : e.runs) {
     if (r.outcome != simulation::Outcome::ok) ++e.failed;
     else max_command = std::max(max_command, r.metrics.max_command);
   }
-  for (std::size_t k = 0; k < names.size(); ++k) {
+  for (const auto& m : table) {
     std::vector<double> v;
-    const bool pos = k == 0 || k == 1 || k == 4;
     for (const auto& r : e.runs)
-      if (r.outcome == simulation::Outcome::ok && (!pos || r.metrics.has_position)) v.push_back(metric(r.metrics, k));
-    e.metrics.push_back(v.empty() ? std::nullopt : std::optional<double>(aggregate(v, spec_->objective.aggregate)));
+      if (r.outcome == simulation::Outcome::ok && (!m.position_only() || r.metrics.has_position)) v.push_back(m.value(r.metrics));
+    e.metrics.push_back(v.empty() ? std::nullopt : std::optional<double>(simulation::aggregate(v, spec_->objective.aggregate)));
   }
   if (e.failed > 0) {
     e.J = kFailurePenalty + static_cast<double>(e.failed);
   } else {
-    for (const auto& [m, w] : spec_->objective.weights) {
-      const std::size_t k = static_cast<std::size_t>(std::find(names.begin(), names.end(), m) - names.begin());
-      e.J += w * e.metrics[k].value_or(0.0);
-    }
+    for (const auto& [m, w] : spec_->objective.weights) e.J += w * e.metrics[*simulation::metric_index(m)].value_or(0.0);
   }
 
   bool feasible = e.failed == 0;

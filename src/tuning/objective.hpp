@@ -1,7 +1,7 @@
 #pragma once
-/// The tuning objective J(p), which knows nothing of NLopt (STYLE: one pure cost function,
-/// tested alone). Given values p of the tune file's parameters, the base scenario with them
-/// (and their tied paths) is run once per search seed, in parallel, without keeping rows; each
+/// The tuning objective J(p), which knows nothing of NLopt (one pure cost function, tested
+/// alone). Given values p of the tune file's parameters, the base scenario with them set by
+/// knobs (scenario/knob.hpp, and their tied paths) is run once per search seed, in parallel, without keeping rows; each
 /// docs/reference/outputs.md metric is aggregated over the seeds (mean, p95 = the ceil(0.95 N)-th smallest, or max,
 /// as `ofc sweep`'s summary), and
 ///   J(p) = sum_k w_k aggregate_k(p).
@@ -18,10 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "io/robot_library.hpp"
-#include "io/scenario.hpp"
-#include "io/tune_file.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
+#include "scenario/knob.hpp"
+#include "tuning/tune_spec.hpp"
 #include "stability/bounds.hpp"
 
 namespace ofc::tuning {
@@ -35,7 +34,7 @@ struct SeedRun {
 
 struct Evaluation {
   std::vector<double> p;                      ///< parameter values, natural units
-  std::vector<std::optional<double>> metrics;  ///< aggregated, in io::tune_metric_names() order (none: no such metric / no ok run)
+  std::vector<std::optional<double>> metrics;  ///< aggregated, in simulation::metric_table() order (none: no such metric / no ok run)
   double J = 0.0;
   std::vector<double> constraints;            ///< in Objective::constraint_names() order
   bool feasible = false;
@@ -53,7 +52,7 @@ class Objective {
   /// Assembles the base scenario once and checks that every parameter path, at its start, min
   /// and max, makes a valid scenario (InputError naming the tune file and `parameters.<path>`).
   /// `jobs`: threads per evaluation (>= 1).
-  Objective(const io::TuneSpec& spec, int jobs = 1);
+  Objective(const TuneSpec& spec, int jobs = 1);
 
   /// J and the rest at p over the search seeds.
   Evaluation operator()(const std::vector<double>& p) const { return evaluate(p, spec_->seeds); }
@@ -62,29 +61,26 @@ class Objective {
   /// The base scenario exactly as written (its own gains), over `seeds`.
   Evaluation evaluate_base(const std::vector<std::uint64_t>& seeds) const;
 
-  /// The base document with p written at every parameter path and its ties.
-  io::json document(const std::vector<double>& p) const;
+  /// The base spec with p set at every parameter path and its ties (InputError for a value the
+  /// scenario refuses).
+  scenario::Scenario spec_with(const std::vector<double>& p) const;
   std::vector<double> start() const;
   /// The base scenario's values at the parameter paths (start where it holds none).
-  std::vector<double> base_values() const { return base_values_; }
+  const std::vector<double>& base_values() const { return spec_->base_values; }
   const std::vector<std::string>& constraint_names() const { return constraint_names_; }
-  const io::TuneSpec& spec() const { return *spec_; }
-  const io::Scenario& base() const { return base_; }
-  const std::vector<std::string>& warnings() const { return base_.warnings; }
+  const TuneSpec& spec() const { return *spec_; }
+  const scenario::Scenario& base() const { return spec_->base; }
+  const std::vector<std::string>& warnings() const { return spec_->base.warnings; }
 
  private:
-  io::Scenario scenario(const io::json& doc) const;
-  Evaluation run(const io::Scenario& sc, const std::vector<std::uint64_t>& seeds) const;
+  Evaluation run(const scenario::Scenario& sc, const std::vector<std::uint64_t>& seeds) const;
 
-  const io::TuneSpec* spec_;
+  const TuneSpec* spec_;
   int jobs_;
-  mutable io::RobotLibrary robots_;
-  bool has_position_ = false;
+  std::vector<std::vector<scenario::Knob>> knobs_;  ///< per parameter: its path, then its ties
   bool varies_problem_ = false;
-  io::Scenario base_;
-  simulation::Problem base_problem_;
+  scenario::Problem base_problem_;
   std::optional<stability::ModelBounds> base_bounds_;
-  std::vector<double> base_values_;
   std::vector<std::string> constraint_names_;
 };
 

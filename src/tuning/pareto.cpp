@@ -2,15 +2,14 @@
 
 #include <cmath>
 
+#include "simulation/metric_table.hpp"
+
 namespace ofc::tuning {
 
 namespace {
 
-/// Position of `name` in io::tune_metric_names(), the order of Evaluation::metrics.
-std::size_t metric_index(const std::string& name) {
-  const auto& names = io::tune_metric_names();
-  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-}
+/// Position of `name` in simulation::metric_table(), the order of Evaluation::metrics.
+std::size_t metric_index(const std::string& name) { return *simulation::metric_index(name); }
 
 }  // namespace
 
@@ -20,7 +19,7 @@ std::vector<double> front_weights(double lo, double hi, int K) {
   return w;
 }
 
-std::optional<double> error_part(const io::TuneSpec& spec, const Evaluation& e) {
+std::optional<double> error_part(const TuneSpec& spec, const Evaluation& e) {
   double E = 0.0;
   for (const auto& [m, w] : spec.objective.weights) {
     if (m == "chatter" || w == 0.0) continue;
@@ -42,11 +41,11 @@ std::vector<bool> non_dominated(const std::vector<std::pair<double, double>>& p)
   return on;
 }
 
-std::deque<FrontPoint> tune_front(const io::TuneSpec& spec, const std::vector<double>& weights, const FrontOptions& options) {
+std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double>& weights, const FrontOptions& options) {
   bool weighs_chatter = false;
   for (const auto& [m, w] : spec.objective.weights) weighs_chatter |= m == "chatter";
   if (!weighs_chatter)
-    throw io::InputError(spec.file, "objective.weights.chatter", "a chatter weight: --pareto varies it to trace the error-vs-chatter front");
+    throw InputError(spec.file, "objective.weights.chatter", "a chatter weight: --pareto varies it to trace the error-vs-chatter front");
   std::deque<FrontPoint> front;  // a deque: each Objective points at its point's spec, which must not move
   for (std::size_t k = 0; k < weights.size(); ++k) {
     if (options.stop && options.stop->load()) break;

@@ -21,7 +21,7 @@ std::vector<double> front_weights(double lo, double hi, int K);
 
 /// The error part E and the chatter of an evaluation under `spec`'s weights (chatter's own
 /// weight left out of E); nullopt where a metric is missing (no run ok).
-std::optional<double> error_part(const io::TuneSpec& spec, const Evaluation& e);
+std::optional<double> error_part(const TuneSpec& spec, const Evaluation& e);
 std::optional<double> chatter_of(const Evaluation& e);
 
 /// For points (E_i, c_i): true where no other point dominates (both <=, one <).
@@ -29,7 +29,7 @@ std::vector<bool> non_dominated(const std::vector<std::pair<double, double>>& po
 
 struct FrontPoint {
   double chatter_weight = 0.0;
-  io::TuneSpec spec;                 ///< the file with that weight (the Objective's own)
+  TuneSpec spec;                 ///< the file with that weight (the Objective's own)
   TuneResult result;
   std::optional<Evaluation> holdout;  ///< the best feasible point on the held-out seeds
 };
@@ -43,8 +43,8 @@ struct FrontOptions {
 };
 
 /// The K tunings, in weight order; stops after the tuning under way when `stop` is set (the
-/// points done are returned). Throws io::InputError naming `objective.weights` when the file
+/// points done are returned). Throws InputError naming `objective.weights` when the file
 /// weighs no chatter.
-std::deque<FrontPoint> tune_front(const io::TuneSpec& spec, const std::vector<double>& weights, const FrontOptions& options = {});
+std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double>& weights, const FrontOptions& options = {});
 
 }  // namespace ofc::tuning

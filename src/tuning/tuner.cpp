@@ -13,29 +13,29 @@ namespace {
 nlopt::algorithm algorithm_named(const std::string& name, const std::string& file, const std::string& key) {
   const int a = nlopt_algorithm_from_string(name.c_str());  // NLopt's own table of names
   if (a < 0)
-    throw io::InputError(file, key, "unknown NLopt algorithm \"" + name + "\"; expected e.g. LN_BOBYQA, LN_SBPLX, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L");
+    throw InputError(file, key, "unknown NLopt algorithm \"" + name + "\"; expected e.g. LN_BOBYQA, LN_SBPLX, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L");
   if (name.size() < 3 || name[1] != 'N' || name[2] != '_')
-    throw io::InputError(file, key, "\"" + name + "\" needs gradients, which J(p) does not have; expected a derivative-free (LN_ or GN_) algorithm");
+    throw InputError(file, key, "\"" + name + "\" needs gradients, which J(p) does not have; expected a derivative-free (LN_ or GN_) algorithm");
   return static_cast<nlopt::algorithm>(a);
 }
 
 /// The algorithms of NLopt 2.7.1 that take inequality constraints themselves.
 bool takes_constraints(const std::string& algorithm) { return algorithm == "LN_COBYLA" || algorithm == "GN_ISRES"; }
 
-bool has_constraints(const io::TuneSpec& spec) {
+bool has_constraints(const TuneSpec& spec) {
   const auto& c = spec.constraints;
   return c.stability_rho || c.rho_max || c.spectral_radius || c.max_command;
 }
 
 enum class Way { none, native, auglag, penalty };
 
-Way way_for(const io::TuneSpec& spec, const std::string& algorithm) {
+Way way_for(const TuneSpec& spec, const std::string& algorithm) {
   if (!has_constraints(spec)) return Way::none;
   switch (spec.constraint_method) {
-    case io::ConstraintMethod::native: return Way::native;
-    case io::ConstraintMethod::auglag: return Way::auglag;
-    case io::ConstraintMethod::penalty: return Way::penalty;
-    case io::ConstraintMethod::automatic: break;
+    case ConstraintMethod::native: return Way::native;
+    case ConstraintMethod::auglag: return Way::auglag;
+    case ConstraintMethod::penalty: return Way::penalty;
+    case ConstraintMethod::automatic: break;
   }
   if (takes_constraints(algorithm)) return Way::native;
   return algorithm[0] == 'L' ? Way::auglag : Way::penalty;
@@ -148,7 +148,7 @@ std::vector<double> to_unit(const Objective& J, const std::vector<double>& p) {
 std::string run_stage(const Objective& J, const std::string& name, const std::vector<double>& p0, long budget, double seconds_left,
                       double penalty_weight, TuneResult& result, const TunerOptions& options) {
   std::vector<double> u = to_unit(J, p0);
-  const io::TuneSpec& spec = J.spec();
+  const TuneSpec& spec = J.spec();
   const unsigned n = static_cast<unsigned>(u.size());
   const nlopt::algorithm algorithm = algorithm_named(name, spec.file, "algorithm");
   const Way way = way_for(spec, name);
@@ -203,24 +203,24 @@ std::string run_stage(const Objective& J, const std::string& name, const std::ve
 
 }  // namespace
 
-void check_algorithms(const io::TuneSpec& spec) {
+void check_algorithms(const TuneSpec& spec) {
   algorithm_named(spec.algorithm, spec.file, "algorithm");
   if (!spec.local_algorithm.empty()) {
     algorithm_named(spec.local_algorithm, spec.file, "local_algorithm");
     if (spec.local_algorithm[0] != 'L')
-      throw io::InputError(spec.file, "local_algorithm", "expected a local (LN_) algorithm, got \"" + spec.local_algorithm + "\"");
+      throw InputError(spec.file, "local_algorithm", "expected a local (LN_) algorithm, got \"" + spec.local_algorithm + "\"");
     if (spec.algorithm[0] != 'G')
-      throw io::InputError(spec.file, "local_algorithm", "a polish follows a global (GN_) algorithm; `algorithm` is " + spec.algorithm);
+      throw InputError(spec.file, "local_algorithm", "a polish follows a global (GN_) algorithm; `algorithm` is " + spec.algorithm);
   }
-  if (spec.constraint_method == io::ConstraintMethod::native && has_constraints(spec))
+  if (spec.constraint_method == ConstraintMethod::native && has_constraints(spec))
     for (const std::string* a : {&spec.algorithm, &spec.local_algorithm})
       if (!a->empty() && !takes_constraints(*a))
-        throw io::InputError(spec.file, "constraint_method",
+        throw InputError(spec.file, "constraint_method",
                              "\"native\" needs an algorithm that takes constraints (LN_COBYLA, GN_ISRES); " + *a +
                                  " does not: use \"auglag\" or \"penalty\"");
 }
 
-std::string constraint_handling(const io::TuneSpec& spec, const std::string& algorithm) {
+std::string constraint_handling(const TuneSpec& spec, const std::string& algorithm) {
   switch (way_for(spec, algorithm)) {
     case Way::none: return "none";
     case Way::native: return "NLopt inequality constraints";
@@ -231,7 +231,7 @@ std::string constraint_handling(const io::TuneSpec& spec, const std::string& alg
 }
 
 TuneResult tune(const Objective& J, const TunerOptions& options) {
-  const io::TuneSpec& spec = J.spec();
+  const TuneSpec& spec = J.spec();
   check_algorithms(spec);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

@@ -25,9 +25,9 @@
 
 namespace ofc::tuning {
 
-/// Throws io::InputError naming `algorithm` / `local_algorithm` when NLopt 2.7.1 does not know
+/// Throws InputError naming `algorithm` / `local_algorithm` when NLopt 2.7.1 does not know
 /// the name, or the algorithm needs gradients, or a local polish follows a local algorithm.
-void check_algorithms(const io::TuneSpec& spec);
+void check_algorithms(const TuneSpec& spec);
 
 struct TuneResult {
   std::vector<Evaluation> evaluations;  ///< every evaluation of J, in order
@@ -49,6 +49,6 @@ TuneResult tune(const Objective& J, const TunerOptions& options = {});
 
 /// How the constraints of `spec` reach `algorithm`: "none", "NLopt inequality constraints",
 /// "NLopt inequality constraints via AUGLAG around <algorithm>" or "penalty".
-std::string constraint_handling(const io::TuneSpec& spec, const std::string& algorithm);
+std::string constraint_handling(const TuneSpec& spec, const std::string& algorithm);
 
 }  // namespace ofc::tuning

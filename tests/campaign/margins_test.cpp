@@ -11,14 +11,14 @@
 #include <cmath>
 
 #include "campaign/margins.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/hand_axis_model.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::campaign {
 namespace {
 
-Stress find_stress(const io::Scenario& sc, const std::string& name, const std::string& direction) {
+Stress find_stress(const scenario::Scenario& sc, const std::string& name, const std::string& direction) {
   for (const Stress& s : stresses_for(sc, {}))
     if (s.name == name && s.direction == direction) return s;
   ADD_FAILURE() << "no stress " << name << "/" << direction;
@@ -29,7 +29,7 @@ TEST(Margins, SpectralRadiusPeriodLimitIsTheHandModelsCrossing) {
   // The code's multipliers agree with the hand map to 1e-5 (linearisation_test); the radius
   // changes by ~0.5 per T* near the crossing (0.977 at 0.95 T*, 1.025 at 1.05 T*), so the
   // crossings agree to ~2e-5 relative: 1e-4 of slack on each side of the bracket.
-  const io::Scenario sc = test::scenario_from(test::spacecraft_scenario());
+  const scenario::Scenario sc = test::scenario_from(test::spacecraft_scenario());
   const auto lim = spectral_radius_period_limit(sc, 1e-3);
   ASSERT_TRUE(lim.has_value());
   const double T_star = test::critical_period(1.4);
@@ -47,7 +47,7 @@ TEST(Margins, SimulatedPeriodLimitOfTheNoiseFreeLoopIsAtTheSpectralCrossing) {
   auto j = test::spacecraft_scenario();
   j.erase("sensor");
   j["simulation"]["t_final"] = 4.0;
-  const io::Scenario sc = test::scenario_from(j);
+  const scenario::Scenario sc = test::scenario_from(j);
   const double T_star = test::critical_period(1.4);
   ASSERT_GT(std::pow(test::hand_spectral_radius(1.4, 1.1 * T_star), 4.0 / (1.1 * T_star)), 1e3);
   ASSERT_LT(test::hand_spectral_radius(1.4, 0.85 * T_star), 0.97);
@@ -64,16 +64,16 @@ TEST(Margins, ModelScaleMultipliesTheControllersInertiaAndMassOnly) {
   for (bool own_model : {true, false}) {
     auto j = test::spacecraft_scenario();
     if (!own_model) j.erase("controller_model");
-    const io::Scenario sc = test::scenario_from(j);
+    const scenario::Scenario sc = test::scenario_from(j);
     const Stress st = find_stress(sc, "model_scale", "down");
-    const simulation::Problem base = simulation::build_problem(sc), scaled = simulation::build_problem(stressed(sc, st, 0.3));
-    auto M = [](const simulation::Problem& p) {
+    const scenario::Problem base = scenario::build_problem(sc), scaled = scenario::build_problem(stressed(sc, st, 0.3));
+    auto M = [](const scenario::Problem& p) {
       auto pt = p.model->make_point();
       const double y[4] = {1, 0, 0, 0};
       p.model->evaluate(y, *pt);
       return Mat(pt->M);
     };
-    auto Mp = [](const simulation::Problem& p) {
+    auto Mp = [](const scenario::Problem& p) {
       auto pt = p.plant->make_point();
       const double y[4] = {1, 0, 0, 0};
       p.plant->evaluate(y, *pt);
@@ -89,8 +89,8 @@ TEST(Margins, ModelScaleMultipliesTheControllersInertiaAndMassOnly) {
     "trajectory": { "duration": 1.0, "attitude": [ { "axis": [0, 0, 1], "angle": 0.1 } ] },
     "controller": { "type": "output_feedback", "Kp": 10, "Kv": 5, "Lambda_d": 1, "Lp": 20, "Lv": 10, "Lambda_e": 1 },
     "simulation": { "t_final": 1.0 } })");
-  const io::Scenario sc = test::scenario_from(f);
-  const simulation::Problem scaled = simulation::build_problem(stressed(sc, find_stress(sc, "model_scale", "up"), 3.0));
+  const scenario::Scenario sc = test::scenario_from(f);
+  const scenario::Problem scaled = scenario::build_problem(stressed(sc, find_stress(sc, "model_scale", "up"), 3.0));
   auto pt = scaled.model->make_point();
   const double y[7] = {0, 0, 0, 1, 0, 0, 0};
   scaled.model->evaluate(y, *pt);
@@ -101,7 +101,7 @@ TEST(Margins, ModelScaleMultipliesTheControllersInertiaAndMassOnly) {
 TEST(Margins, BitsLimitIsAnIntegerWhereOneBitFewerFails) {
   auto j = test::spacecraft_scenario();
   j["simulation"]["t_final"] = 2.5;
-  const io::Scenario sc = test::scenario_from(j);
+  const scenario::Scenario sc = test::scenario_from(j);
   MarginsOptions opt;
   opt.seeds = {1, 2};
   const NominalRun nominal = nominal_run(sc);
@@ -122,7 +122,7 @@ TEST(Margins, BitsLimitIsAnIntegerWhereOneBitFewerFails) {
 TEST(Margins, SameTableForAnyNumberOfThreads) {
   auto j = test::spacecraft_scenario();
   j["simulation"]["t_final"] = 2.5;
-  const io::Scenario sc = test::scenario_from(j);
+  const scenario::Scenario sc = test::scenario_from(j);
   MarginsOptions opt;
   opt.seeds = {1, 2};
   opt.resolution = 0.2;

@@ -28,23 +28,23 @@ namespace {
 using nlohmann::json;
 
 /// zeta (33) at t = 0 of a setup, by the forward map `check` uses (stability::initial_zeta).
-std::vector<double> forward_zeta(simulation::Setup& setup) {
+std::vector<double> forward_zeta(scenario::Setup& setup) {
   const Vec z = stability::initial_zeta(setup);
   return {z.data(), z.data() + z.size()};
 }
 
-void expect_round_trip(const io::Scenario& sc, double scale, int count) {
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance nominal = simulation::build_instance(sc, p);
+void expect_round_trip(const scenario::Scenario& sc, double scale, int count) {
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Instance nominal = scenario::build_instance(sc, p);
   const int K = 4 * p.plant->layout().p();
   const auto dirs = sphere_directions(K, count, 7);
   for (const auto& d : dirs) {
     std::vector<double> zeta(d);
     for (double& x : zeta) x *= scale;
-    simulation::Instance in = nominal;
+    scenario::Instance in = nominal;
     const InitialStateError e = set_initial_zeta(p, in, zeta);
     ASSERT_TRUE(e.ok()) << e.reason;
-    simulation::Setup st = simulation::make_setup(p, in);
+    scenario::Setup st = scenario::make_setup(p, in);
     const std::vector<double> back = forward_zeta(st);
     ASSERT_EQ(back.size(), zeta.size());
     // The inverse kinematics solves the pose to 1e-10; every other step is exact algebra.
@@ -59,14 +59,14 @@ TEST(RegionInitialState, IsTheInverseOfTheForwardMapOnTheSpacecraft) {
 
 TEST(RegionInitialState, IsTheInverseOfTheForwardMapOnTheArm) {
   // The arm's pose through inverse kinematics from its rest joints; 5 cm / 0.05 rad scale.
-  const io::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json");
+  const scenario::Scenario sc = io::load_scenario(std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json");
   expect_round_trip(sc, 0.05, 5);
 }
 
 TEST(RegionInitialState, RefusesRotationsBeyondPiAndSaysWhy) {
-  const io::Scenario sc = test::scenario_from(test::spacecraft_scenario());
-  const simulation::Problem p = simulation::build_problem(sc);
-  simulation::Instance in = simulation::build_instance(sc, p);
+  const scenario::Scenario sc = test::scenario_from(test::spacecraft_scenario());
+  const scenario::Problem p = scenario::build_problem(sc);
+  scenario::Instance in = scenario::build_instance(sc, p);
   std::vector<double> zeta(12, 0.0);
   zeta[3] = 0.8, zeta[4] = 0.7;  // |eps~_d| = 1.063
   const StateVec before = in.s0;
@@ -113,9 +113,9 @@ std::vector<std::vector<double>> translational_directions(int count) {
 }
 
 TEST(Region, LinearLoopConvergesToTheConfiguredBoundInEveryDirection) {
-  const io::Scenario sc = test::scenario_from(linear_translation(12.0));
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance in = simulation::build_instance(sc, p);
+  const scenario::Scenario sc = test::scenario_from(linear_translation(12.0));
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Instance in = scenario::build_instance(sc, p);
   RegionOptions opt;
   opt.max_scale = 5.0;
   opt.tolerance = 1e-2;
@@ -132,18 +132,18 @@ TEST(Region, LinearLoopRadiusIsToleranceOverTheUnitScaleError) {
   // tolerance (1e-5) puts the answer inside the search interval.
   // The criterion e(s) < tol then holds exactly for s < tol / e(1), where e(1) is the largest of
   // final ||x~_d||, ||eps~_d|| (zero here) and ||e_e||, read from one separate run at scale 1.
-  const io::Scenario sc = test::scenario_from(linear_translation(3.0));
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance nominal = simulation::build_instance(sc, p);
+  const scenario::Scenario sc = test::scenario_from(linear_translation(3.0));
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Instance nominal = scenario::build_instance(sc, p);
   RegionOptions opt;
   opt.tolerance = 1e-5;
   opt.resolution = 0.02;
   opt.min_scale = 1e-4;
   opt.max_scale = 10.0;
   for (const auto& d : translational_directions(3)) {
-    simulation::Instance in = nominal;
+    scenario::Instance in = nominal;
     ASSERT_TRUE(set_initial_zeta(p, in, d).ok());
-    const simulation::RunResult run = simulation::run(p, in);
+    const simulation::RunResult run = scenario::run(p, in);
     ASSERT_TRUE(run.ok());
     const auto& cols = run.columns;
     const std::size_t last = (run.row_count() - 1) * cols.size();
@@ -167,7 +167,7 @@ TEST(Region, LinearLoopRadiusIsToleranceOverTheUnitScaleError) {
 }
 
 /// The spacecraft of the paper, short run, exact sensor: cheap for the search tests.
-io::Scenario short_spacecraft() {
+scenario::Scenario short_spacecraft() {
   auto j = test::spacecraft_scenario();
   j.erase("sensor");
   j["simulation"]["t_final"] = 2.5;
@@ -175,9 +175,9 @@ io::Scenario short_spacecraft() {
 }
 
 TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
-  const io::Scenario sc = short_spacecraft();
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance nominal = simulation::build_instance(sc, p);
+  const scenario::Scenario sc = short_spacecraft();
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Instance nominal = scenario::build_instance(sc, p);
   RegionOptions opt;
   opt.resolution = 0.1;
   const auto dirs = sphere_directions(12, 3, 11);
@@ -188,9 +188,9 @@ TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
     auto converges = [&](double s) {
       std::vector<double> zeta(d);
       for (double& x : zeta) x *= s;
-      simulation::Instance in = nominal;
+      scenario::Instance in = nominal;
       if (!set_initial_zeta(p, in, zeta).ok()) return false;
-      const simulation::RunResult run = simulation::run(p, in);
+      const simulation::RunResult run = scenario::run(p, in);
       if (!run.ok()) return false;
       const std::size_t last = (run.row_count() - 1) * run.columns.size();
       double e_e = 0;
@@ -204,9 +204,9 @@ TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
 }
 
 TEST(Region, SameRadiiForAnyNumberOfThreads) {
-  const io::Scenario sc = short_spacecraft();
-  const simulation::Problem p = simulation::build_problem(sc);
-  const simulation::Instance in = simulation::build_instance(sc, p);
+  const scenario::Scenario sc = short_spacecraft();
+  const scenario::Problem p = scenario::build_problem(sc);
+  const scenario::Instance in = scenario::build_instance(sc, p);
   RegionOptions opt;
   opt.resolution = 0.2;
   const auto dirs = sphere_directions(12, 4, 5);

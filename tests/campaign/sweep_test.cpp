@@ -10,10 +10,11 @@
 #include <set>
 
 #include "campaign/ordered_pool.hpp"
-#include "campaign/summary.hpp"
 #include "campaign/sweep.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
+#include "io/sweep_file.hpp"
+#include "io/sweep_summary.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 
@@ -24,7 +25,7 @@ using nlohmann::json;
 
 class SweepTest : public test::CliTest {
  protected:
-  io::SweepSpec spec(const json& sweep) {
+  SweepSpec spec(const json& sweep) {
     json base = test::spacecraft_scenario();
     base["simulation"]["t_final"] = 0.5;
     write_scenario(base, "base.json");
@@ -36,7 +37,7 @@ class SweepTest : public test::CliTest {
 };
 
 TEST_F(SweepTest, GridRowCountIsTheProductOfItsListsTimesTheSeeds) {
-  const io::SweepSpec s = spec(json::parse(R"({"grid": {"controller.Kp": [800, 1600, 3200], "controller.Lv": [60, 120]},
+  const SweepSpec s = spec(json::parse(R"({"grid": {"controller.Kp": [800, 1600, 3200], "controller.Lv": [60, 120]},
                                                "seeds": [1, 2, 3, 4]})"));
   const SweepPlan plan(s);
   EXPECT_EQ(plan.point_count(), 3 * 2);
@@ -45,11 +46,11 @@ TEST_F(SweepTest, GridRowCountIsTheProductOfItsListsTimesTheSeeds) {
   const auto ov = plan.overrides(5);
   ASSERT_EQ(ov.size(), 3u);
   EXPECT_EQ(ov[0].path, "controller.Kp");
-  EXPECT_EQ(ov[0].value, 800);
-  EXPECT_EQ(ov[1].value, 120);
+  EXPECT_EQ(ov[0].value.value.number, 800);
+  EXPECT_EQ(ov[1].value.value.number, 120);
   EXPECT_EQ(ov[2].path, "sensor.seed");
-  EXPECT_EQ(ov[2].value, 2);
-  EXPECT_EQ(plan.overrides(23)[0].value, 3200);
+  EXPECT_EQ(ov[2].value.value.number, 2);
+  EXPECT_EQ(plan.overrides(23)[0].value.value.number, 3200);
   EXPECT_EQ(plan.source_key(5, 1), "grid.controller.Lv[1]");
 }
 
@@ -57,37 +58,37 @@ TEST_F(SweepTest, GridKeepsTheFileKeyOrderNotTheAlphabet) {
   // "z..." before "a..." in the file: z must vary slowest.
   test::write_text(path("base.json"), test::spacecraft_scenario().dump());
   test::write_text(path("sweep.json"), R"({"base": "base.json", "grid": {"sensor.seed": [1, 2], "controller.Kp": [800, 1600, 3200]}})");
-  const io::SweepSpec s = io::load_sweep(path("sweep.json"));
+  const SweepSpec s = io::load_sweep(path("sweep.json"));
   const SweepPlan plan(s);
   ASSERT_EQ(plan.paths()[0], "sensor.seed");
-  EXPECT_EQ(plan.overrides(1)[0].value, 1);
-  EXPECT_EQ(plan.overrides(1)[1].value, 1600);
+  EXPECT_EQ(plan.overrides(1)[0].value.value.number, 1);
+  EXPECT_EQ(plan.overrides(1)[1].value.value.number, 1600);
 }
 
 TEST_F(SweepTest, MonteCarloDrawsAreReproducibleFromTheirSeedAndInsideTheirLaws) {
   const json mc = json::parse(R"({"monte_carlo": {"runs": 400, "seed": 7, "parameters": {
       "controller.Kp": {"log_uniform": [400, 6400]}, "controller.Kv": {"uniform": [10, 20]},
       "controller.Lambda_d": {"normal": [0.01, 0.001]}}}})");
-  const io::SweepSpec a = spec(mc);
+  const SweepSpec a = spec(mc);
   const SweepPlan p1(a), p2(a);
   json other = mc;
   other["monte_carlo"]["seed"] = 8;
-  const io::SweepSpec b = spec(other);
+  const SweepSpec b = spec(other);
   const SweepPlan p3(b);
   double mean_log = 0, mean_kv = 0, mean_l = 0;
   for (long i = 0; i < 400; ++i) {
     const auto x = p1.overrides(i), y = p2.overrides(i);
-    for (std::size_t k = 0; k < x.size(); ++k) EXPECT_EQ(x[k].value, y[k].value);
-    const double kp = x[0].value.get<double>(), kv = x[1].value.get<double>();
+    for (std::size_t k = 0; k < x.size(); ++k) EXPECT_EQ(x[k].value.value.number, y[k].value.value.number);
+    const double kp = x[0].value.value.number, kv = x[1].value.value.number;
     EXPECT_GE(kp, 400);
     EXPECT_LE(kp, 6400);
     EXPECT_GE(kv, 10);
     EXPECT_LE(kv, 20);
     mean_log += std::log2(kp / 400) / 400;
     mean_kv += kv / 400;
-    mean_l += x[2].value.get<double>() / 400;
+    mean_l += x[2].value.value.number / 400;
   }
-  EXPECT_NE(p3.overrides(0)[0].value, p1.overrides(0)[0].value);
+  EXPECT_NE(p3.overrides(0)[0].value.value.number, p1.overrides(0)[0].value.value.number);
   // Means within 4 standard errors: log2-uniform on [0, 4] (sd 4/sqrt 12), uniform [10, 20]
   // (sd 10/sqrt 12), normal (sd 0.001), n = 400.
   EXPECT_NEAR(mean_log, 2.0, 4 * (4 / std::sqrt(12.0)) / 20);
@@ -100,7 +101,6 @@ TEST(Override, ScalarGainSplitsIntoBlocksAndIndicesReachArrayElements) {
   io::apply_override(doc, "controller.Kp.attitude", 800, false, "s.json", "grid.controller.Kp.attitude");
   EXPECT_EQ(doc["controller"]["Kp"], json::parse(R"({"attitude": 800})"));
   json arm = json::parse(R"({"system": {"type": "manipulator"}, "controller": {"Kv": 50}})");
-  ASSERT_TRUE(io::has_position_coordinates(arm));
   io::apply_override(arm, "controller.Kv.attitude", 70, true, "s.json", "k");
   EXPECT_EQ(arm["controller"]["Kv"], json::parse(R"({"attitude": 70, "position": 50})"));
   io::apply_override(doc, "controller_model.inertia[1]", 0.9, false, "s.json", "k");
@@ -119,14 +119,14 @@ TEST(Override, ScalarGainSplitsIntoBlocksAndIndicesReachArrayElements) {
 }
 
 TEST_F(SweepTest, ARunHasTheMetricsOfSimulateOnTheSameScenario) {
-  const io::SweepSpec s = spec(json::parse(R"({"grid": {"controller.Kp": [1200]}, "seeds": [3]})"));
+  const SweepSpec s = spec(json::parse(R"({"grid": {"controller.Kp": [1200]}, "seeds": [3]})"));
   const Sweep sweep(s);
   const SweepRow row = sweep.run(0);
   json doc = test::spacecraft_scenario();
   doc["simulation"]["t_final"] = 0.5;
   doc["controller"]["Kp"] = 1200;
   doc["sensor"]["seed"] = 3;
-  const simulation::RunResult r = simulation::simulate(test::scenario_from(doc, path("base.json")));
+  const simulation::RunResult r = scenario::simulate(test::scenario_from(doc, path("base.json")));
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(row.status, "ok");
   EXPECT_EQ(row.metrics.rms_att, r.metrics.rms_att);  // the same computation, bit for bit
@@ -142,7 +142,7 @@ TEST_F(SweepTest, ARunHasTheMetricsOfSimulateOnTheSameScenario) {
 
 TEST_F(SweepTest, ADivergingGainSetIsAFailedRowNotAnAbort) {
   // K_p 1e7 at T = 5 ms: the sampled loop's gain per sample is far beyond 2, so it diverges.
-  const io::SweepSpec s = spec(json::parse(R"({"list": [{"controller.Kp": 1600}, {"controller.Kp": 1e7}]})"));
+  const SweepSpec s = spec(json::parse(R"({"list": [{"controller.Kp": 1600}, {"controller.Kp": 1e7}]})"));
   const Sweep sweep(s);
   EXPECT_EQ(sweep.run(0).status, "ok");
   const SweepRow bad = sweep.run(1);
@@ -151,7 +151,7 @@ TEST_F(SweepTest, ADivergingGainSetIsAFailedRowNotAnAbort) {
 }
 
 TEST_F(SweepTest, AnInvalidVariedValueNamesTheSweepFileThePathAndTheValue) {
-  const io::SweepSpec s = spec(json::parse(R"({"grid": {"controller.Lv": [120, -5]}})"));
+  const SweepSpec s = spec(json::parse(R"({"grid": {"controller.Lv": [120, -5]}})"));
   const Sweep sweep(s);
   try {
     sweep.validate();
@@ -202,7 +202,7 @@ TEST(OrderedPool, AStopStartsNothingNewAndEmitsAContiguousPrefix) {
 TEST(Summary, MeanNearestRankP95AndMaxPerParameterSetByHand) {
   const std::vector<std::string> cols{"index", "controller.Kp", "sensor.seed", "rms_pos", "max_pos", "rms_att", "max_att",
                                       "final_pos", "final_att", "chatter", "status", "rho_max", "binding"};
-  SummaryBuilder b(cols, 4);
+  io::SummaryBuilder b(cols, 4);
   const double att[8] = {1, 2, 3, 10, 5, 6, 7, 8};
   for (int i = 0; i < 8; ++i)
     b.add(std::vector<std::string>{std::to_string(i), i < 4 ? "800" : "1600", std::to_string(i % 4 + 1), "", "", io::format_double(att[i]), "1", "", "0.5",

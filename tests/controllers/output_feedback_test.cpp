@@ -9,7 +9,7 @@
 
 #include "controllers/lyapunov.hpp"
 #include "simulation/ode_integrator.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/random.hpp"
 #include "support/scenarios.hpp"
 #include "systems/rigid_bodies.hpp"
@@ -153,7 +153,7 @@ TEST(OutputFeedback, ContinuousTimeExactModelConvergesExponentiallyWithVDecreasi
   j["sampling"]["period"] = 0.0;
   j["initial"]["velocity"] = {0.02, -0.01, 0.015};
   j["simulation"] = {{"t_final", 6.0}, {"rtol", 1e-10}, {"atol", 1e-12}, {"log_period", 0.01}};
-  const auto r = simulation::simulate(test::scenario_from(j));
+  const auto r = scenario::simulate(test::scenario_from(j));
   ASSERT_TRUE(r.ok()) << r.status;
   const std::size_t w = r.columns.size(), rows = r.row_count();
   const auto col = [&](const std::string& name) {

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "io/input_error.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/comau_proxy.hpp"
 #include "support/scenarios.hpp"
 #include "systems/robot_kinematics.hpp"
@@ -18,10 +18,11 @@ namespace ofc::io {
 namespace {
 
 using nlohmann::json;
+using scenario::Scenario;
 constexpr double kPi = 3.14159265358979323846;
 
 simulation::RunResult run(const json& j, const std::string& file = "/tmp/ofc_test/scenario.json") {
-  simulation::RunResult r = simulation::simulate(test::scenario_from(j, file));
+  simulation::RunResult r = scenario::simulate(test::scenario_from(j, file));
   EXPECT_TRUE(r.ok()) << r.status;
   return r;
 }
@@ -143,7 +144,7 @@ TEST(Defaults, SensorRangeIsPlusMinusPiForJoints) {
   // equals one with it (a range of [-4, 4] quantises with another step).
   json j = arm();
   j["sensor"] = {{"bits", 16}, {"seed", 1}};
-  const auto st = simulation::build_setup(test::scenario_from(j, kArmFile));
+  const auto st = scenario::build_setup(test::scenario_from(j, kArmFile));
   ASSERT_EQ(st.sensor->channel_count(), 6);
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(st.sensor->channel(i).lo, -kPi) << i;
@@ -212,7 +213,7 @@ TEST(Defaults, MinSingularValueIsOneEMinusThree) {
   json j = arm();
   j["simulation"]["t_final"] = 0.002;
   const Scenario sc = test::scenario_from(j, kArmFile);
-  const auto st = simulation::build_setup(sc);
+  const auto st = scenario::build_setup(sc);
   EXPECT_EQ(st.options.min_singular_value, 1e-3);
   const test::ComauProxy comau = test::comau_proxy();
   const systems::RobotKinematics& kin = comau.kinematics;
@@ -220,12 +221,12 @@ TEST(Defaults, MinSingularValueIsOneEMinusThree) {
   for (const double sigma : {0.9e-3, 1.1e-3}) {
     const Vector6d q = pose_with_sigma(kin, q_rest, sigma);
     j["initial"] = {{"q", std::vector<double>(q.data(), q.data() + 6)}};
-    const auto r = simulation::simulate(test::scenario_from(j, kArmFile));
+    const auto r = scenario::simulate(test::scenario_from(j, kArmFile));
     if (sigma < 1e-3) {
       EXPECT_EQ(r.status.rfind("singularity at t=0", 0), 0u) << r.status;
       json lowered = j;
       lowered["simulation"]["min_singular_value"] = 0.5e-3;
-      EXPECT_TRUE(simulation::simulate(test::scenario_from(lowered, kArmFile)).ok());
+      EXPECT_TRUE(scenario::simulate(test::scenario_from(lowered, kArmFile)).ok());
     } else {
       EXPECT_TRUE(r.ok()) << r.status;
     }
@@ -246,7 +247,7 @@ TEST(Defaults, FreeBodyStartsAtTheIdentityOnItsDesiredMotionAtRest) {
   EXPECT_NE(r1.data, run(j).data);
   j.erase("initial");
   j.erase("sensor");
-  const auto st = simulation::build_setup(test::scenario_from(j));
+  const auto st = scenario::build_setup(test::scenario_from(j));
   const auto r = run(j);
   for (int c = 1; c <= 3; ++c) EXPECT_EQ(r.data[c], 0.0) << "ed_" << c << "(0)";  // on the motion
   EXPECT_EQ(st.s0.tail(3), Vector3d::Zero());                                      // at rest
@@ -277,7 +278,7 @@ TEST(Defaults, ArmStartsAtRestInItsRestPoseOnAMotionFromTheInitialFlangePose) {
   // same run as writing q(0) = rest and the rest pose's flange position as the start.
   json j = arm();
   const json robot = json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
-  const auto st = simulation::build_setup(test::scenario_from(j, kArmFile));
+  const auto st = scenario::build_setup(test::scenario_from(j, kArmFile));
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(st.s0(i), robot["rest_configuration"]["q_dh_rad"][i].get<double>()) << "q_" << i + 1;
     EXPECT_EQ(st.s0(6 + i), 0.0) << "qdot_" << i + 1;

@@ -4,19 +4,20 @@
 
 #include <gtest/gtest.h>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::io {
 namespace {
 
 using nlohmann::json;
+using scenario::Scenario;
 
 /// Parse and build (some checks need the system's block structure); return the error message.
 std::string error_of(const json& j) {
   try {
     const Scenario sc = test::scenario_from(j);
-    simulation::build_setup(sc);
+    scenario::build_setup(sc);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -71,13 +72,13 @@ TEST(Scenario, PaperCaseParsesWithDefaults) {
   json j = test::spacecraft_scenario();
   j.erase("simulation");
   const Scenario sc = test::scenario_from(j);
-  EXPECT_EQ(sc.system.type, "rigid_body");
-  EXPECT_EQ(sc.simulation.integrator, "cvode");
+  EXPECT_EQ(sc.system.type, scenario::SystemType::rigid_body);
+  EXPECT_EQ(sc.simulation.integrator, simulation::Method::cvode_adams);  // CVODE, Adams by default
   EXPECT_EQ(sc.simulation.rtol, 1e-8);
   EXPECT_EQ(sc.simulation.atol, 1e-10);
   EXPECT_EQ(sc.simulation.log_every, 1);
   EXPECT_FALSE(sc.simulation.t_final.has_value());
-  const auto st = simulation::build_setup(sc);
+  const auto st = scenario::build_setup(sc);
   EXPECT_DOUBLE_EQ(st.options.t_final, 3.0);  // duration + 1
   // A quaternion within 1e-3 of unit norm is normalised, not rejected.
   j["trajectory"]["attitude"][0]["start"] = {1.0005, 0, 0, 0};
@@ -87,7 +88,7 @@ TEST(Scenario, PaperCaseParsesWithDefaults) {
 TEST(Scenario, InitialAttitudeErrorIsReproduced) {
   // initial.attitude_error sets eps of Q^-1 * Q_d(0), with eta > 0.
   const Scenario sc = test::scenario_from(test::spacecraft_scenario());
-  const auto st = simulation::build_setup(sc);
+  const auto st = scenario::build_setup(sc);
   const Quaternion Q = Quaternion::from_vector(st.s0.head<4>());
   trajectory::DesiredState d;
   st.motion->evaluate(0.0, d);
@@ -111,7 +112,7 @@ TEST(Scenario, ControllerModelInheritsTranslationAndMassesOfThePlant) {
   j["trajectory"]["attitude"].push_back(j["trajectory"]["attitude"][0]);
   j.erase("initial");
   j.erase("sensor");
-  const auto st = simulation::build_setup(test::scenario_from(j));
+  const auto st = scenario::build_setup(test::scenario_from(j));
   const auto point = st.model->make_point();
   st.model->evaluate(st.s0.data(), *point);
   EXPECT_EQ(st.model->layout().n, 6);               // translation inherited
@@ -120,7 +121,7 @@ TEST(Scenario, ControllerModelInheritsTranslationAndMassesOfThePlant) {
   EXPECT_DOUBLE_EQ(point->M(6, 6), 1.4);             // the model's own inertia
   // Saying the opposite of the plant is still an error.
   j["controller_model"]["translation"] = false;
-  EXPECT_THROW(simulation::build_setup(test::scenario_from(j)), InputError);
+  EXPECT_THROW(scenario::build_setup(test::scenario_from(j)), InputError);
 }
 
 }  // namespace

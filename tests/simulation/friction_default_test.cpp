@@ -14,11 +14,14 @@
 #include <fstream>
 
 #include "io/robot_file.hpp"
-#include "simulation/setup.hpp"
+#include "io/scenario.hpp"
+#include "scenario/assembly.hpp"
 #include "systems/manipulator.hpp"
 
 namespace ofc::simulation {
 namespace {
+
+using namespace scenario;
 
 const std::string kRobot = std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json";
 
@@ -61,7 +64,7 @@ nlohmann::json coulomb_scenario() {
   return j;
 }
 
-io::Scenario scenario(const nlohmann::json& j) { return io::parse_scenario(j, OFC_SOURCE_DIR "/tests/arm_coulomb.json"); }
+scenario::Scenario scenario(const nlohmann::json& j) { return io::parse_scenario(j, OFC_SOURCE_DIR "/tests/arm_coulomb.json"); }
 
 std::vector<double> last_row_errors(const RunResult& r) {
   const std::size_t w = r.columns.size(), k = r.row_count() - 1;
@@ -83,7 +86,7 @@ std::vector<double> last_row_errors(const RunResult& r) {
 // ~0.3 1/s), about 3%. So 6% of ||e_d|| bounds the departure. Everything on the right side comes
 // from KDL (IK and the geometric Jacobian) and the quintic in closed form, not from ofc.
 TEST(ArmFriction, CoulombSteadyErrorFollowsTheGainsInClosedForm) {
-  const io::Scenario sc = scenario(coulomb_scenario());
+  const scenario::Scenario sc = scenario(coulomb_scenario());
   const RunResult r = simulate(sc);
   ASSERT_TRUE(r.ok()) << r.status;
   const std::vector<double> e_sim = last_row_errors(r);
@@ -157,10 +160,10 @@ nlohmann::json shipped(const char* name) {
 // The default controller model of an arm is the plant's robot file without friction: a model that
 // compensates nothing, distinct from the plant, which keeps the file's friction.
 TEST(ArmFriction, DefaultControllerModelCompensatesNothing) {
-  const io::Scenario sc = io::parse_scenario(shipped("manipulator_output_feedback.json"),
+  const scenario::Scenario sc = io::parse_scenario(shipped("manipulator_output_feedback.json"),
                                              OFC_SOURCE_DIR "/configs/manipulator_output_feedback.json");
   ASSERT_FALSE(sc.controller_model.has_value());
-  const simulation::Setup st = build_setup(sc);
+  const scenario::Setup st = build_setup(sc);
   ASSERT_NE(st.model.get(), st.plant.get());
   const auto& plant = dynamic_cast<const systems::Manipulator&>(*st.plant);
   const auto& model = dynamic_cast<const systems::Manipulator&>(*st.model);

@@ -4,10 +4,13 @@
 
 #include <cmath>
 
-#include "simulation/setup.hpp"
+#include "io/scenario.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::simulation {
 namespace {
+
+using namespace scenario;
 
 nlohmann::json arm_scenario() {
   auto j = nlohmann::json::parse(R"({

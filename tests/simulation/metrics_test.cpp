@@ -9,7 +9,7 @@
 #include <fstream>
 #include <vector>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::simulation {

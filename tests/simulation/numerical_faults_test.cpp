@@ -11,7 +11,7 @@
 
 #include "io/robot_library.hpp"
 #include "io/tune_file.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/comau_proxy.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
@@ -23,6 +23,7 @@ namespace ofc::simulation {
 namespace {
 
 using nlohmann::json;
+using namespace scenario;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -33,7 +34,7 @@ struct Loop {
 
 Loop spacecraft_run(json j = test::spacecraft_scenario()) {
   j["simulation"]["t_final"] = 0.5;
-  const io::Scenario sc = test::scenario_from(j);
+  const scenario::Scenario sc = test::scenario_from(j);
   Loop r;
   r.problem = build_problem(sc);
   r.instance = build_instance(sc, r.problem);
@@ -125,7 +126,7 @@ TEST(NumericalFaults, ATunerCandidateThatMakesAnInvalidScenarioIsAFailedEvaluati
   test::write_text(dir + "/tune.json", R"({"base": "base.json", "algorithm": "LN_COBYLA", "max_evals": 5,
     "parameters": {"controller.Kv": {"min": 5, "max": 160, "log": true}},
     "objective": {"weights": {"rms_att": 1}}, "seeds": [1, 2], "constraints": {"max_command": 100}})");
-  const io::TuneSpec spec = io::load_tune(dir + "/tune.json");
+  const tuning::TuneSpec spec = io::load_tune(dir + "/tune.json").spec;
   const tuning::Objective J(spec, 1);
   const tuning::Evaluation e = J({kNaN});
   EXPECT_EQ(e.failed, 2);

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/scenario.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 namespace ofc::simulation {
 namespace {
@@ -21,7 +21,7 @@ void check_reference(const std::string& name) {
   ASSERT_TRUE(f) << "missing " << kDir << "values.json";
   const auto all = nlohmann::json::parse(f);
   const auto& ref = all.at(name);
-  const io::Scenario sc = io::load_scenario(kDir + ref.at("scenario").get<std::string>());
+  const scenario::Scenario sc = io::load_scenario(kDir + ref.at("scenario").get<std::string>());
   const RunResult r = simulate(sc);
   ASSERT_TRUE(r.ok()) << r.status;
   const std::size_t w = r.columns.size();

@@ -37,7 +37,7 @@ struct History {
   }
 };
 
-History simulate(const nlohmann::json& j) { return {simulation::simulate(test::scenario_from(j))}; }
+History simulate(const nlohmann::json& j) { return {scenario::simulate(test::scenario_from(j))}; }
 
 TEST(StabilityAgreement, AcceptedGainsFromInsideOmegaConvergeWithVNonIncreasing) {
   // The check accepts the paper's gains with the exact model (rho_max = sqrt(5)/3, (B13)) and the
@@ -46,7 +46,7 @@ TEST(StabilityAgreement, AcceptedGainsFromInsideOmegaConvergeWithVNonIncreasing)
   // the integrator's relative tolerance between logged rows; by t = 6 s the errors have decayed
   // by more than 1e-6 (slowest linear rate 7.8 1/s over the 4 s at rest).
   const auto j = exact_spacecraft(0.0, 6.0);
-  simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+  scenario::Setup st = scenario::build_setup(test::scenario_from(j));
   const ModelBounds b = model_bounds(*st.model, *st.motion, st.s0.data());
   const GainEigenvalues g = gain_eigenvalues(st.gains);
   const RhoMax r = largest_rho(b, g);
@@ -70,7 +70,7 @@ TEST(StabilityAgreement, ConditionsFailYetTheLoopConvergesWhenTheLinearisationIs
   // linear rate of about 1.4 1/s).
   auto j = exact_spacecraft(0.0, 6.0);
   j["controller"]["Lv"] = 30;
-  simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+  scenario::Setup st = scenario::build_setup(test::scenario_from(j));
   EXPECT_FALSE(largest_rho(model_bounds(*st.model, *st.motion, st.s0.data()), gain_eigenvalues(st.gains)).exists);
   const Linearisation lin = linearise(st);
   ASSERT_LT(lin.max_real_part, 0.0);
@@ -84,7 +84,7 @@ TEST(StabilityAgreement, LinearlyUnstableContinuousLoopDoesNotConverge) {
   // The simulation does not converge: the error at the end exceeds the initial one.
   auto j = exact_spacecraft(0.0, 4.0);
   j["controller"]["Lv"] = 20;
-  simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+  scenario::Setup st = scenario::build_setup(test::scenario_from(j));
   const Linearisation lin = linearise(st);
   ASSERT_GT(lin.max_real_part, 0.0);
   const History h = simulate(j);
@@ -105,7 +105,7 @@ TEST(StabilityAgreement, SampledLoopDivergesWhereTheSpectralRadiusExceedsOne) {
     SCOPED_TRACE("T = " + std::to_string(T) + " s, T* = " + std::to_string(T_star) + " s");
     const double growth = std::pow(test::hand_spectral_radius(1.0, T), 4.0 / T);
     const auto j = exact_spacecraft(T, 4.0);
-    simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+    scenario::Setup st = scenario::build_setup(test::scenario_from(j));
     const Linearisation lin = linearise(st);
     const History h = simulate(j);
     const double final_error = h.run.ok() ? h.error(h.run.row_count() - 1) : INFINITY;

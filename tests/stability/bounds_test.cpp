@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/random.hpp"
 #include "support/scenarios.hpp"
 #include "systems/rigid_bodies.hpp"
@@ -23,7 +23,7 @@ double C_norm(const systems::MechanicalSystem& model, const systems::ModelPoint&
 TEST(StabilityBounds, PaperSpacecraftUsesTheControllersInertiaAndCMEqualsMM) {
   // docs/model.md §4: the controller's inertia diag{1.4, 0.882, 1.19}; v_dM = peak sdot * angle =
   // 15 / (8 * 2 s) * pi/6 (the quintic's mid-point).
-  const simulation::Setup st = simulation::build_setup(test::scenario_from(test::spacecraft_scenario()));
+  const scenario::Setup st = scenario::build_setup(test::scenario_from(test::spacecraft_scenario()));
   const ModelBounds b = model_bounds(*st.model, *st.motion, st.s0.data());
   EXPECT_DOUBLE_EQ(b.M_m, 0.882);
   EXPECT_DOUBLE_EQ(b.M_M, 1.4);
@@ -85,8 +85,8 @@ TEST(StabilityBounds, ArmBoundsHoldAtEveryPoseOfTheCommandedMotion) {
   // here with room; the eigenvalues of M stay within [M_m, M_M] up to 1e-3 relative (between two
   // of the 401 samples the arm moves by at most v_dM * 20 s / 400 = 0.008 in the pose, and M is
   // smooth in it: the sampling resolves its extremes to well below that).
-  const io::Scenario sc = io::load_scenario(OFC_SOURCE_DIR "/configs/manipulator_output_feedback.json");
-  const simulation::Setup st = simulation::build_setup(sc);
+  const scenario::Scenario sc = io::load_scenario(OFC_SOURCE_DIR "/configs/manipulator_output_feedback.json");
+  const scenario::Setup st = scenario::build_setup(sc);
   const ModelBounds b = model_bounds(*st.model, *st.motion, st.s0.data());
   EXPECT_EQ(b.poses, 401);
   EXPECT_GT(b.M_m, 0.0);

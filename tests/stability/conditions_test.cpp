@@ -11,13 +11,13 @@ namespace ofc::stability {
 namespace {
 
 struct Checked {
-  simulation::Setup setup;
+  scenario::Setup setup;
   ModelBounds bounds;
   GainEigenvalues eig;
 };
 
 Checked prepare(const nlohmann::json& j) {
-  Checked c{simulation::build_setup(test::scenario_from(j)), {}, {}};
+  Checked c{scenario::build_setup(test::scenario_from(j)), {}, {}};
   double y0[kMaxState];
   for (int k = 0; k < c.setup.plant->coordinate_count(); ++k) y0[k] = c.setup.s0(k);
   c.bounds = model_bounds(*c.setup.model, *c.setup.motion, y0);

@@ -25,7 +25,7 @@ nlohmann::json exact_spacecraft(double period) {
 }
 
 Linearisation linearise_scenario(const nlohmann::json& j) {
-  simulation::Setup st = simulation::build_setup(test::scenario_from(j));
+  scenario::Setup st = scenario::build_setup(test::scenario_from(j));
   return linearise(st);
 }
 

@@ -11,12 +11,12 @@ namespace ofc::stability {
 namespace {
 
 struct Base {
-  simulation::Setup setup;
+  scenario::Setup setup;
   ModelBounds bounds;
 };
 
 Base prepare(const nlohmann::json& j) {
-  Base b{simulation::build_setup(test::scenario_from(j)), {}};
+  Base b{scenario::build_setup(test::scenario_from(j)), {}};
   b.bounds = model_bounds(*b.setup.model, *b.setup.motion, b.setup.s0.data());
   return b;
 }

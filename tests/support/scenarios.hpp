@@ -24,7 +24,7 @@ inline nlohmann::json spacecraft_scenario() {
   })");
 }
 
-inline io::Scenario scenario_from(const nlohmann::json& j, const std::string& file = "/tmp/ofc_test/scenario.json") {
+inline scenario::Scenario scenario_from(const nlohmann::json& j, const std::string& file = "/tmp/ofc_test/scenario.json") {
   return io::parse_scenario(j, file);
 }
 

@@ -17,7 +17,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "io/input_error.hpp"
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 #include "support/scenarios.hpp"
 
 namespace ofc::simulation {
@@ -353,7 +353,7 @@ TEST(Formation, SensorChannelsTakeTheirOwnBitsRangeAndNoise) {
                  {"range", per_channel(json{-20, 20}, json{-1, 1})},
                  {"noise_std", per_channel(5e-4, 1.4e-5)},
                  {"seed", 3}};
-  const simulation::Setup st = build_setup(test::scenario_from(j));
+  const scenario::Setup st = build_setup(test::scenario_from(j));
   ASSERT_EQ(st.sensor->channel_count(), 14);
   for (int i = 0; i < 14; ++i) {
     const sensors::ChannelSpec& c = st.sensor->channel(i);
@@ -365,7 +365,7 @@ TEST(Formation, SensorChannelsTakeTheirOwnBitsRangeAndNoise) {
   }
   // A noise power spectral density P applies to every channel: sigma = sqrt(P / T).
   j["sensor"] = {{"noise_power", 1e-12}, {"bits", per_channel(16, 12)}, {"range", per_channel(json{-20, 20}, json{-1, 1})}};
-  const simulation::Setup st2 = build_setup(test::scenario_from(j));
+  const scenario::Setup st2 = build_setup(test::scenario_from(j));
   for (int i = 0; i < 14; ++i) EXPECT_DOUBLE_EQ(st2.sensor->channel(i).noise_std, std::sqrt(1e-12 / 0.005)) << i;
 }
 

@@ -37,10 +37,10 @@ class TuneTest : public test::CliTest {
       "parameters": {"controller.Kv": {"min": 5, "max": 160, "log": true, "start": 20}},
       "objective": {"weights": {"rms_att": 1, "chatter": 0.0004}}, "seeds": [1, 2]})");
   }
-  io::TuneSpec spec(const json& t) {
+  TuneSpec spec(const json& t) {
     write_scenario(base(), "base.json");
     test::write_text(path("tune.json"), t.dump(2));
-    return io::load_tune(path("tune.json"));
+    return io::load_tune(path("tune.json")).spec;
   }
   /// The grid minimiser of J over Kv (log grid of `n` points) and the grid's ratio.
   std::pair<double, double> grid_minimum(const Objective& J, int n) {
@@ -59,7 +59,7 @@ TEST_F(TuneTest, JOfPEqualsSimulateOfTheSameGainsBitForBit) {
   json t = tune_doc();
   t["seeds"] = {3, 7};
   t["parameters"]["controller.Lv"] = {{"min", 30}, {"max", 480}, {"log", true}, {"tie", {"controller.Lp"}}};
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const Objective J(s, 2);
   const Evaluation e = J({27.5, 150.0});
   ASSERT_EQ(e.runs.size(), 2u);
@@ -70,7 +70,7 @@ TEST_F(TuneTest, JOfPEqualsSimulateOfTheSameGainsBitForBit) {
     doc["controller"]["Lv"] = 150.0;
     doc["controller"]["Lp"] = 150.0;  // tied
     doc["sensor"]["seed"] = t["seeds"][k];
-    const simulation::RunResult r = simulation::simulate(io::parse_scenario(doc, path("base.json")));
+    const simulation::RunResult r = scenario::simulate(io::parse_scenario(doc, path("base.json")));
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(e.runs[k].metrics.rms_att, r.metrics.rms_att);  // bit-equal: the same run
     EXPECT_EQ(e.runs[k].metrics.max_att, r.metrics.max_att);
@@ -89,7 +89,7 @@ TEST_F(TuneTest, JOfPEqualsSimulateOfTheSameGainsBitForBit) {
 }
 
 TEST_F(TuneTest, FindsTheInteriorMinimumWithinTheGridResolution) {
-  const io::TuneSpec s = spec(tune_doc());
+  const TuneSpec s = spec(tune_doc());
   const Objective J(s, 2);
   const auto [kv_grid, ratio] = grid_minimum(J, 41);
   ASSERT_GT(kv_grid, kKvLo * ratio) << "the minimum must be interior";
@@ -131,13 +131,13 @@ ExcludedOptimum excluded_optimum(const Objective& J_free) {
 }
 
 TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
-  const io::TuneSpec free_spec = spec(tune_doc());
+  const TuneSpec free_spec = spec(tune_doc());
   const auto [opt, bound] = excluded_optimum(Objective(free_spec, 2));
 
   json t = tune_doc();
   t["algorithm"] = "LN_COBYLA";
   t["constraints"] = {{"max_command", bound}};
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const Objective J(s, 2);
   EXPECT_FALSE(J(opt.p).feasible) << "the unconstrained optimum must be excluded";
   const TuneResult r = tune(J);
@@ -151,12 +151,12 @@ TEST_F(TuneTest, AConstraintThatExcludesTheUnconstrainedOptimumIsRespected) {
 
 TEST_F(TuneTest, AuglagAroundBobyqaRespectsAConstraintThatExcludesTheUnconstrainedOptimum) {
   // The same construction as above, with a local algorithm that takes no constraints itself.
-  const io::TuneSpec free_spec = spec(tune_doc());
+  const TuneSpec free_spec = spec(tune_doc());
   const auto [opt, bound] = excluded_optimum(Objective(free_spec, 2));
   json t = tune_doc();
   t["constraints"] = {{"max_command", bound}};
   t["max_evals"] = 60;
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const Objective J(s, 2);
   const TuneResult r = tune(J);
   EXPECT_EQ(r.constraint_handling, "LN_BOBYQA: NLopt inequality constraints via AUGLAG around LN_BOBYQA");
@@ -196,7 +196,7 @@ TEST_F(TuneTest, AFrontTradesErrorForChatterAsTheChatterWeightGrows) {
   // then E(x_b) >= E(x_a). With weights a decade apart the steps are far larger than the
   // optimiser's tolerance, so the search-seed metrics must be ordered that way.
   json t = tune_doc();
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const std::deque<FrontPoint> front = tune_front(s, {4e-5, 4e-4, 4e-3});
   ASSERT_EQ(front.size(), 3u);
   std::vector<double> E, c;
@@ -230,7 +230,7 @@ TEST_F(TuneTest, EveryEvaluationIsWithinTheBounds) {
   t["algorithm"] = "GN_CRS2_LM";
   t["max_evals"] = 25;
   t["parameters"]["controller.Lambda_d"] = {{"min", 0.004}, {"max", 0.02}};  // linear scale, start = the base's 0.01
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const Objective J(s, 2);
   const TuneResult r = tune(J);
   ASSERT_EQ(r.evaluations.size(), 25u);
@@ -248,7 +248,7 @@ TEST_F(TuneTest, SameSeedAndSettingsGiveTheSameResult) {
   t["algorithm"] = "GN_ISRES";
   t["max_evals"] = 15;
   t["seed"] = 11;
-  const io::TuneSpec s = spec(t);
+  const TuneSpec s = spec(t);
   const TuneResult a = tune(Objective(s, 2));
   const TuneResult b = tune(Objective(s, 1));
   ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
@@ -261,7 +261,7 @@ TEST_F(TuneTest, SameSeedAndSettingsGiveTheSameResult) {
 TEST_F(TuneTest, BadFilesAreErrorsNamingTheKey) {
   auto key_of = [&](const json& t) -> std::string {
     try {
-      const io::TuneSpec s = spec(t);
+      const TuneSpec s = spec(t);
       check_algorithms(s);
       Objective J(s);
     } catch (const io::InputError& e) {

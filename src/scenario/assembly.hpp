@@ -7,16 +7,21 @@
 ///    options; cheap to make (no file access, no model assembly).
 /// A run builds its controller and sensor afresh from the two, so running the same instance
 /// twice gives the same result, bit for bit. The checks that need the block structure (gain
-/// sizes, one attitude entry per body, sensor channels) are here and throw io::InputError.
+/// sizes, one attitude entry per body, sensor channels) are here and throw InputError.
 #include <cstdint>
 #include <memory>
 #include <optional>
 
 #include "controllers/velocity_estimator.hpp"
-#include "io/scenario.hpp"
+#include "scenario/input_error.hpp"
+#include "scenario/spec.hpp"
 #include "simulation/closed_loop.hpp"
 
-namespace ofc::simulation {
+namespace ofc::scenario {
+
+using simulation::LoopOptions;
+using simulation::RowSink;
+using simulation::RunResult;
 
 struct Problem {
   std::shared_ptr<const systems::MechanicalSystem> plant;
@@ -56,13 +61,13 @@ struct Setup {
   StateVec s0;
   LoopOptions options;
 
-  ClosedLoop loop() { return {plant.get(), motion.get(), controller.get(), sensor.get(), s0}; }
+  simulation::ClosedLoop loop() { return {plant.get(), motion.get(), controller.get(), sensor.get(), s0}; }
 };
 
-Problem build_problem(const io::Scenario& scenario);
-Instance build_instance(const io::Scenario& scenario, const Problem& problem);
+Problem build_problem(const Scenario& scenario);
+Instance build_instance(const Scenario& scenario, const Problem& problem);
 Setup make_setup(const Problem& problem, const Instance& instance);
-Setup build_setup(const io::Scenario& scenario);
+Setup build_setup(const Scenario& scenario);
 
 /// Why `instance` cannot run on `problem`, or "" when it can: what a sweep's computed value or a
 /// tuner's candidate can produce and a scenario file cannot hold (JSON has no NaN): a gain that
@@ -76,18 +81,18 @@ std::string invalid_run_reason(const Problem& problem, const Instance& instance)
 /// into RunResult::data unless `instance.options.keep_rows` is false (metrics only).
 RunResult run(const Problem& problem, const Instance& instance, RowSink* sink = nullptr);
 
-/// Build and run a scenario. Throws io::InputError for invalid input; numerical failures are
+/// Build and run a scenario. Throws InputError for invalid input; numerical failures are
 /// reported in RunResult::status.
-RunResult simulate(const io::Scenario& scenario);
+RunResult simulate(const Scenario& scenario);
 
 /// The model the controller believes (docs/reference/scenario.md `controller_model`): the given block, or else the
 /// plant itself for free bodies and, for the arm, the plant's robot file without friction
 /// (docs/model.md §1.1: plant friction is unknown to the controller unless `controller_model.friction`
 /// says otherwise).
-std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scenario& scenario,
+std::shared_ptr<const systems::MechanicalSystem> controller_model(const Scenario& scenario,
                                                                   std::shared_ptr<const systems::MechanicalSystem> plant);
 
 /// Resolve a gain as written into the diagonal of its p x p matrix.
-Vec resolve_gain(const io::GainSpec& g, const systems::Layout& L, const std::string& file);
+Vec resolve_gain(const GainSpec& g, const systems::Layout& L, const std::string& file);
 
-}  // namespace ofc::simulation
+}  // namespace ofc::scenario

@@ -1,13 +1,15 @@
 #pragma once
 /// The summary of a sweep: one row per parameter set (the runs that differ only in their
-/// seed), with the number of runs and of failed ones, and for each metric of docs/reference/outputs.md its mean, 95th
-/// percentile (nearest rank: the ceil(0.95 n)-th smallest) and maximum over that set's runs.
+/// seed), with the number of runs and of failed ones, and for each metric of
+/// simulation/metric_table.hpp its mean, 95th percentile (nearest rank: the ceil(0.95 n)-th
+/// smallest) and maximum over that set's runs (simulation::aggregate). It reads the sweep CSV
+/// fields, so `merge` summarises the files of shards exactly as `sweep` does its own.
 /// Failed runs count in `failed` and their metrics (up to the failure) are left out.
 #include <functional>
 #include <string>
 #include <vector>
 
-namespace ofc::campaign {
+namespace ofc::io {
 
 class SummaryBuilder {
  public:
@@ -38,4 +40,9 @@ class SummaryBuilder {
   Emit emit_;
 };
 
-}  // namespace ofc::campaign
+/// Writes the summary of the complete sweep file `csv` to `out` (atomically, streamed: memory
+/// stays constant): a first line `# ofc VERSION sweep summary FINGERPRINT runs M per_point S`,
+/// the header and one row per parameter set.
+void write_sweep_summary(const std::string& csv, const std::string& out, long seeds_per_point);
+
+}  // namespace ofc::io

@@ -1,11 +1,9 @@
-#include "simulation/system_factory.hpp"
+#include "scenario/system_factory.hpp"
 
 #include "systems/manipulator.hpp"
 #include "systems/rigid_bodies.hpp"
 
-namespace ofc::simulation {
-
-using io::InputError;
+namespace ofc::scenario {
 
 namespace {
 
@@ -15,16 +13,16 @@ const systems::RigidBodies* as_free_bodies(const systems::MechanicalSystem& s) {
 
 }  // namespace
 
-std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario& sc, const io::SystemSpec& spec,
-                                                             const io::SystemSpec* plant_spec) {
-  if (spec.type == "rigid_body" || spec.type == "rigid_bodies") {
+std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc, const SystemSpec& spec,
+                                                             const SystemSpec* plant_spec) {
+  if (spec.type != SystemType::manipulator) {
     const bool translation = plant_spec && spec.translation_inherited ? plant_spec->translation : spec.translation;
     if (plant_spec && (spec.bodies.size() != plant_spec->bodies.size() || translation != plant_spec->translation))
       throw InputError(sc.file, spec.key, "expected the same bodies and `translation` as `system` (" +
                                               std::to_string(plant_spec->bodies.size()) + " bodies)");
     std::vector<systems::RigidBodyParameters> bodies;
     for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
-      const io::BodySpec& b = spec.bodies[i];
+      const BodySpec& b = spec.bodies[i];
       // A controller model's missing mass is the plant's (it then knows the mass exactly).
       const double mass = !b.mass_given && plant_spec ? plant_spec->bodies[i].mass : b.mass;
       bodies.push_back({b.inertia, mass});
@@ -44,16 +42,16 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const io::Scenario&
 namespace {
 
 /// Initial joint angles of the arm: `initial.q`, or the model's rest configuration.
-Vector6d initial_joints(const io::Scenario& sc, const systems::Manipulator& arm) {
+Vector6d initial_joints(const Scenario& sc, const systems::Manipulator& arm) {
   if (sc.initial.q) return Eigen::Map<const Vector6d>(sc.initial.q->data());
   return arm.dynamics().model().q_rest;
 }
 
 }  // namespace
 
-std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
+std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const systems::MechanicalSystem& plant) {
   const systems::Layout L = plant.layout();
-  const io::TrajectorySpec& t = sc.trajectory;
+  const TrajectorySpec& t = sc.trajectory;
   if (static_cast<int>(t.attitude.size()) != L.l)
     throw InputError(sc.file, "trajectory.attitude", "expected " + std::to_string(L.l) + " entries (one per body)");
   // Free bodies start their rotation from [1, 0, 0, 0] by default; the arm from its initial pose.
@@ -82,7 +80,7 @@ std::unique_ptr<trajectory::DesiredMotion> make_motion(const io::Scenario& sc, c
   return std::make_unique<trajectory::DesiredMotion>(t.duration, start, dx, std::move(att));
 }
 
-StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& plant,
+StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant,
                        const trajectory::DesiredMotion& motion) {
   if (const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant)) {
     StateVec s = StateVec::Zero(plant.state_size());
@@ -93,7 +91,7 @@ StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& 
   const auto* bodies = as_free_bodies(plant);
   if (!bodies) throw InputError(sc.file, "system.type", "an initial state for this system type");
   const systems::Layout L = plant.layout();
-  const io::InitialSpec& in = sc.initial;
+  const InitialSpec& in = sc.initial;
   const int k = bodies->body_count();
   auto check_count = [&](std::size_t size, const char* key) {
     if (size != 0 && size != static_cast<std::size_t>(k))
@@ -131,4 +129,4 @@ StateVec initial_state(const io::Scenario& sc, const systems::MechanicalSystem& 
   return s;
 }
 
-}  // namespace ofc::simulation
+}  // namespace ofc::scenario

@@ -1,18 +1,18 @@
-#include "campaign/summary.hpp"
+#include "io/sweep_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "campaign/sweep.hpp"
 #include "io/output_file.hpp"
+#include "io/sweep_csv.hpp"
+#include "simulation/metric_table.hpp"
 
-namespace ofc::campaign {
+namespace ofc::io {
 
 SummaryBuilder::SummaryBuilder(const std::vector<std::string>& columns, long seeds_per_point, Emit emit)
     : in_columns_(columns), per_point_(std::max(1L, seeds_per_point)), emit_(std::move(emit)) {
-  const auto& mc = metric_columns();
   for (std::size_t j = 1; j < columns.size(); ++j) {
-    if (std::find(mc.begin(), mc.end(), columns[j]) != mc.end()) metrics_.push_back(j);
+    if (simulation::metric_index(columns[j])) metrics_.push_back(j);
     else if (columns[j] == "status") { status_ = j; break; }
     else if (columns[j] != "sensor.seed" || per_point_ == 1) varied_.push_back(j);
   }
@@ -56,13 +56,8 @@ void SummaryBuilder::close_group() {
       row.insert(row.end(), 3, "");
       continue;
     }
-    std::sort(v.begin(), v.end());
-    double sum = 0;
-    for (double x : v) sum += x;
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
-    row.push_back(io::format_double(sum / static_cast<double>(v.size())));
-    row.push_back(io::format_double(v[std::max<std::size_t>(rank, 1) - 1]));
-    row.push_back(io::format_double(v.back()));
+    for (const auto how : {simulation::Aggregate::mean, simulation::Aggregate::p95, simulation::Aggregate::max})
+      row.push_back(format_double(simulation::aggregate(v, how)));
     v.clear();
   }
   runs_ = failed_ = 0;
@@ -76,4 +71,16 @@ std::vector<std::vector<std::string>> SummaryBuilder::finish() {
   return std::move(rows_);
 }
 
-}  // namespace ofc::campaign
+void write_sweep_summary(const std::string& csv, const std::string& out, long seeds_per_point) {
+  const SweepFileHeader h = read_sweep_file(csv, [](const std::vector<std::string>&, const std::string&) {});
+  // Streamed: each parameter set's row is written when its last seed has been read.
+  write_atomically(out, [&](std::ostream& o) {
+    SummaryBuilder builder(h.columns, seeds_per_point, [&](const std::vector<std::string>& r) { o << csv_line(r); });
+    o << "# ofc " << h.version << " sweep summary " << h.fingerprint << " runs " << h.runs << " per_point " << seeds_per_point << "\n"
+      << csv_line(builder.columns());
+    read_sweep_file(csv, [&](const std::vector<std::string>& f, const std::string&) { builder.add(f); });
+    builder.finish();
+  });
+}
+
+}  // namespace ofc::io

@@ -1,17 +1,15 @@
-#include "simulation/setup.hpp"
+#include "scenario/assembly.hpp"
 
 #include <cmath>
 
 #include "controllers/output_feedback.hpp"
 #include "controllers/passivity.hpp"
 #include "systems/rigid_bodies.hpp"
-#include "simulation/system_factory.hpp"
+#include "scenario/system_factory.hpp"
 
-namespace ofc::simulation {
+namespace ofc::scenario {
 
-using io::InputError;
-
-Vec resolve_gain(const io::GainSpec& g, const systems::Layout& L, const std::string& file) {
+Vec resolve_gain(const GainSpec& g, const systems::Layout& L, const std::string& file) {
   Vec d(L.p());
   if (g.scalar) {
     d.setConstant(g.value);
@@ -33,8 +31,8 @@ Vec resolve_gain(const io::GainSpec& g, const systems::Layout& L, const std::str
 
 namespace {
 
-std::vector<sensors::ChannelSpec> sensor_channels(const io::Scenario& sc, const systems::MechanicalSystem& plant) {
-  const io::SensorSpec& s = sc.sensor;
+std::vector<sensors::ChannelSpec> sensor_channels(const Scenario& sc, const systems::MechanicalSystem& plant) {
+  const SensorSpec& s = sc.sensor;
   const int nc = plant.coordinate_count();
   auto count_ok = [nc](std::size_t size) { return size == 1 || size == static_cast<std::size_t>(nc); };
   const std::string channels = std::to_string(nc) + " channels";
@@ -66,9 +64,9 @@ std::vector<sensors::ChannelSpec> sensor_channels(const io::Scenario& sc, const 
   return ch;
 }
 
-IntegratorOptions integrator_options(const io::SimulationSpec& s) {
-  IntegratorOptions o;
-  o.method = s.integrator == "arkode_erk" ? Method::arkode_erk : s.method == "bdf" ? Method::cvode_bdf : Method::cvode_adams;
+simulation::IntegratorOptions integrator_options(const SimulationSpec& s) {
+  simulation::IntegratorOptions o;
+  o.method = s.integrator;
   o.erk_order = s.order;
   o.erk_table = s.table;
   o.rtol = s.rtol;
@@ -79,16 +77,16 @@ IntegratorOptions integrator_options(const io::SimulationSpec& s) {
 
 }  // namespace
 
-std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scenario& sc,
+std::shared_ptr<const systems::MechanicalSystem> controller_model(const Scenario& sc,
                                                                   std::shared_ptr<const systems::MechanicalSystem> plant) {
   if (sc.controller_model) return make_system(sc, *sc.controller_model, &sc.system);
   // No `controller_model`: the controller knows the plant exactly, except for what docs/model.md §1.1 says
   // it never knows unless told: the arm's joint friction. Handing it the plant object would make
   // Manipulator::compensation cancel the plant's own friction, so the arm gets a model of its
   // own: the plant's robot file, no friction (as `"controller_model": {"type": "manipulator"}`).
-  if (sc.system.type == "manipulator") {
-    io::SystemSpec spec;
-    spec.type = "manipulator";
+  if (sc.manipulator()) {
+    SystemSpec spec;
+    spec.type = SystemType::manipulator;
     spec.key = "controller_model";
     spec.model_path = sc.system.model_path;
     spec.robot = sc.system.robot;  // spec.friction stays zero
@@ -97,7 +95,7 @@ std::shared_ptr<const systems::MechanicalSystem> controller_model(const io::Scen
   return plant;  // free bodies: every parameter of the plant is one the controller may know
 }
 
-Problem build_problem(const io::Scenario& sc) {
+Problem build_problem(const Scenario& sc) {
   Problem p;
   auto plant = make_system(sc, sc.system, nullptr);
   p.model = controller_model(sc, plant);
@@ -106,16 +104,16 @@ Problem build_problem(const io::Scenario& sc) {
   return p;
 }
 
-Instance build_instance(const io::Scenario& sc, const Problem& p) {
+Instance build_instance(const Scenario& sc, const Problem& p) {
   Instance in;
   const systems::Layout L = p.plant->layout();
   in.s0 = initial_state(sc, *p.plant, *p.motion);
 
-  const io::ControllerSpec& c = sc.controller;
+  const ControllerSpec& c = sc.controller;
   in.gains.Kp = resolve_gain(c.Kp, L, sc.file);
   in.gains.Kv = resolve_gain(c.Kv, L, sc.file);
   in.gains.Lambda_d = resolve_gain(c.Lambda_d, L, sc.file);
-  in.controller.output_feedback = c.type == "output_feedback";
+  in.controller.output_feedback = c.type == ControllerType::output_feedback;
   if (in.controller.output_feedback) {
     in.gains.Lp = resolve_gain(c.Lp, L, sc.file);
     in.gains.Lv = resolve_gain(c.Lv, L, sc.file);
@@ -126,9 +124,7 @@ Instance build_instance(const io::Scenario& sc, const Problem& p) {
       in.controller.v_e0 = Eigen::Map<const Eigen::VectorXd>(c.initial_velocity_estimate.data(), L.p());
     }
   } else {
-    in.controller.velocity = c.velocity == "true" ? controllers::VelocitySource::true_velocity
-                             : c.velocity == "difference" ? controllers::VelocitySource::difference
-                                                          : controllers::VelocitySource::quaternion_filter;
+    in.controller.velocity = c.velocity;
     in.controller.filter_tau = c.filter_tau;
   }
   in.has_sensor = sc.sensor.present;
@@ -164,7 +160,7 @@ Setup make_setup(const Problem& p, const Instance& in) {
   return st;
 }
 
-Setup build_setup(const io::Scenario& sc) {
+Setup build_setup(const Scenario& sc) {
   const Problem p = build_problem(sc);
   return make_setup(p, build_instance(sc, p));
 }
@@ -199,19 +195,19 @@ std::string invalid_run_reason(const Problem& p, const Instance& in) {
 RunResult run(const Problem& problem, const Instance& instance, RowSink* sink) {
   if (const std::string why = invalid_run_reason(problem, instance); !why.empty()) {
     RunResult r;
-    r.outcome = Outcome::invalid_input;
+    r.outcome = simulation::Outcome::invalid_input;
     r.status = "invalid input: " + why;
     return r;
   }
   Setup st = make_setup(problem, instance);
-  ClosedLoop loop = st.loop();
+  simulation::ClosedLoop loop = st.loop();
   loop.sink = sink;
-  return run(loop, st.options);
+  return simulation::run(loop, st.options);
 }
 
-RunResult simulate(const io::Scenario& scenario) {
+RunResult simulate(const Scenario& scenario) {
   const Problem p = build_problem(scenario);
   return run(p, build_instance(scenario, p));
 }
 
-}  // namespace ofc::simulation
+}  // namespace ofc::scenario
