@@ -17,10 +17,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = ofc::fuzz::write_input(data, size, "tune_input.json");
   try {
-    const ofc::tuning::TuneSpec spec = ofc::io::load_tune(path).spec;
-    ofc::tuning::check_algorithms(spec);
-    const ofc::tuning::Objective J(spec, 1);
-    (void)ofc::io::parse_scenario(J.document(J.start()), spec.base_file);
+    const ofc::io::TuneFile file = ofc::io::load_tune(path);
+    ofc::tuning::check_algorithms(file.spec);
+    const ofc::tuning::Objective J(file.spec, 1);
+    (void)J.spec_with(J.start());
+    // The tuned scenario `ofc tune` would write must read back.
+    (void)ofc::io::parse_scenario(ofc::io::with_tuned_values(file.base_document, file.spec, J.start()), file.spec.base.file);
   } catch (const ofc::io::InputError&) {
   }
   return 0;
