@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Regenerates every measured number of the README from the shipped configs.
+"""Regenerates the measured numbers of docs/studies/ (comparison, stability, reference values) from the shipped configs.
 
-Each README table names the section of this script that prints it, e.g.
+Each table there names the section of this script that prints it, e.g.
 
     python3 scripts/readme_numbers.py comparison --case spacecraft
     python3 scripts/readme_numbers.py check

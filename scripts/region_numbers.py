@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Prints the numbers of the README section "Region of attraction and margins" from the files
+"""Prints the numbers of docs/studies/region_margins.md ("Measured") from the files
 scripts/region_study.sh writes (results/region/ by default).
 
     /usr/bin/python3 scripts/region_numbers.py [results/region]

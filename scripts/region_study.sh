@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# README "Region of attraction and margins": `ofc region` and `ofc margins` on the paper's
-# spacecraft and arm into results/region/, their figures, and the numbers the README quotes
+# docs/studies/region_margins.md: `ofc region` and `ofc margins` on the paper's
+# spacecraft and arm into results/region/, their figures, and the numbers that page quotes
 # (scripts/region_numbers.py). Direction counts and resolutions are chosen so that the arm's
 # ~2 s runs finish in minutes; they are written here and in the JSON files.
 #   OFC=build/ofc JOBS=2 bash scripts/region_study.sh

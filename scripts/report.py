@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""One self-contained HTML report of a results folder (README, "Report").
+"""One self-contained HTML report of a results folder (docs/report.md).
 
     /usr/bin/python3 scripts/report.py RESULTS_DIR [--out FILE] [--configs DIR] [--ofc BINARY]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# README, command 1: installs what ofc needs, builds it, and runs the paper's case studies
+# README.md, command 1: installs what ofc needs, builds it, and runs the paper's case studies
 # (Sec. IV.A spacecraft, Sec. IV.B manipulator) and a small campaign into results/: time
 # histories (CSV), metrics (JSON), the sensor comparison over seeds 1-8, the stability check,
 # a gain sweep with its summary, the tuning presets and front (results/tune/), the region of
@@ -33,6 +33,6 @@ fi
 bash scripts/tune_study.sh build/ofc > results/tune_study.txt || status=1
 # Theorem 1's region against the empirical one, and the robustness margins (about 4 min).
 OFC=build/ofc JOBS="$(nproc)" bash scripts/region_study.sh > results/region_study.txt || status=1
-# Everything above in one self-contained HTML file (README, "Report"); prints its path.
+# Everything above in one self-contained HTML file (docs/report.md); prints its path.
 /usr/bin/python3 scripts/report.py results --out results/report.html --ofc build/ofc || status=1
 exit $status

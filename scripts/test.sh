@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds ofc and runs the whole test suite through ctest (README, command 2; .ci/run runs this).
+# Builds ofc and runs the whole test suite through ctest (README.md, command 2; .ci/run runs this).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -8,6 +8,6 @@ cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 # ASan + UBSan on the JSON layer every input byte passes through (tests/io/json_layer_test.cpp:
 # every project input, seeded mutations, deep and huge inputs; two translation units, about a
-# minute). The whole suite under the sanitizers is scripts/sanitize.sh (README, Reliability).
+# minute). The whole suite under the sanitizers is scripts/sanitize.sh (docs/studies/reliability.md).
 cmake --build build -j"$(nproc)" --target ofc_json_sanitized_tests
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 build/ofc_json_sanitized_tests

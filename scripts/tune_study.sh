@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The tuning numbers of the README ("Tuning: ofc tune"): the two presets and the spacecraft's
+# The tuning numbers of docs/studies/tuning.md: the two presets and the spacecraft's
 # error-vs-chatter front, into results/tune/, with their printed reports (*.txt) and plots.
 #   bash scripts/tune_study.sh [OFC_BINARY]     (default build/ofc; about 3 min on 2 cores)
 set -euo pipefail
