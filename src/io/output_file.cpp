@@ -1,14 +1,43 @@
 #include "io/output_file.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <signal.h>
 #include <unistd.h>
 
 namespace ofc::io {
+
+namespace {
+
+/// Removes the NAME.tmp.PID files beside `target` whose process no longer exists: a process
+/// killed while writing NAME (SIGKILL, a power cut) cannot remove its temporary, and the next
+/// writer of NAME is the one that knows the name. A PID that is alive (or that belongs to another
+/// user: EPERM) is left alone, as is anything that is not exactly NAME.tmp.DIGITS. Best effort:
+/// errors are ignored (the file is only litter).
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  namespace fs = std::filesystem;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.size() > prefix.size() + 9 || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    fs::remove(it->path(), ignored);
+  }
+}
+
+}  // namespace
 
 std::string prepare_output(const std::string& path) {
   namespace fs = std::filesystem;
@@ -19,6 +48,7 @@ std::string prepare_output(const std::string& path) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw OutputError(path + ": cannot create its folder (" + ec.message() + ")");
   }
+  remove_stale_temporaries(target);
   return path + ".tmp." + std::to_string(::getpid());
 }
 

@@ -23,6 +23,7 @@ class OutputError : public std::runtime_error {
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 /// Before writing `path` through a temporary file: check_writable, create missing parent folders,
+/// remove the `path`.tmp.PID files of processes that no longer exist (killed while writing it),
 /// and return the temporary's name (beside `path`, so that the rename is atomic). Throws OutputError.
 std::string prepare_output(const std::string& path);
 
