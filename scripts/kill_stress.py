@@ -6,12 +6,22 @@ check that no file under a result's final name is ever partial.
 
 For each command a reference run gives the complete outputs and the wall time d. Each trial
 first puts, with probability 1/2, a PREVIOUS complete output (of another scenario) under the
-final names, starts the command, sends SIGKILL after a delay drawn uniformly from [0, 1.2 d]
-(seeded: the same --seed draws the same delays), and then checks every final name: absent
-(only when there was no previous file), the previous bytes, or the reference bytes, nothing
-else. After a killed sweep, `ofc sweep --resume` must end with the reference bytes of the CSV and
-its summary. Left-over temporary files (NAME.tmp.PID of the killed process, which cannot remove
-them) are counted, and must not carry a final name. Prints the counts; exit 1 on any violation.
+final names, starts the command and sends SIGKILL at a moment chosen by the trial's mode, the
+modes taking turns for each command:
+  uniform   after a delay drawn uniformly from [0, 1.2 d] (seeded: the same --seed draws the
+            same delays); under load this mostly lands before anything is written;
+  mid-write once a temporary of one of its outputs (NAME.tmp.PID of this process, or a sweep's
+            NAME.partial) exists, after a further delay drawn from [0, 0.5 d]: before the rename;
+  rename    as soon as one final name has been replaced (its inode changed): between the renames
+            of two outputs.
+A kill that leaves a temporary of the killed process behind is counted as mid-write; every
+command needs at least one. Then every final name is checked: absent (only when there was no
+previous file), the previous bytes, or the reference bytes, nothing else. After a killed sweep,
+`ofc sweep --resume` must end with the reference bytes of the CSV and its summary. The
+NAME.tmp.PID files a killed process leaves (it cannot remove them) must not carry a final name
+and are left in place: ofc removes those of dead processes when it next writes NAME, so after a
+last uninterrupted run of each command none may remain. Prints the counts; exit 1 on any
+violation.
 """
 import argparse
 import glob
@@ -116,12 +126,30 @@ def main():
         if any(case.reference[f] == case.previous[f] for f in case.outputs):
             sys.exit(f"{case.name}: the previous and the new outputs must differ")
 
-    counts = {c.name: {"kills": 0, "finished_first": 0, "files_checked": 0, "absent": 0, "previous": 0, "complete": 0,
-                       "resumes": 0, "resumes_matched": 0, "stale_tmp": 0} for c in cases}
+    counts = {c.name: {"kills": 0, "finished_first": 0, "mid_write": 0, "files_checked": 0, "absent": 0, "previous": 0,
+                       "complete": 0, "resumes": 0, "resumes_matched": 0, "stale_tmp": 0} for c in cases}
+    modes = ("uniform", "mid-write", "rename")
+    trials_of = {c.name: 0 for c in cases}
     violations = []
+
+    def temporaries(case, pid):
+        """The temporaries process `pid` writes for `case`: NAME.tmp.PID, and a sweep's NAME.partial."""
+        found = [f + ".tmp." + str(pid) for f in case.outputs if os.path.exists(f + ".tmp." + str(pid))]
+        if case.resume and os.path.exists(case.outputs[0] + ".partial"):
+            found.append(case.outputs[0] + ".partial")
+        return found
+
+    def inode(f):
+        try:
+            return os.stat(f).st_ino
+        except FileNotFoundError:
+            return None
+
     for trial in range(a.kills):
         case = cases[trial % len(cases)]
         c = counts[case.name]
+        mode = modes[trials_of[case.name] % len(modes)]
+        trials_of[case.name] += 1
         clean(case)
         with_previous = rng.random() < 0.5
         if with_previous:
@@ -129,11 +157,26 @@ def main():
                 with open(f, "wb") as out:
                     out.write(b)
         delay = rng.uniform(0.0, 1.2 * case.duration)
+        extra = rng.uniform(0.0, 0.5 * case.duration)
+        before = {f: inode(f) for f in case.outputs}
         p = subprocess.Popen([ofc] + case.args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(delay)
+        t0 = time.monotonic()
+        if mode == "uniform":
+            time.sleep(delay)
+        else:  # poll (0.5 ms) for the moment the mode waits for, or the end of the process
+            while p.poll() is None and time.monotonic() - t0 < 60:
+                if mode == "mid-write" and temporaries(case, p.pid):
+                    time.sleep(extra)
+                    break
+                if mode == "rename" and any(inode(f) != before[f] for f in case.outputs):
+                    break
+                time.sleep(0.0005)
         if p.poll() is None:
             p.send_signal(signal.SIGKILL)
             c["kills"] += 1
+            p.wait()
+            if temporaries(case, p.pid):
+                c["mid_write"] += 1
         else:
             c["finished_first"] += 1
         p.wait()
@@ -147,11 +190,9 @@ def main():
             if state in ("absent", "previous", "complete"):
                 c[state] += 1
             else:
-                violations.append(f"trial {trial} ({case.name}, kill after {delay:.3f} s): {os.path.basename(f)} is {state}")
-        stale = glob.glob(W("*.tmp.*"))
-        c["stale_tmp"] += len(stale)
-        for s in stale:
-            os.remove(s)
+                violations.append(f"trial {trial} ({case.name}, {mode} kill after {time.monotonic() - t0:.3f} s): "
+                                  f"{os.path.basename(f)} is {state}")
+        c["stale_tmp"] += len(glob.glob(W("*.tmp." + str(p.pid))))
         if case.resume:
             c["resumes"] += 1
             r = subprocess.run([ofc] + case.resume, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -159,16 +200,30 @@ def main():
                     and not os.path.exists(case.outputs[0] + ".partial"):
                 c["resumes_matched"] += 1
             else:
-                violations.append(f"trial {trial} ({case.name}, kill after {delay:.3f} s): --resume did not end with the reference bytes"
+                violations.append(f"trial {trial} ({case.name}, {mode} kill): --resume did not end with the reference bytes"
                                   f" (status {r.returncode}: {r.stderr.strip()[:200]})")
+
+    # The killed processes' temporaries stayed in place; one uninterrupted run of each command
+    # must remove those of its outputs (their processes are dead).
+    stale_left = len(glob.glob(W("*.tmp.*")))
+    for case in cases:
+        clean(case)
+        subprocess.run([ofc] + case.args, check=True, stdout=subprocess.DEVNULL)
+        for f in case.outputs:
+            for s in glob.glob(glob.escape(f) + ".tmp.*"):
+                violations.append(f"{case.name}: {os.path.basename(s)} of a dead process is still there after an uninterrupted run")
+    for case in cases:
+        if counts[case.name]["kills"] and not counts[case.name]["mid_write"]:
+            violations.append(f"{case.name}: no SIGKILL landed while a temporary file was open (mid-write)")
 
     total_kills = sum(c["kills"] for c in counts.values())
     print(f"kill stress: {a.kills} trials, {total_kills} SIGKILLs (seed {a.seed})")
     for c in cases:
         n = counts[c.name]
         print(f"  {c.name:9s} reference {c.duration:.2f} s: {n['kills']} killed, {n['finished_first']} finished before the signal; "
-              f"{n['files_checked']} files checked: {n['absent']} absent, {n['previous']} previous, {n['complete']} complete; "
+              f"{n['mid_write']} mid-write; {n['files_checked']} files checked: {n['absent']} absent, {n['previous']} previous, {n['complete']} complete; "
               f"{n['stale_tmp']} stale temporary files" + (f"; resumes {n['resumes_matched']}/{n['resumes']} matched" if c.resume else ""))
+    print(f"  {stale_left} temporary files of killed processes were left; the next uninterrupted runs removed those of their outputs")
     for v in violations:
         print("VIOLATION:", v)
     if not a.work:
