@@ -1,4 +1,5 @@
-/// The bad-input corpus (tests/io/bad_inputs/, listed in manifest.json) through the real binary:
+/// The bad-input corpus (tests/io/bad_inputs/, listed in manifest.json; merge/ holds shard CSVs for
+/// `ofc merge`) through the real binary:
 /// every file must end `ofc` with its manifest's status (2), a message in ofc's form that names
 /// the file, the key path and what was expected, never the JSON library's internal wording, and
 /// no output file left behind. Plus the generated cases too large to keep in git: a file over the
@@ -33,6 +34,7 @@ class BadInputs : public ofc::test::CliTest {
       return run_ofc("simulate " + quoted(file) + " --csv " + quoted(path("out.csv")) + " --metrics " +
                      quoted(path("out.metrics.json")) + " -q");
     if (kind == "sweep") return run_ofc("sweep " + quoted(file) + " --csv " + quoted(path("out.csv")) + " --jobs 1 -q");
+    if (kind == "merge") return run_ofc("merge " + quoted(file) + " --csv " + quoted(path("out.csv")));
     if (kind == "tune")
       return run_ofc("tune " + quoted(file) + " --out " + quoted(path("out.json")) + " --evaluations " +
                      quoted(path("out.csv")) + " --jobs 1 -q");
@@ -64,11 +66,11 @@ class BadInputs : public ofc::test::CliTest {
 TEST_F(BadInputs, EveryCorpusFileIsRefusedWithItsFileKeyAndReason) {
   const json manifest = json::parse(read_text((kCorpus / "manifest.json").string()));
   ASSERT_GE(manifest["cases"].size(), 40u);
-  std::size_t kinds_seen[4] = {0, 0, 0, 0};
+  std::size_t kinds_seen[5] = {0, 0, 0, 0, 0};
   for (const auto& [name, c] : manifest["cases"].items()) {
     SCOPED_TRACE(name);
     const std::string kind = name.substr(0, name.find('/'));
-    const int k = kind == "scenario" ? 0 : kind == "robot" ? 1 : kind == "sweep" ? 2 : kind == "tune" ? 3 : -1;
+    const int k = kind == "scenario" ? 0 : kind == "robot" ? 1 : kind == "sweep" ? 2 : kind == "tune" ? 3 : kind == "merge" ? 4 : -1;
     ASSERT_GE(k, 0) << "unknown kind " << kind;
     ++kinds_seen[k];
     const std::string file = (kCorpus / name).string();
