@@ -5,7 +5,16 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOFC_BUILD_TESTS=ON -DOFC_BUILD_BENCHMARKS=ON > /dev/null
 cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+status=0
+ctest --test-dir build --output-on-failure -j"$(nproc)" || status=$?
+# ctest prints only "Skipped" for a skipped test: show why (GTEST_SKIP's message, the Python
+# tests' "SKIP: ..." line), so that a dependency missing on the CI machine is visible.
+log=build/Testing/Temporary/LastTest.log
+if grep -q -E '^\[  SKIPPED \]|^SKIP' "$log" 2>/dev/null; then
+  echo "skipped tests and why:"
+  grep -h -B2 -E '^\[  SKIPPED \] [A-Za-z]|^SKIP' "$log" | grep -v -E '^--$|^\[ RUN|^\[  SKIPPED \] [0-9]' || true
+fi
+[ "$status" -eq 0 ] || exit "$status"
 # ASan + UBSan on the JSON layer every input byte passes through (tests/io/json_layer_test.cpp:
 # every project input, seeded mutations, deep and huge inputs; two translation units, about a
 # minute). The whole suite under the sanitizers is scripts/sanitize.sh (README, Reliability).

@@ -7,7 +7,8 @@
 //     the final error is then linear in the scale, the radius found under a finite tolerance is
 //     tolerance / (final error at scale 1), within the stated resolution;
 //  3. the radius is a scale at which a separate run converges, and the next scale up (x (1 +
-//     resolution)) one where it does not; the same radii for 1 and 2 threads.
+//     resolution)) one where it does not; the same radii for 1 and 2 threads; both on radii
+//     the bisection found (not capped at max_scale or |eps~| = 1, asserted).
 #include <gtest/gtest.h>
 
 #include "stability/conditions.hpp"
@@ -166,11 +167,13 @@ TEST(Region, LinearLoopRadiusIsToleranceOverTheUnitScaleError) {
   }
 }
 
-/// The spacecraft of the paper, short run, exact sensor: cheap for the search tests.
+/// The spacecraft of the paper, short run, exact sensor: cheap for the search tests. 0.5 s and a
+/// tolerance of 1e-3: every direction stops converging at a scale of 0.03-0.1, far below the
+/// |eps~| = 1 cap (at 2.5 s and 1e-2 every direction converged up to the cap).
 io::Scenario short_spacecraft() {
   auto j = test::spacecraft_scenario();
   j.erase("sensor");
-  j["simulation"]["t_final"] = 2.5;
+  j["simulation"]["t_final"] = 0.5;
   return test::scenario_from(j);
 }
 
@@ -180,10 +183,12 @@ TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
   const simulation::Instance nominal = simulation::build_instance(sc, p);
   RegionOptions opt;
   opt.resolution = 0.1;
+  opt.tolerance = 1e-3;  // the search, not the cap, ends (asserted below)
   const auto dirs = sphere_directions(12, 3, 11);
   for (const auto& d : dirs) {
     const RegionRadius r = radius_along(p, nominal, d, opt);
     ASSERT_GT(r.radius, 0.0) << r.reason;
+    ASSERT_FALSE(r.capped) << r.reason;
     // A separate run, judged here from its metrics and last row (not by converges_from).
     auto converges = [&](double s) {
       std::vector<double> zeta(d);
@@ -199,7 +204,7 @@ TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
       return run.metrics.final_att < opt.tolerance && std::sqrt(e_e) < opt.tolerance;
     };
     EXPECT_TRUE(converges(r.radius));
-    if (!r.capped) EXPECT_FALSE(converges(r.radius * (1 + opt.resolution))) << r.reason;
+    EXPECT_FALSE(converges(r.radius * (1 + opt.resolution))) << r.reason;
   }
 }
 
@@ -209,6 +214,7 @@ TEST(Region, SameRadiiForAnyNumberOfThreads) {
   const simulation::Instance in = simulation::build_instance(sc, p);
   RegionOptions opt;
   opt.resolution = 0.2;
+  opt.tolerance = 1e-3;  // radii found by bisection, not capped (asserted below)
   const auto dirs = sphere_directions(12, 4, 5);
   std::atomic<bool> stop{false};
   opt.jobs = 1;
@@ -218,6 +224,7 @@ TEST(Region, SameRadiiForAnyNumberOfThreads) {
   ASSERT_EQ(one.size(), dirs.size());
   ASSERT_EQ(two.size(), dirs.size());
   for (std::size_t k = 0; k < dirs.size(); ++k) {
+    ASSERT_FALSE(one[k].capped) << one[k].reason;
     EXPECT_EQ(one[k].radius, two[k].radius);
     EXPECT_EQ(one[k].reason, two[k].reason);
   }

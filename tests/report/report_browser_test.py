@@ -10,7 +10,12 @@ sweep), opened in headless Chromium through Selenium. Asserts:
     the JSON file it came from to the printed 4 significant digits, and every metric of every
     metrics file is shown;
   - the comparison table's means and ratios equal means over the metrics files computed here;
-  - the parts without files (tune, region, margins) are listed as missing.
+  - the parts without files (tune, region, margins) are listed as missing;
+  - then, with a short tune, region and margins run added to the folder, a second report: those
+    three parts are rendered (not missing), their figures decode, their table cells and the tune
+    summary equal the files to 4 digits; and two builds of that report are the same bytes.
+A number "to 4 significant digits" must be printed with at most 4 of them (a fifth digit, even a
+right one, is a failure: the page promises 4).
 Exit 77 (ctest SKIP_RETURN_CODE) with a message only when no browser can start.
 
     /usr/bin/python3 tests/report/report_browser_test.py --ofc BUILD/ofc --source SOURCE_DIR
@@ -37,11 +42,20 @@ def check(ok, message):
         print("FAIL:", message)
 
 
+def significant_digits(shown):
+    """How many significant digits the text of a number carries ("0.001234" 4, "1.5e-05" 2, "120" 3)."""
+    mantissa = shown.strip().lstrip("+-").lower().split("e")[0].replace(".", "").lstrip("0")
+    return len(mantissa.rstrip("0")) if "." not in shown.split("e")[0] else len(mantissa)
+
+
 def same_to_4_digits(shown, value):
-    """`shown` is `value` printed with 4 significant digits: at most half a unit of the 4th digit off."""
+    """`shown` is `value` printed with 4 significant digits: no more than 4 of them, and at most
+    half a unit of the 4th digit off."""
     try:
         s = float(shown)
     except ValueError:
+        return False
+    if significant_digits(shown) > 4:
         return False
     if value == 0:
         return s == 0
@@ -103,6 +117,97 @@ def make_results(ofc, source, results):
          "--csv", os.path.join(results, "sweeps", "tiny_line.csv")])
 
 
+def add_tune_region_margins(ofc, results):
+    """A 4-evaluation tune, a 2-direction region and a margins table of the short spacecraft."""
+    with open(os.path.join(results, "sweeps", "base.json")) as f:
+        base = json.load(f)
+    base["name"] = "tiny"
+    with open(os.path.join(results, "tiny.json"), "w") as f:
+        json.dump(base, f)
+    tune = {"name": "tiny_tune", "base": "tiny.json", "algorithm": "LN_COBYLA", "max_evals": 4,
+            "parameters": {"controller.Kv": {"min": 20, "max": 60, "log": True}},
+            "objective": {"weights": {"rms_att": 1, "chatter": 1e-4}}, "seeds": [1], "holdout_seeds": [2]}
+    with open(os.path.join(results, "tiny_tune.json"), "w") as f:
+        json.dump(tune, f)
+    run([ofc, "tune", os.path.join(results, "tiny_tune.json"), "-q", "--jobs", "2", "--out", os.path.join(results, "tiny_tune_tuned.json"),
+         "--evaluations", os.path.join(results, "tiny_tune.evaluations.csv")])
+    stem = os.path.join(results, "tiny")
+    run([ofc, "region", stem + ".json", "-q", "--directions", "2", "--resolution", "0.5", "--slice-directions", "4", "--jobs", "2",
+         "--csv", stem + "_region.csv", "--json", stem + "_region.json", "--slice-csv", stem + "_region_slice.csv"])
+    run([ofc, "margins", stem + ".json", "--seeds", "1", "--resolution", "0.5", "--max-factor", "2", "--jobs", "2",
+         "--csv", stem + "_margins.csv", "--json", stem + "_margins.json"])
+
+
+def render(source, results, page, ofc):
+    r = subprocess.run([sys.executable, os.path.join(source, "scripts", "report.py"), results, "--out", page, "--ofc", ofc],
+                       capture_output=True, text=True)
+    check(r.returncode == 0 and r.stdout.strip() == page, f"report.py: exit {r.returncode}, stdout {r.stdout!r}, stderr {r.stderr}")
+    return r.returncode == 0
+
+
+def figures_decode(driver, what):
+    """Every <img> of the loaded page decodes in full; returns (images, svgs)."""
+    # decode() rejects for an image that does not decode in full (naturalWidth alone comes
+    # from the PNG header and is non-zero even for a truncated file).
+    driver.set_script_timeout(30)
+    imgs = driver.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "Promise.allSettled(Array.from(document.images).map(i => i.decode())).then(rs => done("
+        "Array.from(document.images).map((i, k) => [i.alt, i.complete && rs[k].status === 'fulfilled' && opaque(i), i.naturalWidth, i.naturalHeight])));"
+        # A truncated PNG still decodes, its missing rows transparent: every matplotlib
+        # figure has an opaque background, so its last row must be opaque.
+        "function opaque(i) { const c = document.createElement('canvas'); c.width = i.naturalWidth; c.height = i.naturalHeight;"
+        " const g = c.getContext('2d'); g.drawImage(i, 0, 0); const d = g.getImageData(0, c.height - 1, c.width, 1).data;"
+        " for (let k = 3; k < d.length; k += 4) if (d[k] !== 255) return false; return c.width > 0; }")
+    svgs = driver.execute_script(
+        "return Array.from(document.querySelectorAll('svg')).map(s => { const b = s.getBoundingClientRect(); return [b.width, b.height]; });")
+    for alt, complete, w, h in imgs:
+        check(complete and w > 0 and h > 0, f"{what}: figure '{alt}' not decoded in full (decode() and an opaque last row): {complete}, {w} x {h}")
+    for w, h in svgs:
+        check(w > 0 and h > 0, f"{what}: an svg of size {w} x {h}")
+    return imgs, svgs
+
+
+def check_tune_region_margins(driver, results):
+    """The second report: the three parts rendered from their files."""
+    missing = driver.execute_script("const m = document.getElementById('missing'); return m ? m.textContent : '';")
+    for part in ("tuning (ofc tune)", "region (ofc region)", "margins (ofc margins)"):
+        check(part not in missing, f"'{part}' is listed as missing although its files are there: {missing!r}")
+    for section in ("tunes", "regions", "margins"):
+        n = driver.execute_script(f"const h = document.getElementById('{section}'); if (!h) return -1; let k = 0;"
+                                  " for (let e = h.nextElementSibling; e && e.tagName !== 'H2'; e = e.nextElementSibling)"
+                                  " k += e.querySelectorAll('img').length; return k;")
+        check(n > 0, f"the {section} section is not rendered with figures ({n})")
+    # The tune summary: evaluations, feasible ones and the best feasible J, from the CSV.
+    with open(os.path.join(results, "tiny_tune.evaluations.csv")) as f:
+        rows = [l.rstrip("\n").split(",") for l in f if not l.startswith("#")]
+    head, rows = rows[0], rows[1:]
+    feas = [r for r in rows if r[head.index("feasible")] == "1"]
+    text = driver.execute_script("return document.getElementById('tunes').nextElementSibling.nextElementSibling.textContent;")
+    check(f"{len(rows)} evaluations, {len(feas)} feasible" in text, f"tune summary {text!r}: expected {len(rows)} evaluations, {len(feas)} feasible")
+    best = min(float(r[head.index("J")]) for r in feas)
+    shown = text.split("best feasible J = ")[1].split(" ")[0].rstrip(".") if "best feasible J = " in text else ""
+    check(same_to_4_digits(shown, best), f"tune: best feasible J shown {shown!r}, from the CSV {best!r}")
+    # The region and margins tables: each cell is the JSON's value, to 4 digits.
+    tables = driver.execute_script(
+        "return Array.from(document.querySelectorAll('table.extra')).map(t => [t.dataset.file,"
+        " Array.from(t.querySelectorAll('th')).map(h => h.textContent.trim()),"
+        " Array.from(t.querySelectorAll('tr')).slice(1).map(r => Array.from(r.querySelectorAll('td')).map(c => c.textContent.trim()))]);")
+    check(sorted(f for f, _, _ in tables) == ["tiny_margins.json", "tiny_region.json"], f"extra tables: {[f for f, _, _ in tables]}")
+    for f, head, trs in tables:
+        with open(os.path.join(results, f)) as fh:
+            doc = json.load(fh)
+        docs = [doc] if "region" in f else doc["table"]
+        check(len(trs) == len(docs), f"{f}: {len(trs)} rows shown, {len(docs)} in the file")
+        for tr, d in zip(trs, docs):
+            for key, text in zip(head, tr):
+                value = d.get(key)
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    check(same_to_4_digits(text, value), f"{f} {key}: shown {text!r}, file {value!r}")
+                else:
+                    check(text == ("-" if value is None else str(value)), f"{f} {key}: shown {text!r}, file {value!r}")
+
+
 def start_browser():
     try:
         from selenium import webdriver
@@ -140,10 +245,7 @@ def main():
         results = os.path.join(tmp, "results")
         make_results(a.ofc, a.source, results)
         page = os.path.join(tmp, "report.html")
-        r = subprocess.run([sys.executable, os.path.join(a.source, "scripts", "report.py"), results, "--out", page, "--ofc", a.ofc],
-                           capture_output=True, text=True)
-        check(r.returncode == 0 and r.stdout.strip() == page, f"report.py: exit {r.returncode}, stdout {r.stdout!r}, stderr {r.stderr}")
-        if r.returncode != 0:
+        if not render(a.source, results, page, a.ofc):
             return 1
         html = open(page, encoding="utf-8").read()
         check("<script" not in html.lower(), "the report holds a script")
@@ -163,26 +265,8 @@ def main():
             errors = [l for l in logs if l.get("level") == "SEVERE"]
             check(not errors, f"console errors: {errors}")
 
-            # decode() rejects for an image that does not decode in full (naturalWidth alone comes
-            # from the PNG header and is non-zero even for a truncated file).
-            driver.set_script_timeout(30)
-            imgs = driver.execute_async_script(
-                "const done = arguments[arguments.length - 1];"
-                "Promise.allSettled(Array.from(document.images).map(i => i.decode())).then(rs => done("
-                "Array.from(document.images).map((i, k) => [i.alt, i.complete && rs[k].status === 'fulfilled' && opaque(i), i.naturalWidth, i.naturalHeight])));"
-                # A truncated PNG still decodes, its missing rows transparent: every matplotlib
-                # figure has an opaque background, so its last row must be opaque.
-                "function opaque(i) { const c = document.createElement('canvas'); c.width = i.naturalWidth; c.height = i.naturalHeight;"
-                " const g = c.getContext('2d'); g.drawImage(i, 0, 0); const d = g.getImageData(0, c.height - 1, c.width, 1).data;"
-                " for (let k = 3; k < d.length; k += 4) if (d[k] !== 255) return false; return c.width > 0; }")
-            svgs = driver.execute_script(
-                "return Array.from(document.querySelectorAll('svg')).map(s => { const b = s.getBoundingClientRect(); return [b.width, b.height]; });")
+            imgs, svgs = figures_decode(driver, "first report")
             check(len(imgs) + len(svgs) == 6, f"expected 6 figures (2 runs, 1 comparison, 2 heat maps, 1 seed spread), found {len(imgs)} img + {len(svgs)} svg")
-            for alt, complete, w, h in imgs:
-                check(complete and w > 0 and h > 0, f"figure '{alt}' not decoded in full (decode() and an opaque last row): {complete}, {w} x {h}")
-            for w, h in svgs:
-                check(w > 0 and h > 0, f"an svg of size {w} x {h}")
-
             cells = driver.execute_script(
                 "return Array.from(document.querySelectorAll('[data-src]')).map(e => [e.dataset.src, e.textContent.trim()]);")
             shown = set()
@@ -236,6 +320,19 @@ def main():
             version = subprocess.run([a.ofc, "--version"], capture_output=True, text=True).stdout.strip()
             body = driver.execute_script("return document.body.textContent;")
             check(version.startswith("ofc ") and version in body and version[len("ofc "):] in body, f"the report does not record {version!r}")
+
+            # The second report: tune, region and margins added.
+            add_tune_region_margins(a.ofc, results)
+            page2, page3 = os.path.join(tmp, "report2.html"), os.path.join(tmp, "report3.html")
+            if render(a.source, results, page2, a.ofc) and render(a.source, results, page3, a.ofc):
+                with open(page2, "rb") as f2, open(page3, "rb") as f3:
+                    check(f2.read() == f3.read(), "two builds of the same report differ")
+                driver.get("file://" + page2)
+                errors = [l for l in driver.get_log("browser") if l.get("level") == "SEVERE"]
+                check(not errors, f"second report: console errors: {errors}")
+                imgs2, _ = figures_decode(driver, "second report")
+                check(len(imgs2) > len(imgs), f"second report: {len(imgs2)} figures, no more than the first's {len(imgs)}")
+                check_tune_region_margins(driver, results)
         finally:
             driver.quit()
     finally:

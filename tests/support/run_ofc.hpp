@@ -19,9 +19,11 @@ struct Process {
   std::string output;  ///< stdout and stderr together
 };
 
-inline Process run_ofc(const std::string& args) {
+/// `ofc ARGS` with the working folder `cwd` (relative paths in ARGS, and ofc's default output
+/// paths, are then inside it); "" keeps the test's own working folder.
+inline Process run_ofc_in(const std::string& cwd, const std::string& args) {
   Process p;
-  const std::string cmd = std::string(OFC_BINARY) + " " + args + " 2>&1";
+  const std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(OFC_BINARY) + " " + args + " 2>&1";
   FILE* f = popen(cmd.c_str(), "r");
   if (!f) return p;
   std::array<char, 4096> buf;
@@ -31,6 +33,8 @@ inline Process run_ofc(const std::string& args) {
   p.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return p;
 }
+
+inline Process run_ofc(const std::string& args) { return run_ofc_in("", args); }
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,0 +1,151 @@
+// `ofc margins`' limits judged independently of its search: for every stress of the table, a
+// separate `ofc simulate` of a scenario file the test writes itself (the stress applied by editing
+// the JSON: controller_model inertia, sensor.noise_power, sensor.bits, sampling.period, the arm's
+// friction) must meet the bound at the limit and fail it one step beyond (x or / (1 + resolution),
+// one bit fewer); the bound (status ok, rms within rms_factor x the nominal run's) is computed
+// here from a separate nominal `simulate`. Also --rms-factor (the curves' meets_bound column
+// against the bound computed here) and --t-final (the same bytes as a scenario file with that
+// t_final).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "support/run_ofc.hpp"
+#include "support/scenarios.hpp"
+
+namespace ofc::cli {
+namespace {
+
+using nlohmann::json;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f(1);
+  for (char ch : line)
+    if (ch == ',') f.emplace_back();
+    else f.back().push_back(ch);
+  return f;
+}
+
+/// Rows of a CSV with a header, as column -> text.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const auto cols = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> r;
+    for (std::size_t k = 0; k < cols.size() && k < f.size(); ++k) r[cols[k]] = f[k];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+class MarginsLimitsCli : public test::CliTest {
+ protected:
+  struct Run {
+    bool ok = false;
+    double rms_pos = 0, rms_att = 0;
+    bool has_pos = false;
+  };
+  Run simulate(const json& sc, const std::string& name) {
+    const auto r = test::run_ofc("simulate " + write_scenario(sc, name + ".json") + " -q --csv " + path(name + ".csv") + " --metrics " +
+                                 path(name + ".m.json"));
+    Run out;
+    if (r.status == 2) ADD_FAILURE() << name << ": " << r.output;
+    const json m = read_json(name + ".m.json");
+    out.ok = m["status"] == "ok";
+    out.rms_att = m["rms_att"];
+    out.has_pos = m.contains("rms_pos");
+    if (out.has_pos) out.rms_pos = m["rms_pos"];
+    return out;
+  }
+  /// The scenario with one stress at `value`, written into the JSON here.
+  static json stressed(json sc, const std::string& stress, double value) {
+    if (stress == "model_scale") {
+      if (sc.contains("controller_model")) {
+        for (auto& x : sc["controller_model"]["inertia"]) x = x.get<double>() * value;
+      } else {
+        ADD_FAILURE() << "model_scale needs an explicit controller_model in the test's scenario";
+      }
+    } else if (stress == "noise_power") {
+      sc["sensor"]["noise_power"] = value;
+    } else if (stress == "bits") {
+      sc["sensor"]["bits"] = std::lround(value);
+    } else if (stress == "period") {
+      sc["sampling"]["period"] = value;
+    } else {
+      ADD_FAILURE() << "unknown stress " << stress;
+    }
+    return sc;
+  }
+};
+
+TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesNot) {
+  json sc = test::spacecraft_scenario();
+  sc["simulation"]["t_final"] = 2.5;
+  const double factor = 2.0, res = 0.1;
+  const auto r = test::run_ofc("margins " + write_scenario(sc, "s.json") + " --seeds 1 --resolution 0.1 --max-factor 8 --jobs 2 --csv " +
+                               path("m.csv") + " --json " + path("m.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Run nominal = simulate(sc, "nominal");
+  ASSERT_TRUE(nominal.ok);
+  const auto meets = [&](const Run& x) { return x.ok && x.rms_att <= factor * nominal.rms_att; };
+  const auto table = read_csv(test::read_text(path("m.csv")));
+  ASSERT_EQ(table.size(), 5u);  // model_scale down and up, noise_power, bits, period
+  int bound_hits = 0;
+  for (const auto& row : table) {
+    const std::string stress = row.at("stress"), dir = row.at("direction");
+    SCOPED_TRACE(stress + "/" + dir + ": limit " + row.at("limit") + ", " + row.at("reason"));
+    const double limit = std::stod(row.at("limit"));
+    const std::string tag = stress + "_" + dir;
+    EXPECT_TRUE(meets(simulate(stressed(sc, stress, limit), tag + "_at"))) << "the limit itself fails the bound";
+    if (row.at("bound_hit") == "1") {
+      ++bound_hits;
+      const double beyond = stress == "bits" ? limit - 1 : dir == "up" ? limit * (1 + res) : limit / (1 + res);
+      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond), tag + "_beyond"))) << "one step beyond still meets the bound";
+    } else {
+      // Not hit: the far end of the search meets the bound (a factor 8 away; noise x 1e6).
+      const double nominal_value = std::stod(row.at("nominal"));
+      const double far = stress == "noise_power" ? nominal_value * 1e6 : dir == "up" ? nominal_value * 8 : nominal_value / 8;
+      EXPECT_DOUBLE_EQ(limit, far);
+    }
+  }
+  EXPECT_GE(bound_hits, 2) << "the spacecraft's bits and period limits are inside the search (README, margins)";
+}
+
+TEST_F(MarginsLimitsCli, RmsFactorIsTheBoundOfEveryCurvePointAndTFinalOverridesTheScenario) {
+  json sc = test::spacecraft_scenario();
+  sc["simulation"]["t_final"] = 2.5;
+  const std::string s = write_scenario(sc, "s.json");
+  const std::string common = " --seeds 1 --resolution 0.3 --max-factor 4 --jobs 2";
+  auto r = test::run_ofc("margins " + s + common + " --rms-factor 1.3 --t-final 1.5 --csv " + path("a.csv") + " --json " + path("a.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  // --t-final 1.5 is the scenario with t_final 1.5: the same table and curves.
+  json shorter = sc;
+  shorter["simulation"]["t_final"] = 1.5;
+  r = test::run_ofc("margins " + write_scenario(shorter, "s15.json") + common + " --rms-factor 1.3 --csv " + path("b.csv") + " --json " +
+                    path("b.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(test::read_text(path("a.csv")), test::read_text(path("b.csv")));
+  EXPECT_EQ(test::read_text(path("a_curves.csv")), test::read_text(path("b_curves.csv")));
+  EXPECT_EQ(read_json("a.json")["t_final"], 1.5);
+  EXPECT_EQ(read_json("a.json")["rms_factor"], 1.3);
+  // Every point of the curves meets the bound exactly when its status is ok and its rms_att is
+  // within 1.3 x the nominal's, the nominal from a separate simulate of the 1.5 s scenario.
+  const Run nominal = simulate(shorter, "nominal");
+  int met = 0, missed = 0;
+  for (const auto& p : read_csv(test::read_text(path("a_curves.csv")))) {
+    const bool want = p.at("status") == "ok" && std::stod(p.at("rms_att")) <= 1.3 * nominal.rms_att;
+    EXPECT_EQ(p.at("meets_bound"), want ? "1" : "0") << p.at("stress") << " at " << p.at("value") << ": rms_att " << p.at("rms_att");
+    (want ? met : missed)++;
+  }
+  EXPECT_GT(met, 0);
+  EXPECT_GT(missed, 0);
+}
+
+}  // namespace
+}  // namespace ofc::cli

@@ -1,0 +1,122 @@
+// Theorem 1's verdict in the sweep CSV (columns rho_max and binding), exactly: for each gain set of
+// a list sweep the largest rho with (B11)-(B14) is computed here in closed form from the gains and
+// the model bounds M_M, C_M, v_dM (which `ofc check --json` reports; the bounds are another
+// function's, tested in tests/stability/bounds_test.cpp), and compared within 1e-9 (the code
+// bisects to 1e-12). `sweep --check`'s spectral_radius column equals `ofc check`'s for the same
+// gains.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "support/run_ofc.hpp"
+#include "support/scenarios.hpp"
+#include "support/theorem_one.hpp"
+
+namespace ofc::cli {
+namespace {
+
+using nlohmann::json;
+using test::Gains;
+using test::Verdict;
+using test::by_hand;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f(1);
+  for (char ch : line)
+    if (ch == ',') f.emplace_back();
+    else f.back().push_back(ch);
+  return f;
+}
+
+using SweepVerdictCli = test::CliTest;
+
+TEST_F(SweepVerdictCli, RhoMaxAndBindingAreTheoremOnesVerdictComputedByHand) {
+  json base = test::spacecraft_scenario();
+  base["simulation"]["t_final"] = 0.3;  // the verdict does not depend on the run; short runs
+  const std::string base_file = write_scenario(base, "base.json");
+  const auto chk = test::run_ofc("check " + base_file + " --json " + path("c.json"));
+  ASSERT_NE(chk.status, 2) << chk.output;
+  const json b = read_json("c.json")["bounds"];
+  const double M_M = b["M_M"], C_M = b["C_M"], v_dM = b["v_dM"];
+  ASSERT_GT(C_M, 0.0);
+  ASSERT_GT(v_dM, 0.0);
+
+  // The paper's gains and variations chosen so that each of the four inequalities binds once,
+  // and two where none holds at any rho.
+  const std::vector<Gains> sets = {
+      {1600, 35, 2400, 120, 0.01},  // the paper's
+      {1600, 35, 4800, 120, 0.01},  // Lp doubled: (B13) relaxes
+      {1600, 2, 4800, 400, 0.01},   // Kv small: (B12)
+      {0.75, 35, 2400, 120, 1.0},   // Lambda_d = 1, Kp < 1: (B11)
+      {1600, 35, 4800, 60, 0.01},   // Lv / 2 < Kv: (B14) fails at rho -> 0+
+      {1600, 35, 1000, 120, 0.01},  // k_p > l_p: (B13) fails at rho -> 0+
+  };
+  json list = json::array();
+  for (const auto& g : sets)
+    list.push_back({{"controller.Kp", g.Kp}, {"controller.Kv", g.Kv}, {"controller.Lp", g.Lp}, {"controller.Lv", g.Lv},
+                    {"controller.Lambda_d", g.Lambda_d}});
+  test::write_text(path("sweep.json"), json({{"base", "base.json"}, {"list", list}}).dump(2));
+  const auto r = test::run_ofc("sweep " + path("sweep.json") + " -q --jobs 2 --csv " + path("v.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+
+  std::istringstream in(test::read_text(path("v.csv")));
+  std::string line;
+  std::getline(in, line);  // provenance
+  std::getline(in, line);
+  const auto cols = split(line);
+  const auto at = [&](const char* name) { return std::find(cols.begin(), cols.end(), name) - cols.begin(); };
+  const auto rho_col = at("rho_max"), binding_col = at("binding");
+  ASSERT_LT(binding_col, static_cast<long>(cols.size()));
+  std::array<int, 4> seen{};
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    ASSERT_TRUE(std::getline(in, line));
+    const auto f = split(line);
+    const Verdict want = by_hand(sets[k], M_M, C_M, v_dM);
+    SCOPED_TRACE("gain set " + std::to_string(k) + ": " + line);
+    EXPECT_EQ(f[binding_col], "(B1" + std::to_string(want.binding + 1) + ")");
+    if (want.exists) {
+      ASSERT_FALSE(f[rho_col].empty());
+      EXPECT_NEAR(std::stod(f[rho_col]), want.rho, 1e-9);
+      ++seen[want.binding];
+    } else {
+      EXPECT_EQ(f[rho_col], "");
+    }
+  }
+  // The list exercises every inequality as the binding one (else the gain sets need revising).
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(seen[i] > 0, true) << "(B1" << i + 1 << ") never binds";
+  // The paper's gains: (B13) binds, k_p / l_p = 16 / 24, rho_max = sqrt(1 - 4/9) = sqrt(5)/3.
+  EXPECT_NEAR(by_hand(sets[0], M_M, C_M, v_dM).rho, std::sqrt(5.0) / 3, 1e-12);
+}
+
+TEST_F(SweepVerdictCli, CheckColumnIsTheSpectralRadiusOfOfcCheck) {
+  json base = test::spacecraft_scenario();
+  base["simulation"]["t_final"] = 0.3;
+  write_scenario(base, "base.json");
+  test::write_text(path("sweep.json"), R"({"base": "base.json", "grid": {"controller.Kv": [35, 70]}})");
+  const auto r = test::run_ofc("sweep " + path("sweep.json") + " -q --check --jobs 2 --csv " + path("c.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream in(test::read_text(path("c.csv")));
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  ASSERT_EQ(split(line).back(), "spectral_radius") << line;
+  for (const double kv : {35.0, 70.0}) {
+    ASSERT_TRUE(std::getline(in, line));
+    json sc = base;
+    sc["controller"]["Kv"] = kv;
+    const std::string name = "kv" + std::to_string(static_cast<int>(kv));
+    const auto chk = test::run_ofc("check " + write_scenario(sc, name + ".json") + " --json " + path(name + ".out.json"));
+    ASSERT_NE(chk.status, 2) << chk.output;
+    const double want = read_json(name + ".out.json")["linearisation"]["sampled"]["spectral_radius"];
+    // The same linearisation of the same scenario: the same double, printed to round trip.
+    EXPECT_EQ(std::stod(split(line).back()), want) << line;
+    EXPECT_GT(want, 0.0);
+    EXPECT_LT(want, 1.0);  // both gain sets are locally stable at T = 5 ms (README, sampled spectral radius)
+  }
+}
+
+}  // namespace
+}  // namespace ofc::cli
