@@ -12,7 +12,7 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" || status=$?
 log=build/Testing/Temporary/LastTest.log
 if grep -q -E '^\[  SKIPPED \]|^SKIP' "$log" 2>/dev/null; then
   echo "skipped tests and why:"
-  grep -h -B2 -E '^\[  SKIPPED \] [A-Za-z]|^SKIP' "$log" | grep -v -E '^--$|^\[ RUN|^\[  SKIPPED \] [0-9]' || true
+  grep -h -B2 -E '^\[  SKIPPED \] [A-Za-z]|^SKIP' "$log" | grep -v -E '^--$|^\[ RUN|^\[  PASSED|^\[  SKIPPED \] [0-9]' || true
 fi
 [ "$status" -eq 0 ] || exit "$status"
 # ASan + UBSan on the JSON layer every input byte passes through (tests/io/json_layer_test.cpp:

@@ -1,7 +1,7 @@
 // `ofc margins`' limits judged independently of its search: for every stress of the table, a
 // separate `ofc simulate` of a scenario file the test writes itself (the stress applied by editing
 // the JSON: controller_model inertia, sensor.noise_power, sensor.bits, sampling.period, the arm's
-// friction) must meet the bound at the limit and fail it one step beyond (x or / (1 + resolution),
+// friction; the arm's model_scale is left out) must meet the bound at the limit and fail it one step beyond (x or / (1 + resolution),
 // one bit fewer); the bound (status ok, rms within rms_factor x the nominal run's) is computed
 // here from a separate nominal `simulate`. Also --rms-factor (the curves' meets_bound column
 // against the bound computed here) and --t-final (the same bytes as a scenario file with that
@@ -77,6 +77,13 @@ class MarginsLimitsCli : public test::CliTest {
       sc["sensor"]["bits"] = std::lround(value);
     } else if (stress == "period") {
       sc["sampling"]["period"] = value;
+    } else if (stress == "friction") {
+      // The plant's joint friction (the robot file's unless the scenario gives its own) times value.
+      const json robot = json::parse(test::read_text(sc["system"]["model"].get<std::string>()));
+      json f = sc["system"].contains("friction") ? sc["system"]["friction"] : robot["friction"];
+      for (const char* k : {"Fv", "Fc", "Fs"})
+        for (auto& x : f[k]) x = x.get<double>() * value;
+      sc["system"]["friction"] = {{"Fv", f["Fv"]}, {"Fc", f["Fc"]}, {"Fs", f["Fs"]}};
     } else {
       ADD_FAILURE() << "unknown stress " << stress;
     }
@@ -93,7 +100,9 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
   ASSERT_EQ(r.status, 0) << r.output;
   const Run nominal = simulate(sc, "nominal");
   ASSERT_TRUE(nominal.ok);
-  const auto meets = [&](const Run& x) { return x.ok && x.rms_att <= factor * nominal.rms_att; };
+  const auto meets = [&](const Run& x) {
+    return x.ok && x.rms_att <= factor * nominal.rms_att && (!x.has_pos || x.rms_pos <= factor * nominal.rms_pos);
+  };
   const auto table = read_csv(test::read_text(path("m.csv")));
   ASSERT_EQ(table.size(), 5u);  // model_scale down and up, noise_power, bits, period
   int bound_hits = 0;
@@ -115,6 +124,40 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
     }
   }
   EXPECT_GE(bound_hits, 2) << "the spacecraft's bits and period limits are inside the search (README, margins)";
+}
+
+TEST_F(MarginsLimitsCli, ArmLimitsOfNoiseBitsPeriodAndFrictionHoldInSeparateRuns) {
+  // The arm of Sec. IV.B, 4 s of its motion: the same judgement for its sensor, sampling and
+  // friction stresses (its model_scale would need a scaled robot file; the spacecraft's test
+  // covers that stress). The bound here includes rms_pos.
+  json sc = json::parse(test::read_text(std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json"));
+  sc["system"]["model"] = std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json";
+  sc["simulation"]["t_final"] = 4.0;
+  const double factor = 2.0, res = 0.2;
+  const auto r = test::run_ofc("margins " + write_scenario(sc, "arm.json") + " --seeds 1 --resolution 0.2 --max-factor 4 --jobs 2 --csv " +
+                               path("m.csv") + " --json " + path("m.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Run nominal = simulate(sc, "nominal");
+  ASSERT_TRUE(nominal.ok && nominal.has_pos);
+  const auto meets = [&](const Run& x) {
+    return x.ok && x.rms_att <= factor * nominal.rms_att && x.rms_pos <= factor * nominal.rms_pos;
+  };
+  int checked = 0, hits = 0;
+  for (const auto& row : read_csv(test::read_text(path("m.csv")))) {
+    const std::string stress = row.at("stress"), dir = row.at("direction");
+    if (stress == "model_scale") continue;
+    SCOPED_TRACE(stress + "/" + dir + ": limit " + row.at("limit") + ", " + row.at("reason"));
+    ++checked;
+    const double limit = std::stod(row.at("limit"));
+    EXPECT_TRUE(meets(simulate(stressed(sc, stress, limit), stress + "_at"))) << "the limit itself fails the bound";
+    if (row.at("bound_hit") == "1") {
+      ++hits;
+      const double beyond = stress == "bits" ? limit - 1 : limit * (1 + res);
+      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond), stress + "_beyond"))) << "one step beyond still meets the bound";
+    }
+  }
+  EXPECT_EQ(checked, 4);  // noise_power, bits, period, friction
+  EXPECT_GE(hits, 2);     // bits and friction are limited inside the search (period and noise may not be, at x4)
 }
 
 TEST_F(MarginsLimitsCli, RmsFactorIsTheBoundOfEveryCurvePointAndTFinalOverridesTheScenario) {

@@ -1,7 +1,9 @@
 // Where ofc writes and what it prints, as a user runs it from a working folder: every command's
 // default output paths (results/<name>...), exactly those files and no others; the stale
 // NAME.tmp.PID files of killed processes removed when NAME is next written (those of live
-// processes kept); what -q suppresses; `simulate --stats`; `sweep --summary`, `merge --summary`.
+// processes kept); what -q suppresses (simulate, sweep, region; tune's -q drops only a progress
+// line drawn on a terminal, which a test through a pipe cannot see); `simulate --stats`;
+// `sweep --summary`, `merge --summary`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -146,6 +148,17 @@ TEST_F(OutputPathsCli, QuietSuppressesEverythingButErrorsAndStatsPrintsTheRunsCo
   const auto swq = test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("sw.csv"));
   ASSERT_EQ(swq.status, 0);
   EXPECT_EQ(swq.output, "");
+
+  // region: -q drops the line per direction and keeps the summary.
+  const std::string region = "region " + s1 + " --directions 2 --resolution 0.5 --slice-directions 0 --jobs 1 --csv " + path("r.csv") +
+                             " --json " + path("r.out.json");
+  const auto rl = test::run_ofc(region), rq = test::run_ofc(region + " -q");
+  ASSERT_EQ(rl.status, 0) << rl.output;
+  ASSERT_EQ(rq.status, 0) << rq.output;
+  EXPECT_NE(rl.output.find("  direction   1: radius "), std::string::npos) << rl.output;
+  EXPECT_NE(rl.output.find("  direction   2: radius "), std::string::npos) << rl.output;
+  EXPECT_EQ(rq.output.find("  direction "), std::string::npos) << rq.output;
+  EXPECT_NE(rq.output.find("radius of convergence over 2 directions: "), std::string::npos) << rq.output;
 }
 
 TEST_F(OutputPathsCli, SummaryOptionsWriteTheSameSummaryWhereTheyAreTold) {

@@ -4,6 +4,7 @@
 // first line whose `shard K/N` is not two whole numbers, naming the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <vector>

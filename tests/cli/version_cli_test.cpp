@@ -1,7 +1,8 @@
 // `ofc --version` and the provenance every result file records: the printed version is the CMake
 // project version (OFC_VERSION, passed by CMake as a definition, not read from ofc), the revision
-// is the checkout's HEAD as git itself reports it (or an ancestor, when HEAD moved after the build); simulate's metrics, check's JSON and the sweep
-// CSV carry the same string, and a synthesised scenario's description ends with it. A sweep
+// is the checkout's HEAD as git itself reports it (or an ancestor of HEAD, when HEAD moved after
+// the build); simulate's metrics, check's JSON and the sweep CSV carry the same string, and a
+// synthesised scenario's description ends with it. A sweep
 // started by another build of the same version resumes; one of another version does not.
 #include <gtest/gtest.h>
 
