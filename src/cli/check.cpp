@@ -10,6 +10,7 @@
 #include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/output_file.hpp"
+#include "io/result_files.hpp"
 #include "io/scenario_edit.hpp"
 #include "scenario/assembly.hpp"
 #include "stability/analysis.hpp"
@@ -32,8 +33,6 @@ void add_check(CLI::App& app, CheckOptions& opt) {
 }
 
 namespace {
-
-using nlohmann::json;
 
 /// What `check` prints: the analysis and the scenario it is of.
 struct Report : stability::Analysis {
@@ -105,71 +104,22 @@ void print_report(const Report& r, std::ostream& o) {
       << (L.spectral_radius < 1 ? "locally stable" : "NOT locally stable") << ")\n";
 }
 
-json to_json(const Report& r) {
-  json j;
-  j["scenario"] = r.scenario.name;
-  j["ofc_version"] = version_string();
-  j["rho"] = r.conditions.rho;
-  j["rho_max"] = r.rho_max.exists ? json(r.rho_max.rho) : json(nullptr);
-  j["binding"] = stability::condition_name(r.rho_max.binding);
-  for (int i = 0; i < 4; ++i) {
-    const auto& B = r.conditions.B[i];
-    j["B1" + std::to_string(i + 1)] = {{"lhs", B.lhs}, {"rhs", B.rhs}, {"margin", B.margin()}, {"holds", B.holds()}};
-  }
-  j["conditions_hold"] = r.conditions.all_hold();
-  j["c_m"] = r.region.c_m;
-  j["c_M"] = r.region.c_M;
-  j["omega_radius"] = r.region.radius;
-  j["initial_norm"] = r.initial_norm;
-  j["initial_inside"] = r.inside();
-  const auto& b = r.bounds;
-  j["bounds"] = {{"M_m", b.M_m}, {"M_M", b.M_M}, {"C_M", b.C_M}, {"v_dM", b.v_dM}, {"poses", b.poses}, {"method", b.method}};
-  const auto& g = r.eig;
-  j["gain_eigenvalues"] = {{"lambda_dM", g.lambda_dM}, {"k_pm", g.k_pm}, {"k_pM", g.k_pM}, {"k_vm", g.k_vm},
-                           {"k_vM", g.k_vM}, {"l_pm", g.l_pm}, {"l_vm", g.l_vm}};
-  if (r.lin) {
-    const auto& L = *r.lin;
-    j["linearisation"] = {{"t_eq", L.t_eq}, {"dimension", L.dimension}, {"equilibrium_residual", L.residual},
-                          {"max_real_part", L.max_real_part}, {"continuous_stable", L.max_real_part < 0}};
-    if (L.sampled)
-      j["linearisation"]["sampled"] = {{"period", L.period}, {"spectral_radius", L.spectral_radius}, {"stable", L.spectral_radius < 1}};
-  } else {
-    j["linearisation"] = {{"error", r.lin_error}};
-  }
-  return j;
-}
-
-/// The synthesised scenario document: scaled gains, a new name, and paths inside it (robot
-/// model files) rewritten relative to the folder of the new file.
-json synthesised_document(const json& document, const scenario::Scenario& sc, const stability::Synthesis& syn, const std::string& out) {
-  json doc = io::scaled_gains_document(document, syn.factor);
-  doc["name"] = sc.name + "_synthesized";
-  std::ostringstream d;
-  d << "ofc check --synthesize --rho " << syn.rho << " from " << sc.file << ": Kp, Kv, Lp, Lv scaled by " << syn.factor[0]
-    << ", " << syn.factor[1] << ", " << syn.factor[2] << ", " << syn.factor[3] << " (ofc " << version_string() << ")";
-  doc["description"] = d.str();
-  io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
-  return doc;
-}
-
 }  // namespace
 
 int run_check(const CheckOptions& opt) {
-  const json document = io::read_json_file(opt.scenario);
-  const scenario::Scenario sc = io::parse_scenario(document, opt.scenario);
+  const scenario::Scenario sc = io::load_scenario(opt.scenario);
   for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
   if (opt.rho_given && !(opt.rho > 0.0 && opt.rho < 1.0))
     throw InputError("command line", "--rho", "expected a number in (0, 1), got " + num(opt.rho));
   const Report r = make_report(sc, opt.rho_given ? std::optional<double>(opt.rho) : std::nullopt);
   print_report(r, std::cout);
-  if (!opt.json.empty()) io::write_atomically(opt.json, [&](std::ostream& o) { o << to_json(r).dump(2) << "\n"; });
+  if (!opt.json.empty()) io::write_check_json(opt.json, sc.name, r, version_string());
   if (!opt.synthesize) return r.ok() ? 0 : 1;
 
   scenario::Setup setup = scenario::build_setup(sc);
   const stability::Synthesis syn = stability::synthesize(r.bounds, setup.gains, opt.rho);
   const std::string out = opt.out.empty() ? "results/" + sc.name + "_synthesized.json" : opt.out;
-  const json doc = synthesised_document(document, sc, syn, out);
-  io::write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
+  io::write_synthesized_scenario(out, opt.scenario, sc, syn.factor, syn.rho, version_string());
   const char* names[4] = {"K_p", "K_v", "L_p", "L_v"};
   std::cout << "\nSynthesis at rho = " << num(opt.rho) << " (Lambda_d, Lambda_e kept; each of K_p, K_v, L_p, L_v scaled by one factor):\n";
   for (int i = 0; i < 4; ++i)
@@ -178,7 +128,7 @@ int run_check(const CheckOptions& opt) {
   std::cout << "These are the smallest gains of this form for which Theorem 1 applies at rho, not gains tuned for\n"
                "performance: see the local rate of their linearisation below.\n"
             << "Wrote " << out << "; its check:\n\n";
-  const Report s = make_report(io::parse_scenario(doc, out), opt.rho);
+  const Report s = make_report(io::load_scenario(out), opt.rho);
   print_report(s, std::cout);
   return s.ok() ? 0 : 1;
 }

@@ -2,11 +2,11 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "cli/version.hpp"
 #include "io/input_error.hpp"
+#include "io/json_reader.hpp"
 #include "io/output_file.hpp"
 
 namespace {
@@ -21,7 +21,7 @@ std::string input_file(const CLI::App& app, const ofc::cli::SimulateOptions& sim
   return "(input)";
 }
 
-/// A library message without its internal tag, e.g. nlohmann's "[json.exception.type_error.302] ".
+/// A library message without its internal tag, e.g. the JSON library's "[json.exception.type_error.302] ".
 std::string without_prefix(const std::string& what) {
   if (!what.empty() && what.front() == '[') {
     const std::size_t close = what.find("] ");
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   } catch (const ofc::io::OutputError& e) {  // a result file named on the command line cannot be written
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const ofc::io::JsonError& e) {
     // Every file is parsed and read through io/ (InputError); a JSON exception here means a value
     // of an input document was used without its check: still the input's fault, said in ofc's words.
     std::cerr << "ofc: error: " << input_file(app, simulate, check, sweep, tune)

@@ -8,13 +8,14 @@
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 
 #include "campaign/region.hpp"
 #include "campaign/region_initial_state.hpp"
 #include "cli/commands.hpp"
 #include "io/scenario.hpp"
 #include "cli/report_format.hpp"
+#include "io/campaign_results.hpp"
+#include "scenario/knob.hpp"
 #include "cli/interrupt.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
@@ -50,8 +51,6 @@ void add_region(CLI::App& app, RegionOptions& opt) {
 
 namespace {
 
-using nlohmann::json;
-
 std::string num(double v) { return num5(v); }
 
 std::pair<int, int> parse_slice(const std::string& text, int K) {
@@ -71,6 +70,24 @@ std::pair<int, int> parse_slice(const std::string& text, int K) {
   return {i - 1, j - 1};
 }
 
+/// The study's summary on the terminal.
+void print_region(const RegionOptions& opt, const io::RegionReport& r, const io::RegionFiles& files) {
+  const campaign::RadiusSummary s = campaign::summarise(r.radii);
+  if (!opt.quiet)
+    for (std::size_t k = 0; k < r.radii.size(); ++k)
+      std::cout << "  direction " << std::setw(3) << k + 1 << ": radius " << std::setw(10) << num(r.radii[k].radius)
+                << (r.radii[k].capped ? " (capped: " : " (") << r.radii[k].reason << ")\n";
+  std::cout << "radius of convergence over " << r.radii.size() << " directions: min " << num(s.min) << ", median "
+            << num(s.median) << ", max " << num(s.max) << "\n";
+  if (std::isfinite(r.theorem_radius))
+    std::cout << "Theorem 1's Omega_rho radius (rho = " << num(*r.rho) << "): " << num(r.theorem_radius)
+              << "; min / theorem = " << num(s.min / r.theorem_radius) << ", median / theorem = " << num(s.median / r.theorem_radius)
+              << "\n";
+  else
+    std::cout << "Theorem 1's Omega_rho: none ((B11)-(B14) hold at no rho)\n";
+  std::cout << "wrote " << files.csv << ", " << files.json << (r.slice.empty() ? std::string() : ", " + files.slice_csv) << "\n";
+}
+
 }  // namespace
 
 int run_region(const RegionOptions& opt) {
@@ -79,7 +96,7 @@ int run_region(const RegionOptions& opt) {
     throw InputError(sc.file, "controller.type", "expected \"output_feedback\": zeta (33) includes the observer's error");
   if (opt.t_final) {
     if (!(*opt.t_final > 0)) throw InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
-    sc.simulation.t_final = *opt.t_final;
+    scenario::Knob::compile("simulation.t_final", sc).apply(sc, *opt.t_final);
   }
   if (!(opt.min_scale < opt.max_scale))
     throw InputError("--min-scale", num(opt.min_scale), "expected less than --max-scale (" + num(opt.max_scale) + ")");
@@ -90,111 +107,46 @@ int run_region(const RegionOptions& opt) {
   // Default slice: the first component of e_d against the same component of sigma_d (a phase
   // plane of the tracking error).
   const auto [si, sj] = opt.slice.empty() ? std::pair<int, int>{L.p(), 0} : parse_slice(opt.slice, K);
-  const std::string csv = opt.csv.empty() ? "results/" + sc.name + "_region.csv" : opt.csv;
-  const std::string json_path = opt.json.empty() ? "results/" + sc.name + "_region.json" : opt.json;
-  const std::string slice_csv = opt.slice_csv.empty() ? "results/" + sc.name + "_region_slice.csv" : opt.slice_csv;
-  io::check_writable(csv);
-  io::check_writable(json_path);
-  if (opt.slice_directions > 0) io::check_writable(slice_csv);
+  const io::RegionFiles files{opt.csv.empty() ? "results/" + sc.name + "_region.csv" : opt.csv,
+                              opt.json.empty() ? "results/" + sc.name + "_region.json" : opt.json,
+                              opt.slice_csv.empty() ? "results/" + sc.name + "_region_slice.csv" : opt.slice_csv};
+  io::check_writable(files.csv);
+  io::check_writable(files.json);
+  if (opt.slice_directions > 0) io::check_writable(files.slice_csv);
 
   const stability::Analysis a = stability::analyse(sc, problem, instance, {std::nullopt, false});
-  const double theorem_radius = a.rho_max.exists ? a.region.radius : NAN;
-
-  campaign::RegionOptions ro;
+  io::RegionReport r{opt.scenario, sc.name, OFC_VERSION, opt.directions, opt.seed.value_or(sc.sensor.seed), {}, instance.options.t_final,
+                     a.rho_max.exists ? a.region.radius : NAN, a.initial_norm, a.rho_max.exists ? std::optional<double>(a.rho_max.rho) : std::nullopt,
+                     {}, {}, campaign::zeta_labels(L), si, sj, {}};
+  campaign::RegionOptions& ro = r.options;
   ro.tolerance = opt.tolerance;
   ro.resolution = opt.resolution;
   ro.min_scale = opt.min_scale;
   ro.max_scale = opt.max_scale;
   ro.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::uint64_t seed = opt.seed.value_or(sc.sensor.seed);
-  const auto directions = campaign::sphere_directions(K, opt.directions, seed);
+  r.direction_vectors = campaign::sphere_directions(K, opt.directions, r.seed);
   const std::atomic<bool>& stop = install_interrupt_handlers();
 
   std::cout << "ofc region: " << sc.name << " (" << sc.file << "), " << opt.directions << " directions of zeta(0) in R^" << K
-            << ", seed " << seed << "\n"
+            << ", seed " << r.seed << "\n"
             << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance) << " at t_final = "
             << num(instance.options.t_final) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
             << " (and |eps~| <= 1), relative resolution " << num(ro.resolution) << "\n";
-  const auto radii = campaign::radii_along(problem, instance, directions, ro, stop);
-  if (radii.size() < directions.size()) {
+  r.radii = campaign::radii_along(problem, instance, r.direction_vectors, ro, stop);
+  if (r.radii.size() < r.direction_vectors.size()) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }
-  std::vector<campaign::RegionRadius> slice;
   if (opt.slice_directions > 0) {
-    slice = campaign::radii_along(problem, instance, campaign::slice_directions(K, si, sj, opt.slice_directions), ro, stop);
-    if (static_cast<int>(slice.size()) < opt.slice_directions) {
+    r.slice = campaign::radii_along(problem, instance, campaign::slice_directions(K, si, sj, opt.slice_directions), ro, stop);
+    if (static_cast<int>(r.slice.size()) < opt.slice_directions) {
       std::cout << "interrupted: nothing written\n";
       return interrupt_status();
     }
   }
-  const campaign::RadiusSummary s = campaign::summarise(radii);
-  const auto labels = campaign::zeta_labels(L);
-
-  io::write_atomically(csv, [&](std::ostream& o) {
-    o << "direction,radius,capped,reason";
-    for (int k = 1; k <= K; ++k) o << ",d_" << k;
-    o << "\n";
-    for (std::size_t k = 0; k < radii.size(); ++k) {
-      std::string reason = radii[k].reason;
-      for (char& c : reason)
-        if (c == ',' || c == '"' || c == '\n') c = ';';
-      o << k + 1 << "," << io::format_double(radii[k].radius) << "," << (radii[k].capped ? 1 : 0) << "," << reason;
-      for (double x : directions[k]) o << "," << io::format_double(x);
-      o << "\n";
-    }
-  });
-  if (opt.slice_directions > 0)
-    io::write_atomically(slice_csv, [&](std::ostream& o) {
-      o << "angle,radius,x,y\n";
-      for (int k = 0; k < opt.slice_directions; ++k) {
-        const double ang = 2.0 * M_PI * k / opt.slice_directions, r = slice[k].radius;
-        o << io::format_double(ang) << "," << io::format_double(r) << "," << io::format_double(r * std::cos(ang)) << ","
-          << io::format_double(r * std::sin(ang)) << "\n";
-      }
-    });
-  json j;
-  j["ofc_version"] = OFC_VERSION;
-  j["scenario"] = opt.scenario;
-  j["name"] = sc.name;
-  j["directions"] = opt.directions;
-  j["seed"] = seed;
-  j["tolerance"] = ro.tolerance;
-  j["resolution"] = ro.resolution;
-  j["min_scale"] = ro.min_scale;
-  j["max_scale"] = ro.max_scale;
-  j["t_final"] = instance.options.t_final;
-  j["theorem_radius"] = number_or_null(theorem_radius);
-  j["rho"] = a.rho_max.exists ? json(a.rho_max.rho) : json(nullptr);
-  j["initial_norm"] = a.initial_norm;
-  j["min"] = s.min;
-  j["median"] = s.median;
-  j["max"] = s.max;
-  j["capped"] = std::count_if(radii.begin(), radii.end(), [](const auto& r) { return r.capped; });
-  j["labels"] = labels;
-  j["csv"] = std::filesystem::path(csv).filename().string();
-  if (opt.slice_directions > 0)
-    j["slice"] = {{"components", {si + 1, sj + 1}},
-                  {"labels", {labels[si], labels[sj]}},
-                  {"csv", std::filesystem::path(slice_csv).filename().string()}};
-  else
-    j["slice"] = nullptr;
-  io::write_atomically(json_path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
-
-  if (!opt.quiet)
-    for (std::size_t k = 0; k < radii.size(); ++k)
-      std::cout << "  direction " << std::setw(3) << k + 1 << ": radius " << std::setw(10) << num(radii[k].radius)
-                << (radii[k].capped ? " (capped: " : " (") << radii[k].reason << ")\n";
-  std::cout << "radius of convergence over " << radii.size() << " directions: min " << num(s.min) << ", median "
-            << num(s.median) << ", max " << num(s.max) << "\n";
-  if (std::isfinite(theorem_radius))
-    std::cout << "Theorem 1's Omega_rho radius (rho = " << num(a.rho_max.rho) << "): " << num(theorem_radius)
-              << "; min / theorem = " << num(s.min / theorem_radius) << ", median / theorem = " << num(s.median / theorem_radius)
-              << "\n";
-  else
-    std::cout << "Theorem 1's Omega_rho: none ((B11)-(B14) hold at no rho)\n";
-  std::cout << "wrote " << csv << ", " << json_path << (opt.slice_directions > 0 ? ", " + slice_csv : std::string()) << "\n";
-  return s.max > 0 ? 0 : 1;
+  io::write_region_files(files, r);
+  print_region(opt, r, files);
+  return campaign::summarise(r.radii).max > 0 ? 0 : 1;
 }
 
 }  // namespace ofc::cli

@@ -1,11 +1,11 @@
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/csv_stream.hpp"
 #include "io/output_file.hpp"
+#include "io/result_files.hpp"
 #include "scenario/assembly.hpp"
 
 namespace ofc::cli {
@@ -18,25 +18,6 @@ void add_simulate(CLI::App& app, SimulateOptions& opt) {
   sub->add_flag("--stats", opt.stats, "Print integrator steps, RHS evaluations and in-process time");
   sub->add_flag("-q,--quiet", opt.quiet, "Print nothing but errors");
 }
-
-namespace {
-nlohmann::json metrics_json(const simulation::RunResult& r) {
-  const auto& m = r.metrics;
-  nlohmann::json j;
-  if (m.has_position) {
-    j["rms_pos"] = m.rms_pos;
-    j["max_pos"] = m.max_pos;
-    j["final_pos"] = m.final_pos;
-  }
-  j["rms_att"] = m.rms_att;
-  j["max_att"] = m.max_att;
-  j["final_att"] = m.final_att;
-  j["chatter"] = m.chatter;
-  j["status"] = r.status;
-  j["ofc_version"] = version_string();  // provenance: which ofc wrote these numbers
-  return j;
-}
-}  // namespace
 
 int run_simulate(const SimulateOptions& opt) {
   const scenario::Scenario sc = io::load_scenario(opt.scenario);
@@ -57,10 +38,10 @@ int run_simulate(const SimulateOptions& opt) {
   } sink(csv, simulation::csv_columns(*problem.plant, instance.controller.output_feedback));
   const simulation::RunResult r = scenario::run(problem, instance, &sink);
   sink.out.commit();
-  const nlohmann::json m = metrics_json(r);
-  if (!opt.metrics.empty()) io::write_atomically(opt.metrics, [&](std::ostream& o) { o << m.dump(2) << "\n"; });
+  if (!opt.metrics.empty()) io::write_metrics_json(opt.metrics, r, version_string());
   if (!opt.quiet) {
-    std::cout << sc.name << ": " << r.status << ", " << r.row_count() << " rows -> " << csv << "\n" << m.dump() << "\n";
+    std::cout << sc.name << ": " << r.status << ", " << r.row_count() << " rows -> " << csv << "\n"
+              << io::metrics_json_text(r, version_string(), -1) << "\n";
   }
   if (opt.stats) {
     std::cout << "stats: samples " << r.samples << ", steps " << r.stats.steps << ", rhs_evals " << r.stats.rhs_evals

@@ -1,6 +1,7 @@
 // `ofc tune`: NLopt over J(p) of a tune file (docs/reference/tune.md), then the tuned scenario, a CSV of every
 // evaluation, and a report of the best feasible point against the base gains on the search and
-// the held-out seeds, with Theorem 1's verdict for the tuned gains.
+// the held-out seeds, with Theorem 1's verdict for the tuned gains. `--pareto K`: K tunings over
+// chatter weights and the error-vs-chatter front (tuning/pareto.hpp).
 #include <unistd.h>
 
 #include <chrono>
@@ -12,19 +13,19 @@
 #include <thread>
 
 #include "cli/commands.hpp"
-#include "io/scenario_edit.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/version.hpp"
-#include "io/output_file.hpp"
-#include "io/sweep_csv.hpp"
 #include "io/csv_stream.hpp"
+#include "io/output_file.hpp"
+#include "io/scenario_edit.hpp"
+#include "io/sweep_csv.hpp"
 #include "io/tune_file.hpp"
+#include "io/tune_results.hpp"
 #include "simulation/metric_table.hpp"
 #include "tuning/pareto.hpp"
 #include "tuning/tuner.hpp"
 
 namespace ofc::cli {
-
 
 void add_tune(CLI::App& app, TuneOptions& opt) {
   auto* sub = app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (docs/reference/tune.md)");
@@ -43,60 +44,26 @@ void add_tune(CLI::App& app, TuneOptions& opt) {
 
 namespace {
 
-std::string num(double x) { return io::format_double(x); }
-
 std::string short_num(double x) {
   std::ostringstream o;
   o << std::setprecision(4) << x;
   return o.str();
 }
 
-std::vector<std::string> csv_columns(const tuning::Objective& J) {
-  std::vector<std::string> c{"eval"};
-  for (const auto& p : J.spec().parameters) c.push_back(p.path);
-  for (const auto& m : simulation::metric_table()) c.push_back(m.name);
-  c.push_back("J");
-  for (const auto& g : J.constraint_names()) c.push_back("g_" + g);
-  c.insert(c.end(), {"feasible", "failed", "rho_max", "max_command"});
-  return c;
-}
-
-std::vector<std::string> csv_fields(std::size_t k, const tuning::Evaluation& e) {
-  std::vector<std::string> f{std::to_string(k)};
-  for (double v : e.p) f.push_back(num(v));
-  for (const auto& m : e.metrics) f.push_back(m ? num(*m) : "");
-  f.push_back(num(e.J));
-  for (double g : e.constraints) f.push_back(num(g));
-  f.push_back(e.feasible ? "1" : "0");
-  f.push_back(std::to_string(e.failed));
-  f.push_back(e.rho_max ? num(*e.rho_max) : "");
-  double mc = 0.0;  // max over the ok runs of max_k ||c_k||_inf
-  for (const auto& r : e.runs)
-    if (r.outcome == simulation::Outcome::ok) mc = std::max(mc, r.metrics.max_command);
-  f.push_back(num(mc));
-  return f;
-}
-
-io::json tuned_document(const io::json& base_document, const tuning::Objective& J, const tuning::Evaluation& best, const tuning::TuneResult& r,
-                        const std::string& out, const std::string& suffix = "_tuned") {
-  io::json doc = io::with_tuned_values(base_document, J.spec(), best.p);
-  doc["name"] = J.base().name + suffix;
+/// The provenance a tuned scenario carries in its description.
+std::string tuned_description(const tuning::TuneSpec& spec, const tuning::Evaluation& best, const tuning::TuneResult& r) {
   std::ostringstream d;
-  d << "ofc tune " << J.spec().file << ": " << J.spec().algorithm << (J.spec().local_algorithm.empty() ? "" : " + " + J.spec().local_algorithm)
-    << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << num(best.J) << " on " << J.spec().seeds.size()
-    << " search seeds (ofc " << version_string() << ")";  // provenance in the one free-text key the scenario reader accepts
-  doc["description"] = d.str();
-  // Robot files are named relative to the scenario file: re-anchor them at the output folder.
-  const scenario::Scenario& sc = J.base();  // knobs vary no model path
-  io::rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
-  return doc;
+  d << "ofc tune " << spec.file << ": " << spec.algorithm << (spec.local_algorithm.empty() ? "" : " + " + spec.local_algorithm)
+    << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << io::format_double(best.J) << " on " << spec.seeds.size()
+    << " search seeds (ofc " << version_string() << ")";
+  return d.str();
 }
 
-void print_metrics_row(std::ostream& o, const char* label, const tuning::Evaluation& e, const std::vector<std::string>& shown) {
+void print_metrics_row(std::ostream& o, const std::string& label, const tuning::Evaluation& e, const std::vector<std::string>& shown) {
   o << "  " << std::left << std::setw(22) << label << std::right;
   for (const auto& m : shown) {
-    const std::size_t k = *simulation::metric_index(m);
-    o << std::setw(12) << (e.metrics[k] ? short_num(*e.metrics[k]) : "-");
+    const auto& v = e.metrics[*simulation::metric_index(m)];
+    o << std::setw(12) << (v ? short_num(*v) : "-");
   }
   o << std::setw(12) << short_num(e.J) << std::setw(8) << e.failed << "\n";
 }
@@ -149,49 +116,20 @@ class Progress {
   double best_J_ = HUGE_VAL;
 };
 
-int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
-  const tuning::TuneSpec& spec = file.spec;
-  const tuning::Objective J(spec, jobs);
-  for (const auto& w : J.warnings()) std::cerr << "warning: " << w << "\n";
-  const std::string out = opt.out.empty() ? "results/" + spec.name + "_tuned.json" : opt.out;
-  const std::string evals = opt.evaluations.empty() ? "results/" + spec.name + ".evaluations.csv" : opt.evaluations;
-  io::check_writable(out);
-  print_plan(spec, J);
+/// Output paths of a tuning, defaults under results/.
+struct Outputs {
+  std::string scenario, evaluations, front;
+};
 
-  // Every evaluation is a line of the CSV as soon as it is made (in the temporary file, renamed
-  // into place at the end: a killed tuning leaves the previous CSV, never a partial one).
-  io::CsvStreamWriter csv(evals, csv_columns(J), "ofc " + version_string() + " tune " + spec.file);
-  const std::atomic<bool>& stop = install_interrupt_handlers();
-  Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
-  tuning::TunerOptions topt;
-  topt.stop = &stop;
-  topt.on_evaluation = [&](std::size_t k, const tuning::Evaluation& e, bool improved) {
-    csv.line(io::csv_line(csv_fields(k, e)));
-    progress.evaluation(k, e, improved);
-  };
-  const tuning::TuneResult r = tuning::tune(J, topt);
-  progress.end();
-  csv.commit();
+Outputs outputs(const TuneOptions& opt, const tuning::TuneSpec& spec) {
+  return {opt.out.empty() ? "results/" + spec.name + "_tuned.json" : opt.out,
+          opt.evaluations.empty() ? "results/" + spec.name + ".evaluations.csv" : opt.evaluations,
+          opt.front.empty() ? "results/" + spec.name + ".front.csv" : opt.front};
+}
 
-  std::cout << "stopped: " << r.stop_reason << " after " << r.evaluations.size() << " evaluations in " << short_num(r.seconds)
-            << " s -> " << evals << "\n";
-  long failed_candidates = 0;
-  for (const auto& e : r.evaluations) failed_candidates += e.failed > 0;
-  if (failed_candidates) std::cout << failed_candidates << " candidate(s) had failed runs (penalised J = 1e6 + count)\n";
-  if (!r.best) {
-    std::cout << "no feasible point found; nothing written to " << out << "\n";
-    return r.interrupted ? interrupt_status() : 1;
-  }
-  const tuning::Evaluation& best = r.evaluations[*r.best];
-  io::json doc = tuned_document(file.base_document, J, best, r, out);
-  io::write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
-
-  std::cout << "\nbest feasible point (evaluation " << *r.best << ") -> " << out << ":\n";
-  const std::vector<double> base = J.base_values();
-  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12) << short_num(best.p[i])
-              << "   (base " << short_num(base[i]) << ", x" << short_num(best.p[i] / base[i]) << ")\n";
-
+/// The metrics table of the best point against the base gains, search and held-out seeds.
+void print_comparison(const tuning::Objective& J, const tuning::Evaluation& best) {
+  const tuning::TuneSpec& spec = J.spec();
   const tuning::Evaluation base_search = J.evaluate_base(spec.seeds);
   const tuning::Evaluation base_hold = J.evaluate_base(spec.holdout_seeds);
   const tuning::Evaluation best_hold = J.evaluate(best.p, spec.holdout_seeds);
@@ -203,11 +141,53 @@ int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   for (const auto& m : shown) std::cout << std::setw(12) << m;
   std::cout << std::setw(12) << "J" << std::setw(8) << "failed" << "\n";
   const std::string ns = std::to_string(spec.seeds.size()), nh = std::to_string(spec.holdout_seeds.size());
-  print_metrics_row(std::cout, ("base, " + ns + " search").c_str(), base_search, shown);
-  print_metrics_row(std::cout, ("tuned, " + ns + " search").c_str(), best, shown);
-  print_metrics_row(std::cout, ("base, " + nh + " held-out").c_str(), base_hold, shown);
-  print_metrics_row(std::cout, ("tuned, " + nh + " held-out").c_str(), best_hold, shown);
+  print_metrics_row(std::cout, "base, " + ns + " search", base_search, shown);
+  print_metrics_row(std::cout, "tuned, " + ns + " search", best, shown);
+  print_metrics_row(std::cout, "base, " + nh + " held-out", base_hold, shown);
+  print_metrics_row(std::cout, "tuned, " + nh + " held-out", best_hold, shown);
   if (!best.binding.empty()) std::cout << "\nTheorem 1: tuned " << verdict(best) << "; base " << verdict(base_search) << "\n";
+}
+
+int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
+  const tuning::TuneSpec& spec = file.spec;
+  const tuning::Objective J(spec, jobs);
+  for (const auto& w : J.warnings()) std::cerr << "warning: " << w << "\n";
+  const Outputs out = outputs(opt, spec);
+  io::check_writable(out.scenario);
+  print_plan(spec, J);
+
+  // Every evaluation is a line of the CSV as soon as it is made (in the temporary file, renamed
+  // into place at the end: a killed tuning leaves the previous CSV, never a partial one).
+  io::CsvStreamWriter csv(out.evaluations, io::evaluation_columns(J), "ofc " + version_string() + " tune " + spec.file);
+  const std::atomic<bool>& stop = install_interrupt_handlers();
+  Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
+  tuning::TunerOptions topt;
+  topt.stop = &stop;
+  topt.on_evaluation = [&](std::size_t k, const tuning::Evaluation& e, bool improved) {
+    csv.line(io::csv_line(io::evaluation_fields(k, e)));
+    progress.evaluation(k, e, improved);
+  };
+  const tuning::TuneResult r = tuning::tune(J, topt);
+  progress.end();
+  csv.commit();
+
+  std::cout << "stopped: " << r.stop_reason << " after " << r.evaluations.size() << " evaluations in " << short_num(r.seconds)
+            << " s -> " << out.evaluations << "\n";
+  long failed_candidates = 0;
+  for (const auto& e : r.evaluations) failed_candidates += e.failed > 0;
+  if (failed_candidates) std::cout << failed_candidates << " candidate(s) had failed runs (penalised J = 1e6 + count)\n";
+  if (!r.best) {
+    std::cout << "no feasible point found; nothing written to " << out.scenario << "\n";
+    return r.interrupted ? interrupt_status() : 1;
+  }
+  const tuning::Evaluation& best = r.evaluations[*r.best];
+  io::write_tuned_scenario(out.scenario, file, spec, best.p, "_tuned", tuned_description(spec, best, r));
+  std::cout << "\nbest feasible point (evaluation " << *r.best << ") -> " << out.scenario << ":\n";
+  const std::vector<double>& base = J.base_values();
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
+    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12) << short_num(best.p[i])
+              << "   (base " << short_num(base[i]) << ", x" << short_num(best.p[i] / base[i]) << ")\n";
+  print_comparison(J, best);
   if (r.interrupted) {
     std::cout << "interrupted: the best feasible point so far is written\n";
     return interrupt_status();
@@ -215,9 +195,8 @@ int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   return 0;
 }
 
-/// `--pareto K`: K tunings over chatter weights, the front's CSV and one tuned scenario per point.
-int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
-  const tuning::TuneSpec& spec = file.spec;
+/// The chatter weights of `--pareto`: --pareto-weights, or the file's weight /8 .. x8.
+std::vector<double> front_weights(const TuneOptions& opt, const tuning::TuneSpec& spec, double& lo, double& hi) {
   double w_file = 0.0;
   for (const auto& [m, w] : spec.objective.weights)
     if (m == "chatter") w_file = w;
@@ -225,23 +204,47 @@ int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
     throw InputError("command line", "--pareto-weights", "LO,HI with 0 < LO <= HI");
   if (opt.pareto_weights.empty() && !(w_file > 0))
     throw InputError(spec.file, "objective.weights.chatter", "a positive chatter weight (the front spans it /8 .. x8), or --pareto-weights LO,HI");
-  const double lo = opt.pareto_weights.empty() ? w_file / 8 : opt.pareto_weights[0];
-  const double hi = opt.pareto_weights.empty() ? w_file * 8 : opt.pareto_weights[1];
-  const std::vector<double> weights = tuning::front_weights(lo, hi, opt.pareto);
+  lo = opt.pareto_weights.empty() ? w_file / 8 : opt.pareto_weights[0];
+  hi = opt.pareto_weights.empty() ? w_file * 8 : opt.pareto_weights[1];
+  return tuning::front_weights(lo, hi, opt.pareto);
+}
 
+void print_front(const tuning::TuneSpec& spec, const tuning::FrontAnalysis& a, const std::string& front_csv) {
+  std::cout << "\nfront on the " << spec.holdout_seeds.size() << " held-out seeds (" << aggregate_name(spec.objective.aggregate)
+            << "; error E = the objective without its chatter term) -> " << front_csv << "\n"
+            << "  point  chatter_w           E     chatter    rho_max  on front\n";
+  for (const tuning::FrontRow& r : a.rows) {
+    const bool base = r.label == "base";
+    std::cout << "  " << std::left << std::setw(5) << r.label << std::right << std::setw(11) << (base ? "-" : short_num(r.chatter_weight))
+              << std::setw(12) << short_num(r.E) << std::setw(12) << short_num(r.chatter) << std::setw(11)
+              << (r.search.rho_max ? short_num(*r.search.rho_max) : "none") << std::setw(10) << (r.on_front ? "yes" : "no") << "\n";
+  }
+  std::string by;
+  for (const auto& label : a.dominating_base) by += (by.empty() ? "" : ", ") + label;
+  std::cout << "base gains: " << (by.empty() ? "on the front (no tuned point dominates them)" : "dominated by point(s) " + by);
+  if (a.chatter_at_base_error)
+    std::cout << "; at the base's error the tuned points' chatter is " << short_num(*a.chatter_at_base_error) << " (x"
+              << short_num(*a.chatter_at_base_error / a.rows[0].chatter) << ")";
+  std::cout << "\n";
+}
+
+/// `--pareto K`: K tunings over chatter weights, the front's CSV and one tuned scenario per point.
+int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
+  const tuning::TuneSpec& spec = file.spec;
+  double lo = 0, hi = 0;
+  const std::vector<double> weights = front_weights(opt, spec, lo, hi);
   const tuning::Objective J(spec, jobs);  // the base gains' runs, and the column names
   for (const auto& w : J.warnings()) std::cerr << "warning: " << w << "\n";
-  const std::string out = opt.out.empty() ? "results/" + spec.name + "_tuned.json" : opt.out;
-  const std::string evals = opt.evaluations.empty() ? "results/" + spec.name + ".evaluations.csv" : opt.evaluations;
-  const std::string front_csv = opt.front.empty() ? "results/" + spec.name + ".front.csv" : opt.front;
-  io::check_writable(front_csv);
-  for (std::size_t k = 0; k < weights.size(); ++k) io::check_writable(numbered(out, k));
+  const Outputs out = outputs(opt, spec);
+  io::check_writable(out.front);
+  for (std::size_t k = 0; k < weights.size(); ++k) io::check_writable(numbered(out.scenario, k));
   print_plan(spec, J);
   std::cout << "front: " << weights.size() << " tunings, chatter weight " << short_num(lo) << " .. " << short_num(hi) << " (log-spaced)\n";
 
-  std::vector<std::string> cols = csv_columns(J);
+  std::vector<std::string> cols = io::evaluation_columns(J);
   cols.insert(cols.begin(), "point");
-  io::CsvStreamWriter csv(evals, cols, "ofc " + version_string() + " tune " + spec.file + " --pareto " + std::to_string(opt.pareto));
+  const std::string run = "ofc " + version_string() + " tune " + spec.file + " --pareto " + std::to_string(opt.pareto);
+  io::CsvStreamWriter csv(out.evaluations, cols, run);
   const std::atomic<bool>& stop = install_interrupt_handlers();
   Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
   tuning::FrontOptions fopt;
@@ -249,7 +252,7 @@ int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   fopt.stop = &stop;
   fopt.on_point = [&](std::size_t) { progress.restart(); };
   fopt.on_evaluation = [&](std::size_t k, std::size_t i, const tuning::Evaluation& e, bool improved) {
-    std::vector<std::string> f = csv_fields(i, e);
+    std::vector<std::string> f = io::evaluation_fields(i, e);
     f.insert(f.begin(), std::to_string(k));
     csv.line(io::csv_line(f));
     progress.evaluation(i, e, improved, "point " + std::to_string(k + 1) + "/" + std::to_string(weights.size()) + ", ");
@@ -259,95 +262,23 @@ int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   csv.commit();
 
   // The base gains beside the tuned points, on the same seeds.
-  const tuning::Evaluation base_search = J.evaluate_base(spec.seeds);
-  const tuning::Evaluation base_hold = J.evaluate_base(spec.holdout_seeds);
-  struct Row {
-    std::string label;
-    double weight;
-    const std::vector<double>* p;
-    const tuning::Evaluation* search;
-    const tuning::Evaluation* hold;
-    long evaluations;
-  };
-  std::vector<Row> rows{{"base", 0.0, nullptr, &base_search, &base_hold, 0}};
+  const tuning::FrontAnalysis a = tuning::analyse_front(spec, J.evaluate_base(spec.seeds), J.evaluate_base(spec.holdout_seeds), front);
+  for (std::size_t k : a.without_feasible)
+    std::cout << "point " << k << " (chatter weight " << short_num(front[k].chatter_weight) << "): no feasible point\n";
   for (std::size_t k = 0; k < front.size(); ++k) {
-    const auto& pt = front[k];
-    if (!pt.result.best) {
-      std::cout << "point " << k << " (chatter weight " << short_num(pt.chatter_weight) << "): no feasible point\n";
-      continue;
-    }
+    const tuning::FrontPoint& pt = front[k];
+    if (!pt.result.best) continue;
     const tuning::Evaluation& best = pt.result.evaluations[*pt.result.best];
-    rows.push_back({std::to_string(k), pt.chatter_weight, &best.p, &best, &*pt.holdout, static_cast<long>(pt.result.evaluations.size())});
-    const tuning::Objective Jk(pt.spec, 1);
-    io::json doc = tuned_document(file.base_document, Jk, best, pt.result, numbered(out, k), "_tuned_" + std::to_string(k));
-    io::write_atomically(numbered(out, k), [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
+    io::write_tuned_scenario(numbered(out.scenario, k), file, pt.spec, best.p, "_tuned_" + std::to_string(k),
+                             tuned_description(pt.spec, best, pt.result));
   }
-  // Front membership on the held-out seeds, the base included.
-  std::vector<std::pair<double, double>> pts;
-  for (const Row& r : rows) {
-    const auto E = tuning::error_part(spec, *r.hold), c = tuning::chatter_of(*r.hold);
-    pts.emplace_back(E ? *E : HUGE_VAL, c ? *c : HUGE_VAL);
-  }
-  const std::vector<bool> on = tuning::non_dominated(pts);
-
-  std::vector<std::string> fc{"point", "chatter_weight"};
-  for (const auto& p : spec.parameters) fc.push_back(p.path);
-  fc.insert(fc.end(), {"evaluations", "J_search", "error_search", "chatter_search", "error_holdout", "chatter_holdout"});
-  for (const auto& m : simulation::metric_table()) fc.push_back(std::string(m.name) + "_holdout");
-  fc.insert(fc.end(), {"rho_max", "binding", "feasible", "non_dominated"});
-  const std::vector<double> base_p = J.base_values();
-  io::write_atomically(front_csv, [&](std::ostream& o) {
-    o << "# ofc " << version_string() << " tune " << spec.file << " --pareto " << opt.pareto << " front\n" << io::csv_line(fc);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const Row& r = rows[i];
-      std::vector<std::string> f{r.label, r.p ? num(r.weight) : ""};
-      for (double v : r.p ? *r.p : base_p) f.push_back(num(v));
-      auto opt_num = [](std::optional<double> v) { return v ? num(*v) : std::string(); };
-      f.insert(f.end(), {std::to_string(r.evaluations), num(r.search->J), opt_num(tuning::error_part(spec, *r.search)),
-                         opt_num(tuning::chatter_of(*r.search)), opt_num(tuning::error_part(spec, *r.hold)), opt_num(tuning::chatter_of(*r.hold))});
-      for (const auto& m : r.hold->metrics) f.push_back(opt_num(m));
-      f.insert(f.end(), {opt_num(r.search->rho_max), r.search->binding, r.search->feasible ? "1" : "0", on[i] ? "1" : "0"});
-      o << io::csv_line(f);
-    }
-  });
-
-  std::cout << "\nfront on the " << spec.holdout_seeds.size() << " held-out seeds (" << aggregate_name(spec.objective.aggregate)
-            << "; error E = the objective without its chatter term) -> " << front_csv << "\n"
-            << "  point  chatter_w           E     chatter    rho_max  on front\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Row& r = rows[i];
-    std::cout << "  " << std::left << std::setw(5) << r.label << std::right << std::setw(11) << (r.p ? short_num(r.weight) : "-")
-              << std::setw(12) << short_num(pts[i].first) << std::setw(12) << short_num(pts[i].second) << std::setw(11)
-              << (r.search->rho_max ? short_num(*r.search->rho_max) : "none") << std::setw(10) << (on[i] ? "yes" : "no") << "\n";
-  }
-  // Where the base gains sit: which tuned points dominate them, and the front's chatter at the
-  // base's error (linear between the two front points whose E bracket it).
-  std::string by;
-  for (std::size_t i = 1; i < rows.size(); ++i)
-    if (pts[i].first <= pts[0].first && pts[i].second <= pts[0].second && pts[i] != pts[0]) by += (by.empty() ? "" : ", ") + rows[i].label;
-  std::cout << "base gains: " << (by.empty() ? "on the front (no tuned point dominates them)" : "dominated by point(s) " + by);
-  const std::vector<std::pair<double, double>> tuned(pts.begin() + 1, pts.end());
-  const std::vector<bool> tuned_on = tuning::non_dominated(tuned);
-  std::vector<std::pair<double, double>> tuned_front;
-  for (std::size_t i = 0; i < tuned.size(); ++i)
-    if (tuned_on[i]) tuned_front.push_back(tuned[i]);
-  std::sort(tuned_front.begin(), tuned_front.end());
-  for (std::size_t i = 1; i < tuned_front.size(); ++i) {
-    const auto [E0, c0] = tuned_front[i - 1];
-    const auto [E1, c1] = tuned_front[i];
-    if (E0 <= pts[0].first && pts[0].first <= E1 && E1 > E0) {
-      const double c = c0 + (c1 - c0) * (pts[0].first - E0) / (E1 - E0);
-      std::cout << "; at the base's error the tuned points' chatter is " << short_num(c) << " (x" << short_num(c / pts[0].second) << ")";
-      break;
-    }
-  }
-  std::cout << "\n";
-  const bool interrupted = stop.load();
-  if (interrupted) {
+  io::write_front_csv(out.front, "# " + run + " front", spec, a);
+  print_front(spec, a, out.front);
+  if (stop.load()) {
     std::cout << "interrupted: " << front.size() << " of " << weights.size() << " tunings done, written\n";
     return interrupt_status();
   }
-  return rows.size() > 1 ? 0 : 1;
+  return a.rows.size() > 1 ? 0 : 1;
 }
 
 }  // namespace

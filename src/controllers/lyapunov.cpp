@@ -39,10 +39,10 @@ double lyapunov_V(const LyapunovInputs& in) {
   return V;
 }
 
-Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 * kMaxP, 1> closed_loop_state(const LyapunovInputs& in) {
+Zeta closed_loop_state(const LyapunovInputs& in) {
   const Sigmas s = sigmas(in);
   const int p = in.L->p();
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 * kMaxP, 1> zeta(4 * p);
+  Zeta zeta(4 * p);
   zeta << s.sigma_d, s.e_d.e, s.sigma_e, s.e_e.e;  // (33)
   return zeta;
 }

@@ -22,7 +22,10 @@ struct LyapunovInputs {
 
 double lyapunov_V(const LyapunovInputs& in);
 
+/// zeta has 4p entries: more than Vec holds (kMaxP) as soon as p > kMaxP / 4.
+using Zeta = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 * kMaxP, 1>;
+
 /// The closed-loop state zeta = [sigma_d; e_d; sigma_e; e_e] (33) at the same point.
-Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 * kMaxP, 1> closed_loop_state(const LyapunovInputs& in);
+Zeta closed_loop_state(const LyapunovInputs& in);
 
 }  // namespace ofc::controllers

@@ -13,6 +13,8 @@
 namespace ofc::io {
 
 using nlohmann::json;
+/// Any exception of the JSON library: `main` maps one that escaped io/'s checks to an input error.
+using JsonError = nlohmann::json::exception;
 
 /// Caps on every input file ofc reads (scenario, robot, sweep, tune, sweep CSV): a file larger
 /// than kMaxInputBytes, or JSON nested deeper than kMaxJsonDepth arrays/objects, is an InputError

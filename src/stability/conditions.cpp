@@ -85,7 +85,7 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
 
 double initial_norm(scenario::Setup& setup) { return initial_zeta(setup).norm(); }
 
-Vec initial_zeta(scenario::Setup& setup) {
+controllers::Zeta initial_zeta(scenario::Setup& setup) {
   auto* of = dynamic_cast<controllers::OutputFeedback*>(setup.controller.get());
   if (!of) throw std::invalid_argument("initial_zeta: the output-feedback controller is required");
   const systems::MechanicalSystem& plant = *setup.plant;

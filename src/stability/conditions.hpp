@@ -14,6 +14,7 @@
 #include <string>
 
 #include "controllers/controller.hpp"
+#include "controllers/lyapunov.hpp"
 #include "scenario/assembly.hpp"
 #include "stability/bounds.hpp"
 
@@ -74,7 +75,7 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
 /// std::invalid_argument for another controller.
 double initial_norm(scenario::Setup& setup);
 /// zeta(0) itself (33), whose norm initial_norm is (the same forward map, for ofc region's tests).
-Vec initial_zeta(scenario::Setup& setup);
+controllers::Zeta initial_zeta(scenario::Setup& setup);
 
 /// "(B11)" .. "(B14)".
 std::string condition_name(int i);

@@ -1,5 +1,6 @@
 #include "tuning/pareto.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "simulation/metric_table.hpp"
@@ -65,6 +66,49 @@ std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double
     if (pt.result.interrupted) break;
   }
   return front;
+}
+
+FrontAnalysis analyse_front(const TuneSpec& spec, const Evaluation& base_search, const Evaluation& base_holdout,
+                            const std::deque<FrontPoint>& front) {
+  FrontAnalysis a;
+  a.rows.push_back({"base", 0.0, spec.base_values, base_search, base_holdout, 0, 0, 0, false});
+  for (std::size_t k = 0; k < front.size(); ++k) {
+    const FrontPoint& pt = front[k];
+    if (!pt.result.best) {
+      a.without_feasible.push_back(k);
+      continue;
+    }
+    const Evaluation& best = pt.result.evaluations[*pt.result.best];
+    a.rows.push_back({std::to_string(k), pt.chatter_weight, best.p, best, *pt.holdout, static_cast<long>(pt.result.evaluations.size()), 0, 0, false});
+  }
+  // Front membership on the held-out seeds, the base included.
+  std::vector<std::pair<double, double>> pts;
+  for (FrontRow& r : a.rows) {
+    const auto E = error_part(spec, r.holdout), c = chatter_of(r.holdout);
+    r.E = E ? *E : HUGE_VAL;
+    r.chatter = c ? *c : HUGE_VAL;
+    pts.emplace_back(r.E, r.chatter);
+  }
+  const std::vector<bool> on = non_dominated(pts);
+  for (std::size_t i = 0; i < a.rows.size(); ++i) a.rows[i].on_front = on[i];
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (pts[i].first <= pts[0].first && pts[i].second <= pts[0].second && pts[i] != pts[0]) a.dominating_base.push_back(a.rows[i].label);
+  // The tuned points' own front, sorted by E, read at the base's E.
+  const std::vector<std::pair<double, double>> tuned(pts.begin() + 1, pts.end());
+  const std::vector<bool> tuned_on = non_dominated(tuned);
+  std::vector<std::pair<double, double>> tuned_front;
+  for (std::size_t i = 0; i < tuned.size(); ++i)
+    if (tuned_on[i]) tuned_front.push_back(tuned[i]);
+  std::sort(tuned_front.begin(), tuned_front.end());
+  for (std::size_t i = 1; i < tuned_front.size(); ++i) {
+    const auto [E0, c0] = tuned_front[i - 1];
+    const auto [E1, c1] = tuned_front[i];
+    if (E0 <= pts[0].first && pts[0].first <= E1 && E1 > E0) {
+      a.chatter_at_base_error = c0 + (c1 - c0) * (pts[0].first - E0) / (E1 - E0);
+      break;
+    }
+  }
+  return a;
 }
 
 }  // namespace ofc::tuning

@@ -10,6 +10,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "tuning/tuner.hpp"
@@ -46,5 +47,30 @@ struct FrontOptions {
 /// points done are returned). Throws InputError naming `objective.weights` when the file
 /// weighs no chatter.
 std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double>& weights, const FrontOptions& options = {});
+
+/// One row of the front's table: the base gains (label "base") or a tuned point, with its
+/// evaluations on the search and the held-out seeds.
+struct FrontRow {
+  std::string label;
+  double chatter_weight = 0.0;      ///< 0 for the base
+  std::vector<double> p;            ///< parameter values
+  Evaluation search, holdout;
+  long evaluations = 0;             ///< of its tuning (0 for the base)
+  double E = 0.0, chatter = 0.0;    ///< held-out error part and chatter (+inf where missing)
+  bool on_front = false;            ///< no other row (the base included) dominates it
+};
+
+/// What `--pareto` reports: the rows (the base first, then every point with a feasible best, in
+/// weight order), which tuned points dominate the base, and the chatter of the tuned front at the
+/// base's error (linear between the two front points whose E bracket it; none outside them).
+struct FrontAnalysis {
+  std::vector<FrontRow> rows;
+  std::vector<std::string> dominating_base;
+  std::optional<double> chatter_at_base_error;
+  std::vector<std::size_t> without_feasible;  ///< front indices whose tuning found no feasible point
+};
+
+FrontAnalysis analyse_front(const TuneSpec& spec, const Evaluation& base_search, const Evaluation& base_holdout,
+                            const std::deque<FrontPoint>& front);
 
 }  // namespace ofc::tuning

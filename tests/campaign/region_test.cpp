@@ -30,7 +30,7 @@ using nlohmann::json;
 
 /// zeta (33) at t = 0 of a setup, by the forward map `check` uses (stability::initial_zeta).
 std::vector<double> forward_zeta(scenario::Setup& setup) {
-  const Vec z = stability::initial_zeta(setup);
+  const controllers::Zeta z = stability::initial_zeta(setup);
   return {z.data(), z.data() + z.size()};
 }
 

@@ -17,6 +17,22 @@ using CheckCli = test::CliTest;
 
 const std::string kPaper = OFC_SOURCE_DIR "/configs/spacecraft_output_feedback.json";
 
+TEST_F(CheckCli, TwoTranslatingBodiesHaveAFortyEightEntryZetaWhoseNormIsKnownAtRest) {
+  // p = 12, so zeta (33) has 4p = 48 entries: more than a p-vector holds (this aborted on an
+  // Eigen size assertion). At t = 0 the quintic's v_d = 0, the body is at rest, the observer
+  // starts on the true state (e_e = 0, x_e = x so e_de = e_d) with v_e(0) = 0: sigma_d = Lambda_d
+  // e_d, sigma_e = 0, and ||zeta||^2 = sum (1 + lambda_d^2) e_d^2 with lambda_d = 1 on positions
+  // and 0.01 on attitudes (the file's gains), e_d from its initial state and desired start.
+  const auto r = test::run_ofc("check " OFC_SOURCE_DIR "/configs/formation_two_spacecraft.json --json " + path("c.json"));
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
+  const double pos[6] = {0 - 0.02, 0 + 0.01, 0 - 0.0, 2 - 1.97, 0 - 0.03, 0 + 0.02};
+  const double att[6] = {-0.0044, -0.0022, -0.0009, 0.01, -0.005, 0.002};
+  double sq = 0;
+  for (double e : pos) sq += (1 + 1.0 * 1.0) * e * e;
+  for (double e : att) sq += (1 + 0.01 * 0.01) * e * e;
+  EXPECT_NEAR(read_json("c.json")["initial_norm"].get<double>(), std::sqrt(sq), 1e-12 * std::sqrt(sq));
+}
+
 TEST_F(CheckCli, PaperSpacecraftHoldsUpToRhoMaxAndWritesTheJsonOfSpec7) {
   const auto r = test::run_ofc("check " + kPaper + " --json " + path("c.json"));
   ASSERT_EQ(r.status, 0) << r.output;

@@ -1,0 +1,23 @@
+#pragma once
+/// The CSV files of `ofc tune` (docs/reference/outputs.md): one line per evaluation of J (streamed
+/// by the command as evaluations are made) and the `--pareto` front.
+#include <string>
+#include <vector>
+
+#include "tuning/objective.hpp"
+#include "tuning/pareto.hpp"
+
+namespace ofc::io {
+
+/// eval, the parameter paths, every metric of the table, J, g_<constraint>..., feasible, failed,
+/// rho_max, max_command.
+std::vector<std::string> evaluation_columns(const tuning::Objective& J);
+std::vector<std::string> evaluation_fields(std::size_t k, const tuning::Evaluation& e);
+
+/// The front: a first line `first_line`, then per row point, chatter_weight, the parameters,
+/// evaluations, J_search, error_search, chatter_search, error_holdout, chatter_holdout, every
+/// metric on the held-out seeds, rho_max, binding, feasible, non_dominated. Atomically.
+void write_front_csv(const std::string& path, const std::string& first_line, const tuning::TuneSpec& spec,
+                     const tuning::FrontAnalysis& front);
+
+}  // namespace ofc::io
