@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/suggest.hpp"
 #include "cli/version.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    if (const auto unknown = ofc::cli::unknown_name_message(app)) {  // a typo: name it, and the nearest known name
+      std::cerr << "ofc: error: " << *unknown << "\n";
+      return 2;
+    }
     std::cerr << "ofc: error: command line: " << e.what() << " (ofc --help, ofc SUBCOMMAND --help)\n";
     return 2;
   }
