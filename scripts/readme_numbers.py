@@ -22,6 +22,7 @@ import os
 import statistics
 import subprocess
 import sys
+import time
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 CASES = {
@@ -66,8 +67,8 @@ def sensor_variant(doc, kind, seed):
 
 
 class Runner:
-    def __init__(self, ofc, configs, out, jobs):
-        self.ofc, self.configs, self.out, self.jobs = ofc, configs, out, jobs
+    def __init__(self, ofc, configs, out, jobs, progress=False):
+        self.ofc, self.configs, self.out, self.jobs, self.progress = ofc, configs, out, jobs, progress
         os.makedirs(out, exist_ok=True)
 
     def write(self, doc, name):
@@ -98,8 +99,15 @@ class Runner:
             return json.load(f)
 
     def map(self, fn, items):
+        """fn(*item) for each item, in order; with --progress a line on stderr every 5 s."""
         with concurrent.futures.ThreadPoolExecutor(self.jobs) as ex:
-            return list(ex.map(lambda a: fn(*a), items))
+            futures = [ex.submit(fn, *a) for a in items]
+            t0 = last = time.monotonic()
+            for k, _ in enumerate(concurrent.futures.as_completed(futures), 1):
+                if self.progress and (time.monotonic() - last >= 5 or k == len(futures)):
+                    last = time.monotonic()
+                    print(f"readme_numbers: {k}/{len(futures)} runs, {last - t0:.0f} s", file=sys.stderr, flush=True)
+            return [f.result() for f in futures]
 
 
 def fmt(x, digits=3):
@@ -298,13 +306,14 @@ def main():
     ap.add_argument("--configs", default=os.path.join(ROOT, "configs"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "readme"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--progress", action="store_true", help="a line on stderr every 5 s while runs go on")
     args = ap.parse_args()
     if "-" in args.seeds:
         a, b = args.seeds.split("-")
         seeds = list(range(int(a), int(b) + 1))
     else:
         seeds = [int(s) for s in args.seeds.split(",")]
-    run = Runner(args.ofc, args.configs, args.out, args.jobs)
+    run = Runner(args.ofc, args.configs, args.out, args.jobs, args.progress)
     if args.section in ("comparison", "all"):
         for case in args.case or ("spacecraft", "manipulator"):
             comparison(run, case, seeds)

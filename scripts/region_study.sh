@@ -14,16 +14,20 @@ sc=configs/spacecraft_output_feedback.json
 arm=configs/manipulator_output_feedback.json
 # Spacecraft (ms per run): 64 directions, 32 in the slice, 5% resolution, scales up to 1000 (the
 # velocity-only slice directions go far beyond 10), 3 s runs as configured.
-"$OFC" region "$sc" --directions 64 --slice-directions 32 --resolution 0.05 --max-scale 1000 --jobs "$JOBS" -q \
+echo "region $sc" >&2
+"$OFC" region "$sc" --directions 64 --slice-directions 32 --resolution 0.05 --max-scale 1000 --jobs "$JOBS" -q --progress \
   --csv "$OUT/spacecraft_output_feedback_region.csv" --json "$OUT/spacecraft_output_feedback_region.json" \
   --slice-csv "$OUT/spacecraft_output_feedback_region_slice.csv"
-"$OFC" margins "$sc" --seeds 3 --resolution 0.05 --jobs "$JOBS" \
+echo "margins $sc" >&2
+"$OFC" margins "$sc" --seeds 3 --resolution 0.05 --jobs "$JOBS" --progress \
   --csv "$OUT/spacecraft_output_feedback_margins.csv" --json "$OUT/spacecraft_output_feedback_margins.json"
 # Arm (~2 s per 22 s run): 8 directions, 8 in the slice, 10% resolution; margins over 2 seeds.
-"$OFC" region "$arm" --directions 8 --slice-directions 8 --resolution 0.1 --jobs "$JOBS" -q \
+echo "region $arm" >&2
+"$OFC" region "$arm" --directions 8 --slice-directions 8 --resolution 0.1 --jobs "$JOBS" -q --progress \
   --csv "$OUT/manipulator_output_feedback_region.csv" --json "$OUT/manipulator_output_feedback_region.json" \
   --slice-csv "$OUT/manipulator_output_feedback_region_slice.csv"
-"$OFC" margins "$arm" --seeds 2 --resolution 0.1 --jobs "$JOBS" \
+echo "margins $arm" >&2
+"$OFC" margins "$arm" --seeds 2 --resolution 0.1 --jobs "$JOBS" --progress \
   --csv "$OUT/manipulator_output_feedback_margins.csv" --json "$OUT/manipulator_output_feedback_margins.json"
 /usr/bin/python3 scripts/plot_region.py "$OUT"
 /usr/bin/python3 scripts/plot_margins.py "$OUT"

@@ -12,7 +12,8 @@ run() {  # name, then ofc tune arguments; the report to $out/<name>.txt, the wal
   local name=$1
   shift
   local t0=$SECONDS
-  "$ofc" tune "$@" -q > "$out/$name.txt" || status=1
+  echo "tune $name" >&2
+  "$ofc" tune "$@" -q --progress > "$out/$name.txt" || status=1
   echo "wall time: $((SECONDS - t0)) s" >> "$out/$name.txt"
   cat "$out/$name.txt"
 }

@@ -133,6 +133,7 @@ MarginRow margin_of(const io::Scenario& sc, const Stress& st, const NominalRun& 
   };
   auto at = [&](double v) {
     auto pts = evaluate(sc, st, v, nominal, opt);
+    if (opt.on_step) opt.on_step(st.name + "/" + st.direction, v);
     row.points.insert(row.points.end(), pts.begin(), pts.end());
     return pts;
   };

@@ -19,6 +19,7 @@
 /// bisection assumes one crossing; the curves file keeps every evaluated point to see if not.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct MarginsOptions {
   double resolution = 0.05;
   double max_factor = 64.0;          ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
   int jobs = 1;
+  /// Progress: after each value of a stress ("name/direction") is evaluated for every seed, on a
+  /// worker thread (must be thread-safe).
+  std::function<void(const std::string& stress, double value)> on_step;
 };
 
 /// One stress applied to a scenario: a value of the stressed quantity.

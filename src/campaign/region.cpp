@@ -89,7 +89,9 @@ RegionRadius radius_along(const simulation::Problem& problem, const simulation::
     std::vector<double> zeta(direction);
     for (double& x : zeta) x *= s;
     ++out.runs;
-    return converges_from(problem, instance, zeta, opt.tolerance);
+    Convergence c = converges_from(problem, instance, zeta, opt.tolerance);
+    if (opt.on_run) opt.on_run();
+    return c;
   };
   const double attitude_limit = attitude_scale_limit(problem.plant->layout(), direction);
   const bool by_attitude = attitude_limit < opt.max_scale;
@@ -137,7 +139,10 @@ std::vector<RegionRadius> radii_along(const simulation::Problem& problem, const 
   ordered_parallel<RegionRadius>(
       static_cast<long>(directions.size()), std::max(1, opt.jobs), stop,
       [&](long k) { return radius_along(problem, instance, directions[k], opt); },
-      [&](long, RegionRadius& r) { out.push_back(std::move(r)); });
+      [&](long k, RegionRadius& r) {
+        out.push_back(std::move(r));
+        if (opt.on_direction) opt.on_direction(k);
+      });
   return out;
 }
 

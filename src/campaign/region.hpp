@@ -14,6 +14,7 @@
 /// star-shaped along each direction; where it is not, the radius is one boundary crossing.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct RegionOptions {
   double min_scale = 1e-3;   ///< smallest scale tried (must converge, else radius 0)
   double max_scale = 10.0;   ///< largest scale tried (a ceiling: `capped` when it converges)
   int jobs = 1;
+  std::function<void()> on_run;           ///< progress: after each run, on a worker thread (must be thread-safe)
+  std::function<void(long)> on_direction; ///< progress: direction k done, on the calling thread, in order
 };
 
 /// One direction's answer.

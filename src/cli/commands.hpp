@@ -65,6 +65,7 @@ struct TuneOptions {
   std::vector<double> pareto_weights;  ///< {lo, hi}; empty: the file's chatter weight /8 .. x8
   std::string front;        ///< default results/<name>.front.csv
   bool quiet = false;
+  bool progress = false;    ///< progress lines even when stderr is not a terminal
 };
 
 void add_tune(CLI::App& app, TuneOptions& opt);
@@ -83,6 +84,7 @@ struct RegionOptions {
   int slice_directions = 16;
   int jobs = 0;  ///< 0: all cores
   bool quiet = false;
+  bool progress = false;  ///< progress lines even when stderr is not a terminal
 };
 
 void add_region(CLI::App& app, RegionOptions& opt);
@@ -97,6 +99,7 @@ struct MarginsOptions {
   double max_factor = 64.0;  ///< far end of the scale stresses and of T
   std::optional<double> t_final;
   int jobs = 0;
+  bool progress = false;  ///< progress lines even when stderr is not a terminal
 };
 
 void add_margins(CLI::App& app, MarginsOptions& opt);

@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/progress.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
 #include "stability/analysis.hpp"
@@ -44,7 +45,8 @@ void add_region(CLI::App& app, RegionOptions& opt) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--slice-csv", opt.slice_csv, "Slice CSV (default results/<name>_region_slice.csv)");
   sub->add_option("-j,--jobs", opt.jobs, "Threads (default: all cores)")->check(CLI::PositiveNumber);
-  sub->add_flag("-q,--quiet", opt.quiet, "Print only the summary");
+  sub->add_flag("-q,--quiet", opt.quiet, "Print only the summary (and no progress line)");
+  add_progress_flag(sub, opt.progress);
 }
 
 namespace {
@@ -114,6 +116,10 @@ int run_region(const RegionOptions& opt) {
             << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance) << " at t_final = "
             << num(instance.options.t_final) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
             << " (and |eps~| <= 1), relative resolution " << num(ro.resolution) << "\n";
+  ProgressLine line("region", opt.quiet, opt.progress);
+  Counter progress(line, "directions", opt.directions);
+  ro.on_run = [&] { progress.run(); };
+  ro.on_direction = [&](long) { progress.item(); };
   const auto radii = campaign::radii_along(problem, instance, directions, ro, stop);
   if (radii.size() < directions.size()) {
     std::cout << "interrupted: nothing written\n";
@@ -121,12 +127,14 @@ int run_region(const RegionOptions& opt) {
   }
   std::vector<campaign::RegionRadius> slice;
   if (opt.slice_directions > 0) {
+    progress.next("slice directions", opt.slice_directions);
     slice = campaign::radii_along(problem, instance, campaign::slice_directions(K, si, sj, opt.slice_directions), ro, stop);
     if (static_cast<int>(slice.size()) < opt.slice_directions) {
       std::cout << "interrupted: nothing written\n";
       return interrupt_status();
     }
   }
+  line.finish();
   const campaign::RadiusSummary s = campaign::summarise(radii);
   const auto labels = campaign::zeta_labels(L);
 

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "io/scenario_edit.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/progress.hpp"
 #include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
@@ -37,6 +38,7 @@ void add_tune(CLI::App& app, TuneOptions& opt) {
       ->expected(2);
   sub->add_option("--front", opt.front, "The front's CSV (default: results/<name>.front.csv)");
   sub->add_flag("-q,--quiet", opt.quiet, "No progress line");
+  add_progress_flag(sub, opt.progress);
 }
 
 namespace {
@@ -125,26 +127,23 @@ std::string numbered(const std::string& path, std::size_t k) {
   return (ext ? path.substr(0, dot) : path) + "_" + std::to_string(k) + (ext ? path.substr(dot) : "");
 }
 
-/// The progress line on a terminal.
+/// The progress line (cli/progress.hpp).
 class Progress {
  public:
-  Progress(bool on, long max_evals) : on_(on), max_evals_(max_evals), t0_(std::chrono::steady_clock::now()) {}
+  Progress(bool quiet, bool forced, long max_evals) : line_("tune", quiet, forced), max_evals_(max_evals) {}
   void evaluation(std::size_t k, const tuning::Evaluation& e, bool improved, const std::string& prefix = "") {
     if (improved) best_J_ = e.J;
-    if (!on_) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::fprintf(stderr, "\rtune: %s%zu/%ld evaluations, %.1f s, J %.4g%s, best feasible J %.4g   ", prefix.c_str(), k + 1, max_evals_, s,
-                 e.J, e.feasible ? "" : " (infeasible)", best_J_);
+    char text[160];
+    std::snprintf(text, sizeof text, "%s%zu/%ld evaluations, J %.4g%s, best feasible J %.4g", prefix.c_str(), k + 1, max_evals_, e.J,
+                  e.feasible ? "" : " (infeasible)", best_J_);
+    line_.update(text);
   }
   void restart() { best_J_ = HUGE_VAL; }
-  void end() {
-    if (on_) std::fprintf(stderr, "\n");
-  }
+  void end() { line_.finish(); }
 
  private:
-  bool on_;
+  ProgressLine line_;
   long max_evals_;
-  std::chrono::steady_clock::time_point t0_;
   double best_J_ = HUGE_VAL;
 };
 
@@ -160,7 +159,7 @@ int tune_once(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
   // into place at the end: a killed tuning leaves the previous CSV, never a partial one).
   io::CsvStreamWriter csv(evals, csv_columns(J), "ofc " + version_string() + " tune " + spec.file);
   const std::atomic<bool>& stop = install_interrupt_handlers();
-  Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
+  Progress progress(opt.quiet, opt.progress, spec.max_evals);
   tuning::TunerOptions topt;
   topt.stop = &stop;
   topt.on_evaluation = [&](std::size_t k, const tuning::Evaluation& e, bool improved) {
@@ -240,7 +239,7 @@ int tune_front(const TuneOptions& opt, const io::TuneSpec& spec, int jobs) {
   cols.insert(cols.begin(), "point");
   io::CsvStreamWriter csv(evals, cols, "ofc " + version_string() + " tune " + spec.file + " --pareto " + std::to_string(opt.pareto));
   const std::atomic<bool>& stop = install_interrupt_handlers();
-  Progress progress(!opt.quiet && ::isatty(STDERR_FILENO), spec.max_evals);
+  Progress progress(opt.quiet, opt.progress, spec.max_evals);
   tuning::FrontOptions fopt;
   fopt.jobs = jobs;
   fopt.stop = &stop;
