@@ -14,12 +14,33 @@ option(OFC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OFC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(OFC_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; scripts/fuzz.sh)" OFF)
 option(OFC_SANITIZE "Build everything with ASan + UBSan (-O1 -g; scripts/sanitize.sh)" OFF)
+option(OFC_WERROR "Warnings are errors in ofc's own code (scripts/test.sh turns it on; third-party headers are SYSTEM includes)" OFF)
+# Precompiled headers for the large third-party headers every translation unit parses (Eigen,
+# nlohmann-json, CLI11, GoogleTest): about a third of the CPU time of a clean build
+# (docs/build_and_ci.md). Off by default under a compiler launcher: ccache does not cache the
+# users of a precompiled header unless told to be sloppy about it.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(OFC_PCH_DEFAULT OFF)
+else()
+  set(OFC_PCH_DEFAULT ON)
+endif()
+option(OFC_PCH "Precompiled headers for Eigen, nlohmann-json, CLI11 and GoogleTest" ${OFC_PCH_DEFAULT})
 option(OFC_SLURM_TEST "Add the SlurmSweep ctest (starts munged and a one-node Slurm as root; scripts/test_slurm.sh)" OFF)
 
 if(OFC_SANITIZE)  # before any target, so that the library, the CLI and the tests all get it
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# The warnings of ofc's own targets: none are expected from gcc 12 or clang 14 (docs/build_and_ci.md).
+function(ofc_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN} $<$<BOOL:${OFC_WERROR}>:-Werror>)
+endfunction()
+function(ofc_pch target)
+  if(OFC_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 # Debian 12 packages only (scripts/install_deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -34,7 +55,8 @@ file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
   src/sensors/*.cpp src/simulation/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp)
 add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
 target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(ofc_core PRIVATE -Wall -Wextra -Wpedantic)
+ofc_warnings(ofc_core -Wpedantic)
+ofc_pch(ofc_core <Eigen/Dense> <nlohmann/json.hpp>)
 target_compile_definitions(ofc_core PUBLIC OFC_VERSION="${PROJECT_VERSION}")
 find_package(Threads REQUIRED)
 target_link_libraries(ofc_core PUBLIC
@@ -53,7 +75,8 @@ add_custom_target(ofc_version_stamp
   BYPRODUCTS ${OFC_VERSION_CPP} VERBATIM)
 add_executable(ofc ${OFC_CLI_SOURCES} ${OFC_VERSION_CPP})
 add_dependencies(ofc ofc_version_stamp)
-target_compile_options(ofc PRIVATE -Wall -Wextra -Wpedantic)
+ofc_warnings(ofc -Wpedantic)
+ofc_pch(ofc <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense>)
 target_link_libraries(ofc PRIVATE ofc_core CLI11::CLI11)
 
 if(OFC_BUILD_TESTS)
@@ -62,7 +85,10 @@ if(OFC_BUILD_TESTS)
   find_package(orocos_kdl REQUIRED)  # independent cross-check of the robot model, tests only
   file(GLOB_RECURSE OFC_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   add_executable(ofc_tests ${OFC_TEST_SOURCES})
-  target_include_directories(ofc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${orocos_kdl_INCLUDE_DIRS})
+  target_include_directories(ofc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_include_directories(ofc_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})  # Eigen's folder: its warnings are not ours
+  ofc_warnings(ofc_tests)
+  ofc_pch(ofc_tests <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>)
   target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
   target_compile_definitions(ofc_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -73,6 +99,7 @@ if(OFC_BUILD_TESTS)
   file(GLOB OFC_IO_TEST_SOURCES CONFIGURE_DEPENDS tests/io/*_test.cpp)
   add_executable(ofc_io_tests EXCLUDE_FROM_ALL ${OFC_IO_TEST_SOURCES})
   target_include_directories(ofc_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  ofc_warnings(ofc_io_tests)
   target_link_libraries(ofc_io_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofc_io_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -82,6 +109,7 @@ if(OFC_BUILD_TESTS)
   # (scripts/test.sh); the whole suite under the sanitizers is scripts/sanitize.sh.
   add_executable(ofc_json_sanitized_tests EXCLUDE_FROM_ALL tests/io/json_layer_test.cpp src/io/json_reader.cpp)
   target_include_directories(ofc_json_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  ofc_warnings(ofc_json_sanitized_tests)
   target_compile_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   target_link_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined)
   target_link_libraries(ofc_json_sanitized_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -116,6 +144,8 @@ if(OFC_BUILD_BENCHMARKS)
     add_executable(ofc_bench ${OFC_BENCH_SOURCES})
     target_compile_definitions(ofc_bench PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_libraries(ofc_bench PRIVATE ofc_core benchmark::benchmark benchmark::benchmark_main)
+    ofc_warnings(ofc_bench)
+    ofc_pch(ofc_bench <benchmark/benchmark.h> <Eigen/Dense> <nlohmann/json.hpp>)
   endif()
 endif()
 

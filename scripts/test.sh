@@ -3,7 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOFC_BUILD_TESTS=ON -DOFC_BUILD_BENCHMARKS=ON > /dev/null
+# OFC_WERROR: a warning in ofc's own code fails CI (docs/build_and_ci.md); OFC_PCH is on (no launcher).
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOFC_BUILD_TESTS=ON -DOFC_BUILD_BENCHMARKS=ON -DOFC_WERROR=ON > /dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 # ASan + UBSan on the JSON layer every input byte passes through (tests/io/json_layer_test.cpp:

@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/report_format.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/progress.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
 
@@ -34,6 +35,7 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
+  add_progress_flag(sub, opt.progress);
 }
 
 namespace {
@@ -96,19 +98,26 @@ int run_margins(const MarginsOptions& opt) {
     return 1;
   }
   const std::atomic<bool>& stop = install_interrupt_handlers();
+  ProgressLine line("margins", false, opt.progress);
+  Counter progress(line, "", 0, "steps over " + std::to_string(campaign::stresses_for(sc, mo).size()) + " stresses");
+  mo.on_step = [&](const std::string& stress, double v) { progress.run(stress + " at " + num(v)); };
   const auto rows = campaign::margins(sc, nominal, mo, stop);
+  line.finish();
   const std::size_t expected = campaign::stresses_for(sc, mo).size();
   if (rows.size() < expected) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }
-  std::optional<campaign::PeriodLimit> lin;
   std::string lin_error;
-  try {
-    lin = campaign::spectral_radius_period_limit(sc);
-  } catch (const std::exception& e) {
-    lin_error = e.what();
-  }
+  // Initialised where declared: assigning into an empty optional made gcc 12 warn -Wmaybe-uninitialized.
+  const std::optional<campaign::PeriodLimit> lin = [&]() -> std::optional<campaign::PeriodLimit> {
+    try {
+      return campaign::spectral_radius_period_limit(sc);
+    } catch (const std::exception& e) {
+      lin_error = e.what();
+      return std::nullopt;
+    }
+  }();
 
   io::write_atomically(csv, [&](std::ostream& o) {
     o << "stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n";
