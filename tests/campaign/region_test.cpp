@@ -199,7 +199,9 @@ TEST(Region, RadiusConvergesInASeparateRunAndTheNextScaleDoesNot) {
       return run.metrics.final_att < opt.tolerance && std::sqrt(e_e) < opt.tolerance;
     };
     EXPECT_TRUE(converges(r.radius));
-    if (!r.capped) EXPECT_FALSE(converges(r.radius * (1 + opt.resolution))) << r.reason;
+    if (!r.capped) {  // braces: gtest's EXPECT is an if-else (-Wdangling-else)
+      EXPECT_FALSE(converges(r.radius * (1 + opt.resolution))) << r.reason;
+    }
   }
 }
 
