@@ -233,7 +233,7 @@ TEST(SweepCsv, QuotingRoundTripsAndShardSlicesCoverEveryRunOnce) {
       for (int k = 1; k <= n; ++k)
         for (long j = 0; j < io::shard_run_count(runs, k, n); ++j) EXPECT_TRUE(all.insert(io::shard_run_index(j, k, n)).second);
       EXPECT_EQ(static_cast<long>(all.size()), runs);
-      if (runs) EXPECT_EQ(*all.rbegin(), runs - 1);
+      if (runs) { EXPECT_EQ(*all.rbegin(), runs - 1); }
     }
 }
 

@@ -127,7 +127,7 @@ TEST_F(SimulateCli, ChatterUsesEveryControlSampleWhateverIsLogged) {
     const double by_hand = chatter_of(all, u);
     EXPECT_NEAR(read_json("one.m.json")["chatter"].get<double>(), by_hand, 1e-12 * by_hand);
     EXPECT_NEAR(read_json("five.m.json")["chatter"].get<double>(), by_hand, 1e-12 * by_hand);
-    if (exact) EXPECT_GT(chatter_of(sparse, sparse.group("u_")), 3.0 * by_hand);
+    if (exact) { EXPECT_GT(chatter_of(sparse, sparse.group("u_")), 3.0 * by_hand); }
     // The same numbers at the logged instants: rows 5k of the full run.
     for (std::size_t k = 0; k < sparse.rows.size(); ++k) ASSERT_EQ(sparse.rows[k], all.rows[5 * k]) << "row " << k;
   }

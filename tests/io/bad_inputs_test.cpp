@@ -104,12 +104,14 @@ TEST_F(BadInputs, AFolderIsNotAnInputFile) {
 }
 
 TEST_F(BadInputs, ACommandLineErrorIsInOfcsWordsWithStatusTwo) {
-  for (const std::string args : {std::string("sweep x.json --jobs many"), std::string("simulate"), std::string("no_such_command")}) {
+  for (const std::string& args : {std::string("sweep x.json --jobs many"), std::string("simulate")}) {
     SCOPED_TRACE(args);
     const auto p = run_ofc(args);
     EXPECT_EQ(p.status, 2) << p.output;
     EXPECT_EQ(p.output.rfind("ofc: error: command line: ", 0), 0u) << p.output;
   }
+  // An unknown command is named (tests/cli/unknown_name_cli_test.cpp has the near misses).
+  EXPECT_EQ(run_ofc("no_such_command").output, "ofc: error: unknown command 'no_such_command' (ofc --help lists them)\n");
   EXPECT_EQ(run_ofc("--help").status, 0);
 }
 

@@ -109,7 +109,7 @@ TEST(StabilityLinearisation, SampledMultipliersTendToTheExponentialOfTheContinuo
     ASSERT_EQ(lin.multipliers.size(), 12u);
     const double error = std::abs(std::log(lin.spectral_radius) / T - cont.max_real_part);
     EXPECT_LT(error, lambda2 * T) << "T = " << T;
-    if (previous_error > 0) EXPECT_NEAR(previous_error / error, 10.0, 2.0);
+    if (previous_error > 0) { EXPECT_NEAR(previous_error / error, 10.0, 2.0); }
     previous_error = error;
   }
 }
@@ -177,8 +177,8 @@ TEST(StabilityLinearisation, PaperSpacecraftLosesStabilityWhereTheHandModelSays)
     EXPECT_GT(std::abs(hand - 1.0), 1e-3) << "T = " << T;
     j["sampling"]["period"] = T;
     const Linearisation lin = linearise_scenario(j);
-    if (f < 1) EXPECT_LT(lin.spectral_radius, 1.0) << "T = " << T;
-    else EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T;
+    if (f < 1) { EXPECT_LT(lin.spectral_radius, 1.0) << "T = " << T; }
+    else { EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T; }
   }
 }
 

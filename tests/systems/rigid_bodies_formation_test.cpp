@@ -167,7 +167,7 @@ TEST(Formation, TwoBodiesTogetherAreTwoIndependentLoops) {
       for (int b = 0; b < 2; ++b) {
         alone.push_back(run(formation({bodies[b]}, translation, controller, sim)));
         EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ed_"), 1e-12) << "body " << b;
-        if (observer) EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ee_"), 1e-12) << "body " << b;
+        if (observer) { EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ee_"), 1e-12) << "body " << b; }
         EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "u_"), 1e-10) << "body " << b;
       }
       // Teeth: the bodies do differ, so a mix-up of columns would show.
