@@ -16,6 +16,7 @@
 #include "io/campaign_results.hpp"
 #include "scenario/knob.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/progress.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
 
@@ -36,6 +37,7 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
+  add_progress_flag(sub, opt.progress);
 }
 
 namespace {
@@ -96,16 +98,24 @@ int run_margins(const MarginsOptions& opt) {
     return 1;
   }
   const std::atomic<bool>& stop = install_interrupt_handlers();
+  ProgressLine line("margins", false, opt.progress);
+  Counter progress(line, "", 0, "steps over " + std::to_string(campaign::stresses_for(sc, mo).size()) + " stresses");
+  mo.on_step = [&](const std::string& stress, double v) { progress.run(stress + " at " + num(v)); };
   r.rows = campaign::margins(sc, nominal, mo, stop);
+  line.finish();
   if (r.rows.size() < campaign::stresses_for(sc, mo).size()) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }
-  try {
-    r.lin = campaign::spectral_radius_period_limit(sc);
-  } catch (const std::exception& e) {
-    r.lin_error = e.what();
-  }
+  // Initialised where declared: assigning into an empty optional made gcc 12 warn -Wmaybe-uninitialized.
+  r.lin = [&]() -> std::optional<campaign::PeriodLimit> {
+    try {
+      return campaign::spectral_radius_period_limit(sc);
+    } catch (const std::exception& e) {
+      r.lin_error = e.what();
+      return std::nullopt;
+    }
+  }();
   io::write_margins_files(files, r);
   print_table(r, sc.period, files);
   return 0;
