@@ -234,13 +234,22 @@ void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, dou
 }
 
 void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, double* s, double* xc) {
+  double y[kMaxState], c[kMaxP];
+  exact_measurement(*loop.plant, s, y);
+  sample_step_measured(loop, t, T, options, y, s, xc, c);
+}
+
+void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y_raw,
+                          double* s, double* xc, double* c) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size();
   double y[kMaxState], xc_next[2 * kMaxState];
-  exact_measurement(plant, s, y);
+  for (int j = 0; j < plant.coordinate_count(); ++j) y[j] = y_raw[j];
+  plant.normalise(y);  // as run() re-normalises the measured quaternion
   Vec v, u;
   HeldCommand held{&plant, {}};
   control_sample(loop, t, T, y, s, xc, v, u, xc_next, held.c);
+  for (int j = 0; j < plant.actuator_count(); ++j) c[j] = held.c[j];
   OdeIntegrator integrator(ns, &HeldCommand::rhs, &held, options);
   integrator.reset(t, s);
   integrator.advance_to(t + T, s);

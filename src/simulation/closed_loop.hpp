@@ -86,4 +86,10 @@ void continuous_closed_loop_rhs(ClosedLoop& loop, double t, const double* w, dou
 /// place. `loop.sensor` is not used. For linearising the loop.
 void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, double* s, double* xc);
 
+/// sample_step from a given measurement `y` of the coordinates (re-normalised as run() does)
+/// instead of the exact one; `c` receives the actuator command applied over the sample. For the
+/// sensitivity of the loop to measurement errors (stability/noise_prediction.hpp).
+void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y,
+                          double* s, double* xc, double* c);
+
 }  // namespace ofc::simulation

@@ -57,7 +57,14 @@ Analysis analyse(const scenario::Scenario& sc, const scenario::Problem& p, const
   a.departures = departures(sc);
   if (opt.linearise) {
     try {
-      a.lin = linearise(setup);
+      MeasurementSensitivity model;
+      const bool predicts = sc.period > 0 && setup.sensor;
+      a.lin = linearise(setup, {}, predicts ? &model : nullptr);
+      if (predicts) try {
+          a.prediction = predict_noise(setup, *a.lin, model);
+        } catch (const std::domain_error& e) {
+          a.prediction_error = e.what();
+        }
     } catch (const std::runtime_error& e) {
       a.lin_error = e.what();
     }

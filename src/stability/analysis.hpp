@@ -11,6 +11,7 @@
 #include "stability/bounds.hpp"
 #include "stability/conditions.hpp"
 #include "stability/linearisation.hpp"
+#include "stability/noise_prediction.hpp"
 
 namespace ofc::stability {
 
@@ -25,6 +26,8 @@ struct Analysis {
   std::vector<std::string> departures;  ///< what of Theorem 1's assumptions this scenario breaks
   std::optional<Linearisation> lin;
   std::string lin_error;  ///< why there is no linearisation
+  std::optional<NoisePrediction> prediction;  ///< sampled data with a sensor, locally stable
+  std::string prediction_error;               ///< why there is no prediction (empty: none was asked)
   bool ok() const { return rho_given ? conditions.all_hold() : rho_max.exists; }
   bool inside() const { return conditions.all_hold() && initial_norm < region.radius; }
 };

@@ -84,16 +84,19 @@ class Chart {
 };
 
 /// Central differences of a map from the chart at w0: column j = (g(w0 + h e_j) - g(w0 - h e_j)) / 2h.
+/// (g may have any number of rows.)
 template <class Map>
 Eigen::MatrixXd jacobian(const Chart& chart, const std::vector<double>& w0, double h, Map&& g) {
   const int m = chart.dim();
-  Eigen::MatrixXd J(m, m);
+  Eigen::MatrixXd J;
   std::vector<double> wp(w0.size()), wm(w0.size());
   for (int j = 0; j < m; ++j) {
     const Eigen::VectorXd d = Eigen::VectorXd::Unit(m, j) * h;
     chart.retract(w0.data(), d, wp.data());
     chart.retract(w0.data(), -d, wm.data());
-    J.col(j) = (g(wp) - g(wm)) / (2.0 * h);
+    const Eigen::VectorXd col = (g(wp) - g(wm)) / (2.0 * h);
+    if (j == 0) J.resize(col.size(), m);
+    J.col(j) = col;
   }
   return J;
 }
@@ -109,7 +112,7 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, b
 
 }  // namespace
 
-Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt) {
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt, MeasurementSensitivity* sens) {
   const systems::MechanicalSystem& plant = *setup.plant;
   const int nc = plant.coordinate_count(), ns = plant.state_size();
   Linearisation lin;
@@ -178,8 +181,62 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt)
       simulation::sample_step(loop, lin.t_eq, lin.period, integ, next.data(), next.data() + ns);
       return chart.local(w_eq.data(), next.data());
     };
-    lin.multipliers = sorted_eigenvalues(jacobian(chart, w_eq, opt.h, F), true);
+    if (!sens) {
+      lin.multipliers = sorted_eigenvalues(jacobian(chart, w_eq, opt.h, F), true);
+      lin.spectral_radius = std::abs(lin.multipliers.front());
+      return lin;
+    }
+    // The same sample from a measurement y (exact: the state's coordinates), returning the next
+    // state in the chart and the actuator command: [x_k+1; c_k].
+    const int nd = chart.dim(), na = plant.actuator_count();
+    auto step = [&](const std::vector<double>& w, const double* y) {
+      std::vector<double> next = w;
+      double c[kMaxP];
+      simulation::sample_step_measured(loop, lin.t_eq, lin.period, integ, y, next.data(), next.data() + ns, c);
+      Eigen::VectorXd out(nd + na);
+      out << chart.local(w_eq.data(), next.data()), Eigen::Map<const Eigen::VectorXd>(c, na);
+      return out;
+    };
+    const Eigen::MatrixXd J_state = jacobian(chart, w_eq, opt.h, [&](const std::vector<double>& w) { return step(w, w.data()); });
+    const std::vector<double> y_eq(w_eq.begin(), w_eq.begin() + nc);
+    const Chart flat(nc, {});  // the measurement error, channel by channel
+    const Eigen::MatrixXd J_meas = jacobian(flat, y_eq, opt.h, [&](const std::vector<double>& y) { return step(w_eq, y.data()); });
+    sens->A = J_state.topRows(nd);
+    sens->C = J_state.bottomRows(na);
+    sens->B = J_meas.topRows(nd);
+    sens->D = J_meas.bottomRows(na);
+    lin.multipliers = sorted_eigenvalues(sens->A, true);
     lin.spectral_radius = std::abs(lin.multipliers.front());
+
+    // The logged errors (simulation's log_row): x~_d and eps~_d against X_d(end), e_e against the estimate.
+    const systems::Layout L = plant.layout();
+    const auto* of = dynamic_cast<const controllers::OutputFeedback*>(controller);
+    trajectory::DesiredState d;
+    setup.motion->evaluate(lin.t_eq, d);
+    auto errors = [&](const std::vector<double>& w) {
+      systems::Configuration X, X_e;
+      plant.configuration(w.data(), X);
+      for (int i = 0; i < L.l; ++i) X.Q[i] = X.Q[i].in_hemisphere_of(d.X_d.Q[i]);
+      controllers::ErrorTerms e_d, e_e;
+      controllers::error_between(X, d.X_d, L, e_d);
+      Eigen::VectorXd e(L.p() + (of ? L.p() : 0));
+      e.head(L.p()) = e_d.e;
+      if (of) {
+        of->estimated_configuration(w.data() + ns, X_e);
+        controllers::error_between(X, X_e, L, e_e);
+        e.tail(L.p()) = e_e.e;
+      }
+      return e;
+    };
+    const Eigen::MatrixXd E = jacobian(chart, w_eq, opt.h, errors);
+    const Eigen::VectorXd e0 = errors(w_eq);
+    const int ne = of ? L.p() : 0;
+    sens->E_pos = E.topRows(L.n);
+    sens->E_att = E.middleRows(L.n, 3 * L.l);
+    sens->E_est = E.bottomRows(ne);
+    sens->e_pos0 = e0.head(L.n);
+    sens->e_att0 = e0.segment(L.n, 3 * L.l);
+    sens->e_est0 = e0.tail(ne);
   }
   return lin;
 }

@@ -44,9 +44,22 @@ struct Linearisation {
   double spectral_radius = 0;    ///< < 1: locally stable when sampled at T
 };
 
+/// The sampled loop about the same equilibrium, driven by a measurement error m (added to the
+/// exact coordinates the controller reads, before the re-normalisation run() applies), in the
+/// chart coordinates x of w = [s; xc]:  x_k+1 = A x_k + B m_k,  c_k = C x_k + D m_k (c the
+/// actuator command), and the logged errors e = e0 + E x to first order. By the same central
+/// differences as Phi (A is Phi).
+struct MeasurementSensitivity {
+  Eigen::MatrixXd A, B, C, D;
+  Eigen::MatrixXd E_pos, E_att, E_est;  ///< rows: x~_d (n), eps~_d stacked (3l), e_e (p; 0 rows without an observer)
+  Eigen::VectorXd e_pos0, e_att0, e_est0;  ///< the same errors at the equilibrium (model error leaves an offset)
+};
+
 /// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of
 /// `setup`). Throws std::runtime_error when no equilibrium is found or the integrator fails, and
 /// std::logic_error for a controller without a continuous-time form (the `difference` estimator).
-Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& options = {});
+/// When `sensitivity` is given and the scenario is sampled-data, it is filled too.
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& options = {},
+                        MeasurementSensitivity* sensitivity = nullptr);
 
 }  // namespace ofc::stability
