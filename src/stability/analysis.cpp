@@ -61,8 +61,8 @@ Analysis analyse(const scenario::Scenario& sc, const scenario::Problem& p, const
       const bool predicts = sc.period > 0 && setup.sensor;
       a.lin = linearise(setup, {}, predicts ? &model : nullptr);
       if (predicts) try {
-          a.prediction = predict_noise(setup, *a.lin, model);
-        } catch (const std::domain_error& e) {
+          a.prediction = predict_noise(setup, *a.lin, model, opt.predict_motion);
+        } catch (const std::exception& e) {
           a.prediction_error = e.what();
         }
     } catch (const std::runtime_error& e) {

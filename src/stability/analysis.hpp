@@ -35,6 +35,7 @@ struct Analysis {
 struct AnalysisOptions {
   std::optional<double> rho;   ///< check at this rho; default: the largest admissible one
   bool linearise = true;       ///< also linearise the loop (the costly part)
+  bool predict_motion = false; ///< also the noise prediction along the run (costlier still: `check` only)
 };
 
 /// Theorem 1's conditions need the output-feedback controller: throws InputError naming
