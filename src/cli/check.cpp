@@ -10,6 +10,7 @@
 #include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/output_file.hpp"
+#include "io/prediction_json.hpp"
 #include "io/scenario_edit.hpp"
 #include "scenario/assembly.hpp"
 #include "stability/analysis.hpp"
@@ -42,7 +43,7 @@ struct Report : stability::Analysis {
 
 Report make_report(const scenario::Scenario& sc, std::optional<double> rho) {
   Report r;
-  static_cast<stability::Analysis&>(r) = stability::analyse(sc, {rho, true});
+  static_cast<stability::Analysis&>(r) = stability::analyse(sc, {rho, true, true});
   r.scenario = sc;
   return r;
 }
@@ -51,6 +52,32 @@ std::string num(double v) {
   std::ostringstream os;
   os << std::setprecision(6) << v;
   return os.str();
+}
+
+/// The noise prediction (docs/model.md §4), when the scenario is sampled with a sensor.
+void print_prediction(const Report& r, std::ostream& o) {
+  if (!r.prediction) {
+    if (!r.prediction_error.empty()) o << "Predicted noise response: not available: " << r.prediction_error << "\n";
+    return;
+  }
+  const auto& p = r.prediction->end;
+  o << "Predicted noise response at rest at the end of the motion (linearisation, quantiser as white noise q^2/12):\n"
+    << "  chatter = " << num(p.chatter);
+  if (p.has_position) o << ", rms ||x~_d|| = " << num(p.rms_pos);
+  if (p.has_attitude) o << ", rms ||eps~_d|| = " << num(p.rms_att);
+  if (p.has_observer) o << ", rms ||e_e|| = " << num(p.rms_est);
+  o << ", rms command fluctuation = " << num(p.rms_command) << "\n";
+  if (const auto& m = r.prediction->motion) {
+    o << "Predicted along the run (time-varying linearisation about the noise-free run, averaged as the metrics):\n"
+      << "  chatter = " << num(m->chatter);
+    if (m->has_position) o << ", rms_pos = " << num(m->rms_pos);
+    if (m->has_attitude) o << ", rms_att = " << num(m->rms_att);
+    if (m->has_observer) o << ", rms ||e_e|| = " << num(m->rms_est);
+    o << "\n";
+  }
+  if (r.prediction->levels_per_sample)
+    o << "  quantiser levels crossed per sample along the motion: " << num(*r.prediction->levels_per_sample)
+      << " (the white-noise quantiser model holds while the state sweeps the levels, not at rest without noise)\n";
 }
 
 void print_report(const Report& r, std::ostream& o) {
@@ -103,6 +130,7 @@ void print_report(const Report& r, std::ostream& o) {
     o << "  sampled at T = " << num(L.period) << " s (forward-Euler observer): spectral radius = " << std::setprecision(8)
       << L.spectral_radius << ", ln(radius)/T = " << num(std::log(L.spectral_radius) / L.period) << " 1/s ("
       << (L.spectral_radius < 1 ? "locally stable" : "NOT locally stable") << ")\n";
+  print_prediction(r, o);
 }
 
 json to_json(const Report& r) {
@@ -136,6 +164,7 @@ json to_json(const Report& r) {
   } else {
     j["linearisation"] = {{"error", r.lin_error}};
   }
+  io::add_prediction(j, r);
   return j;
 }
 
