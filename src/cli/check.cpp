@@ -74,6 +74,8 @@ void print_prediction(const Report& r, std::ostream& o) {
     if (m->has_attitude) o << ", rms_att = " << num(m->rms_att);
     if (m->has_observer) o << ", rms ||e_e|| = " << num(m->rms_est);
     o << "\n";
+  } else if (!r.prediction->motion_error.empty()) {
+    o << "Predicted along the run: " << r.prediction->motion_error << "\n";
   }
   if (r.prediction->levels_per_sample)
     o << "  quantiser levels crossed per sample along the motion: " << num(*r.prediction->levels_per_sample)

@@ -19,6 +19,7 @@ nlohmann::json prediction_json(const stability::NoisePrediction& p) {
   nlohmann::json j;
   j["end"] = predicted_json(p.end);
   if (p.motion) j["motion"] = predicted_json(*p.motion);
+  else if (!p.motion_error.empty()) j["motion"] = {{"error", p.motion_error}};
   j["levels_per_sample"] = p.levels_per_sample ? nlohmann::json(*p.levels_per_sample) : nlohmann::json(nullptr);
   return j;
 }

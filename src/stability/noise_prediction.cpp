@@ -87,7 +87,7 @@ std::optional<double> levels_per_sample(const scenario::Setup& setup, const std:
   return sum / static_cast<double>(count);
 }
 
-PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& S_diag, int max_linearisations,
+PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& S_diag, long max_linearisations,
                                  const LinearisationOptions& opt) {
   const systems::MechanicalSystem& plant = *setup.plant;
   const systems::Layout L = plant.layout();
@@ -102,7 +102,10 @@ PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& 
   const int nd = chart.dim();
   const double T = setup.options.T;
   const long K = static_cast<long>(std::floor(setup.options.t_final / T * (1.0 + 1e-9)));
-  const int stride = static_cast<int>(std::max<long>(1, (K + max_linearisations - 1) / std::max(1, max_linearisations)));
+  if (K > max_linearisations)
+    throw std::length_error("not computed: " + std::to_string(K) + " samples, more than the " +
+                            std::to_string(max_linearisations) + " linearisations it allows (one per sample)");
+  const int stride = 1;
   simulation::IntegratorOptions integ = setup.options.integrator;
   integ.rtol = std::min(integ.rtol, opt.sampled_rtol);
   integ.atol = std::min(integ.atol, opt.sampled_atol);
@@ -209,7 +212,11 @@ NoisePrediction predict_noise(scenario::Setup& setup, const Linearisation& lin, 
   NoisePrediction out;
   out.end = predict(model, measurement_variance(channels));
   out.levels_per_sample = levels_per_sample(setup, channels);
-  if (along_run) out.motion = predict_along_run(setup, measurement_variance(channels));
+  if (along_run) try {
+      out.motion = predict_along_run(setup, measurement_variance(channels));
+    } catch (const std::length_error& e) {
+      out.motion_error = e.what();
+    }
   return out;
 }
 

@@ -16,6 +16,7 @@
 /// levels per sample (or noise larger than q dithers it): `levels_per_sample` says how many they
 /// cross along the commanded motion; at rest without noise the model does not hold.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "scenario/assembly.hpp"
@@ -48,6 +49,7 @@ PredictedNoise predict(const MeasurementSensitivity& model, const Eigen::VectorX
 struct NoisePrediction {
   PredictedNoise end;                       ///< the loop at rest at the end of the motion
   std::optional<PredictedNoise> motion;     ///< along the run, averaged as the metrics average (when asked)
+  std::string motion_error;                 ///< why `motion` is absent although asked
   std::optional<double> levels_per_sample;  ///< absent without a quantised channel
 };
 
@@ -59,15 +61,17 @@ std::optional<double> levels_per_sample(const scenario::Setup& setup, const std:
 
 /// The time-varying prediction along the whole run [0, t_final], averaged as the metrics average:
 /// the noise-free run (exact measurements, the scenario's initial state) is the nominal; about it
-/// the loop is linearised every `stride` samples (stride = ceil(K / max_linearisations) of the K
-/// samples, the matrices held in between), the covariance propagated from P_0 = 0 by
+/// the loop is linearised at every one of the K samples (throws std::length_error when K >
+/// max_linearisations; a version that held the matrices over ceil(K / 400) samples gave 1e10 on
+/// the arm, 22000 samples held over 55, cause not found, so it is not offered), the covariance
+/// propagated from P_0 = 0 by
 /// P_k+1 = A_k P_k A_k^T + B_k S B_k^T, and
 ///   chatter^2 = mean over k >= 1 of ||c_k - c_k-1||^2 (nominal)
 ///               + tr((C_k A_k-1 - C_k-1) P_k-1 (.)^T) + tr((C_k B_k-1 - D_k-1) S (.)^T) + tr(D_k S D_k^T),
 ///   rms^2     = mean over the logged samples of |e_k|^2 (nominal) + tr(E_k P_k E_k^T).
 /// The nominal terms carry the transient and the model error, the others the noise. Throws
 /// std::runtime_error when the nominal run's integrator fails.
-PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& S, int max_linearisations = 400,
+PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& S, long max_linearisations = 2000,
                                  const LinearisationOptions& options = {});
 
 /// The whole prediction for a sampled-data setup with a sensor. Throws std::domain_error when the
