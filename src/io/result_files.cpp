@@ -2,6 +2,7 @@
 
 #include "io/json_reader.hpp"
 #include "io/output_file.hpp"
+#include "io/prediction_json.hpp"
 
 namespace ofc::io {
 
@@ -66,6 +67,7 @@ void write_check_json(const std::string& path, const std::string& scenario_name,
   } else {
     j["linearisation"] = {{"error", r.lin_error}};
   }
+  add_prediction(j, r);
   write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
 }
 

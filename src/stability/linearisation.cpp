@@ -9,94 +9,14 @@
 
 #include "controllers/output_feedback.hpp"
 #include "stability/bounds.hpp"
+#include "stability/chart.hpp"
 
 namespace ofc::stability {
 
+using detail::Chart;
+using detail::jacobian;
+
 namespace {
-
-Quaternion quaternion_at(const double* w) { return Quaternion::from_vector(Eigen::Map<const Eigen::Vector4d>(w)); }
-
-/// Exp: the unit quaternion of the rotation vector d, {cos(|d|/2), sin(|d|/2) d/|d|}.
-Quaternion exp_map(const Vector3d& d) {
-  const double a = d.norm();
-  if (a == 0.0) return Quaternion::identity();
-  return {std::cos(0.5 * a), std::sin(0.5 * a) / a * d};
-}
-
-/// Log: the rotation vector of q, taken in the hemisphere eta >= 0.
-Vector3d log_map(Quaternion q) {
-  if (q.eta < 0.0) q = -q;
-  const double n = q.eps.norm();
-  if (n == 0.0) return Vector3d::Zero();
-  return 2.0 * std::atan2(n, q.eta) / n * q.eps;
-}
-
-/// A chart of w = [s; xc] about a base point w0: Euclidean coordinates, except that each unit
-/// quaternion block Q (4 entries) has the 3 coordinates d of Q = Q0 * Exp(d).
-class Chart {
- public:
-  Chart(int size, std::vector<int> quaternion_offsets) : size_(size), q_(std::move(quaternion_offsets)) {
-    std::sort(q_.begin(), q_.end());
-    dim_ = size_ - static_cast<int>(q_.size());
-  }
-  int dim() const { return dim_; }
-
-  void retract(const double* w0, const Eigen::VectorXd& d, double* w) const {
-    walk([&](int i, int k) { w[i] = w0[i] + d(k); },
-         [&](int i, int k) {
-           const Quaternion Q = quaternion_at(w0 + i) * exp_map(d.segment<3>(k));
-           Eigen::Map<Eigen::Vector4d>(w + i) = Q.to_vector();
-         });
-  }
-  Eigen::VectorXd local(const double* w0, const double* w) const {
-    Eigen::VectorXd d(dim_);
-    walk([&](int i, int k) { d(k) = w[i] - w0[i]; },
-         [&](int i, int k) { d.segment<3>(k) = log_map(quaternion_at(w0 + i).inverse() * quaternion_at(w + i).normalized()); });
-    return d;
-  }
-  /// The chart velocity at w0 of a state moving with w_dot at a point near w0: d_dot = 2 vec(Q0^-1 * Q_dot),
-  /// the body-frame rate. Used only where w_dot = O(|w - w0|) (about an equilibrium), so that
-  /// evaluating the chart's derivative at w0 rather than at w costs O(|w - w0|^2), which the
-  /// central difference cancels.
-  Eigen::VectorXd rate(const double* w0, const double* w_dot) const {
-    Eigen::VectorXd d(dim_);
-    walk([&](int i, int k) { d(k) = w_dot[i]; },
-         [&](int i, int k) { d.segment<3>(k) = 2.0 * (quaternion_at(w0 + i).inverse() * quaternion_at(w_dot + i)).eps; });
-    return d;
-  }
-
- private:
-  template <class Euclidean, class Rotation>
-  void walk(Euclidean euclidean, Rotation rotation) const {
-    std::size_t next = 0;
-    for (int i = 0, k = 0; i < size_;) {
-      if (next < q_.size() && q_[next] == i) {
-        rotation(i, k);
-        i += 4, k += 3, ++next;
-      } else {
-        euclidean(i, k);
-        ++i, ++k;
-      }
-    }
-  }
-  int size_, dim_;
-  std::vector<int> q_;
-};
-
-/// Central differences of a map from the chart at w0: column j = (g(w0 + h e_j) - g(w0 - h e_j)) / 2h.
-template <class Map>
-Eigen::MatrixXd jacobian(const Chart& chart, const std::vector<double>& w0, double h, Map&& g) {
-  const int m = chart.dim();
-  Eigen::MatrixXd J(m, m);
-  std::vector<double> wp(w0.size()), wm(w0.size());
-  for (int j = 0; j < m; ++j) {
-    const Eigen::VectorXd d = Eigen::VectorXd::Unit(m, j) * h;
-    chart.retract(w0.data(), d, wp.data());
-    chart.retract(w0.data(), -d, wm.data());
-    J.col(j) = (g(wp) - g(wm)) / (2.0 * h);
-  }
-  return J;
-}
 
 std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, bool by_modulus) {
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
@@ -109,7 +29,7 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, b
 
 }  // namespace
 
-Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt) {
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt, MeasurementSensitivity* sens) {
   const systems::MechanicalSystem& plant = *setup.plant;
   const int nc = plant.coordinate_count(), ns = plant.state_size();
   Linearisation lin;
@@ -178,8 +98,62 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt)
       simulation::sample_step(loop, lin.t_eq, lin.period, integ, next.data(), next.data() + ns);
       return chart.local(w_eq.data(), next.data());
     };
-    lin.multipliers = sorted_eigenvalues(jacobian(chart, w_eq, opt.h, F), true);
+    if (!sens) {
+      lin.multipliers = sorted_eigenvalues(jacobian(chart, w_eq, opt.h, F), true);
+      lin.spectral_radius = std::abs(lin.multipliers.front());
+      return lin;
+    }
+    // The same sample from a measurement y (exact: the state's coordinates), returning the next
+    // state in the chart and the actuator command: [x_k+1; c_k].
+    const int nd = chart.dim(), na = plant.actuator_count();
+    auto step = [&](const std::vector<double>& w, const double* y) {
+      std::vector<double> next = w;
+      double c[kMaxP];
+      simulation::sample_step_measured(loop, lin.t_eq, lin.period, integ, y, next.data(), next.data() + ns, c);
+      Eigen::VectorXd out(nd + na);
+      out << chart.local(w_eq.data(), next.data()), Eigen::Map<const Eigen::VectorXd>(c, na);
+      return out;
+    };
+    const Eigen::MatrixXd J_state = jacobian(chart, w_eq, opt.h, [&](const std::vector<double>& w) { return step(w, w.data()); });
+    const std::vector<double> y_eq(w_eq.begin(), w_eq.begin() + nc);
+    const Chart flat(nc, {});  // the measurement error, channel by channel
+    const Eigen::MatrixXd J_meas = jacobian(flat, y_eq, opt.h, [&](const std::vector<double>& y) { return step(w_eq, y.data()); });
+    sens->A = J_state.topRows(nd);
+    sens->C = J_state.bottomRows(na);
+    sens->B = J_meas.topRows(nd);
+    sens->D = J_meas.bottomRows(na);
+    lin.multipliers = sorted_eigenvalues(sens->A, true);
     lin.spectral_radius = std::abs(lin.multipliers.front());
+
+    // The logged errors (simulation's log_row): x~_d and eps~_d against X_d(end), e_e against the estimate.
+    const systems::Layout L = plant.layout();
+    const auto* of = dynamic_cast<const controllers::OutputFeedback*>(controller);
+    trajectory::DesiredState d;
+    setup.motion->evaluate(lin.t_eq, d);
+    auto errors = [&](const std::vector<double>& w) {
+      systems::Configuration X, X_e;
+      plant.configuration(w.data(), X);
+      for (int i = 0; i < L.l; ++i) X.Q[i] = X.Q[i].in_hemisphere_of(d.X_d.Q[i]);
+      controllers::ErrorTerms e_d, e_e;
+      controllers::error_between(X, d.X_d, L, e_d);
+      Eigen::VectorXd e(L.p() + (of ? L.p() : 0));
+      e.head(L.p()) = e_d.e;
+      if (of) {
+        of->estimated_configuration(w.data() + ns, X_e);
+        controllers::error_between(X, X_e, L, e_e);
+        e.tail(L.p()) = e_e.e;
+      }
+      return e;
+    };
+    const Eigen::MatrixXd E = jacobian(chart, w_eq, opt.h, errors);
+    const Eigen::VectorXd e0 = errors(w_eq);
+    const int ne = of ? L.p() : 0;
+    sens->E_pos = E.topRows(L.n);
+    sens->E_att = E.middleRows(L.n, 3 * L.l);
+    sens->E_est = E.bottomRows(ne);
+    sens->e_pos0 = e0.head(L.n);
+    sens->e_att0 = e0.segment(L.n, 3 * L.l);
+    sens->e_est0 = e0.tail(ne);
   }
   return lin;
 }
