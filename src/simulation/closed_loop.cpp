@@ -170,6 +170,13 @@ class Runner {
     for (int i = 0; i < L_.l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
     controllers::ErrorTerms e_d, e_e;
     controllers::error_between(X_, d_.X_d, L_, e_d);
+    ++result_.rows;
+    if (!loop_.sink && !opt_.keep_rows) {
+      // Metrics only (a sweep, a tuning, a margin run): the row itself, the observer error and
+      // V are computed for nobody; the metrics need e_d alone.
+      metrics_.add_tracking(e_d.e.head(L_.n).norm(), e_d.e.tail(3 * L_.l).norm());
+      return;
+    }
     row_.clear();
     auto& row = row_;
     row.push_back(t);
@@ -187,7 +194,6 @@ class Runner {
       const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->terms().v_e, &point_->M};
       row.push_back(controllers::lyapunov_V(in));
     }
-    ++result_.rows;
     if (loop_.sink) loop_.sink->row(row.data(), row.size());
     else if (opt_.keep_rows) result_.data.insert(result_.data.end(), row.begin(), row.end());
     metrics_.add_tracking(e_d.e.head(L_.n).norm(), e_d.e.tail(3 * L_.l).norm());
