@@ -248,7 +248,7 @@ SensorSpec parse_sensor(const JsonNode& node) {
 
 SimulationSpec parse_simulation(const JsonNode& node) {
   node.only_keys({"integrator", "method", "order", "table", "t_final", "rtol", "atol", "log_every", "log_period",
-                  "min_singular_value", "max_step"});
+                  "min_singular_value", "max_step", "max_steps", "max_seconds"});
   SimulationSpec s;
   std::string integrator = "cvode", method = "adams";
   if (const auto v = node.get("integrator")) integrator = v->one_of({"cvode", "arkode_erk"});
@@ -282,6 +282,11 @@ SimulationSpec parse_simulation(const JsonNode& node) {
   if (const auto v = node.get("log_period")) s.log_period = v->positive();
   if (const auto v = node.get("min_singular_value")) s.min_singular_value = v->non_negative();
   if (const auto v = node.get("max_step")) s.max_step = v->non_negative();
+  if (const auto v = node.get("max_steps")) {
+    s.max_steps = v->integer();
+    if (s.max_steps < 1) v->fail("a positive integer (the run's budget of integrator steps)");
+  }
+  if (const auto v = node.get("max_seconds")) s.max_seconds = v->positive();
   return s;
 }
 

@@ -138,6 +138,8 @@ Instance build_instance(const Scenario& sc, const Problem& p) {
   o.log_period = sc.simulation.log_period;
   o.integrator = integrator_options(sc.simulation);
   o.min_singular_value = sc.simulation.min_singular_value;
+  o.max_steps = sc.simulation.max_steps;
+  o.max_seconds = sc.simulation.max_seconds;
   if (o.T > o.t_final) throw InputError(sc.file, "sampling.period", "expected a period not longer than simulation.t_final");
   return in;
 }

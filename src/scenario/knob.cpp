@@ -325,6 +325,11 @@ Setter simulation_knob(const std::vector<PathPart>& p, const Scenario& base, con
   if (k == "log_period") return positive(&S::log_period);
   if (k == "min_singular_value") return non_negative(&S::min_singular_value);
   if (k == "max_step") return non_negative(&S::max_step);
+  if (k == "max_seconds") return positive(&S::max_seconds);
+  if (k == "max_steps")
+    return [](Scenario& s, const KnobValue& v) {
+      s.simulation.max_steps = Reader(s, "simulation.max_steps", v).integer(1, 1L << 62, "a positive integer (the run's budget of integrator steps)");
+    };
   if (k == "log_every")
     return [](Scenario& s, const KnobValue& v) {
       s.simulation.log_every = static_cast<int>(Reader(s, "simulation.log_every", v).integer(1, 1L << 30, "a positive integer"));

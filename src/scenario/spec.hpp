@@ -109,6 +109,8 @@ struct SimulationSpec {
   double log_period = 1e-3;          ///< [s] continuous time
   double min_singular_value = 1e-3;
   double max_step = 0.0;             ///< [s]; 0: no limit
+  long max_steps = 0;                ///< the run's budget of integrator steps; 0: none
+  double max_seconds = 0.0;          ///< [s] the run's wall-time budget; 0: none
 };
 
 struct Scenario {

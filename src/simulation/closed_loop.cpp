@@ -35,6 +35,12 @@ void control_sample(ClosedLoop& loop, double t, double T, const double* y, const
   loop.plant->actuator_command(y, u, c);
 }
 
+/// Thrown inside a run (from the loop or the RHS) when its budget ran out; caught by Runner::run.
+struct BudgetExceeded {
+  std::string what;
+  double t;
+};
+
 /// Everything the logger and the RHS share for one run. Allocated once.
 class Runner {
  public:
@@ -48,14 +54,17 @@ class Runner {
   }
 
   RunResult run() {
-    const auto start = std::chrono::steady_clock::now();
+    start_ = std::chrono::steady_clock::now();
     try {
       if (opt_.T > 0.0) run_sampled(); else run_continuous();
     } catch (const IntegrationError& e) {
       result_.outcome = Outcome::integrator_failure;
       result_.status = at_time(std::string("integrator failure (") + e.what() + ")", e.t());
+    } catch (const BudgetExceeded& b) {
+      result_.outcome = Outcome::budget_exceeded;
+      result_.status = at_time(b.what, b.t);
     }
-    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     result_.metrics = metrics_.result();
     return std::move(result_);
   }
@@ -64,6 +73,7 @@ class Runner {
   // -- sampled data ---------------------------------------------------------------------------
   static void sampled_rhs(double t, const double* s, double* s_dot, void* self) {
     auto* r = static_cast<Runner*>(self);
+    if (r->opt_.max_seconds > 0.0 && (++r->rhs_calls_ & 63) == 0) r->check_clock(t);
     r->plant_.rhs(t, s, r->c_, s_dot);  // c_ held over the sample (zero-order hold)
   }
 
@@ -93,8 +103,9 @@ class Runner {
       metrics_.add_command(c_, na_);
       if (k % opt_.log_every == 0) log_row(t, s, xc, u);
       if (k == K) break;
+      if (opt_.max_seconds > 0.0) check_clock(t);
       integrator.reset(t, s, reuse ? std::min(h_next, T) : 0.0);
-      integrator.advance_to(static_cast<double>(k + 1) * T, s);
+      advance(integrator, t, static_cast<double>(k + 1) * T, s);
       plant_.normalise(s);
       h_next = integrator.next_step();
       for (int j = 0; j < nx_; ++j) xc[j] = xc_next[j];
@@ -104,7 +115,9 @@ class Runner {
 
   // -- continuous time ------------------------------------------------------------------------
   static void continuous_rhs(double t, const double* w, double* w_dot, void* self) {
-    continuous_closed_loop_rhs(static_cast<Runner*>(self)->loop_, t, w, w_dot);
+    auto* r = static_cast<Runner*>(self);
+    if (r->opt_.max_seconds > 0.0 && (++r->rhs_calls_ & 63) == 0) r->check_clock(t);
+    continuous_closed_loop_rhs(r->loop_, t, w, w_dot);
   }
 
   void run_continuous() {
@@ -122,7 +135,10 @@ class Runner {
     Vec u;
     for (long j = 0; j <= J; ++j) {
       const double t = static_cast<double>(j) * dt;
-      if (j > 0) integrator.advance_to(t, w);
+      if (j > 0) {
+        if (opt_.max_seconds > 0.0) check_clock(t - dt);
+        advance(integrator, t - dt, t, w);
+      }
       exact_measurement(plant_, w, y);
       plant_.velocity(w, v_);
       loop_.controller->derivative(t, y, v_, w + ns_, u, xc_dot);
@@ -137,6 +153,33 @@ class Runner {
 
   // -- shared ---------------------------------------------------------------------------------
   bool keeps_rows() const { return !loop_.sink && opt_.keep_rows; }
+
+  // The budget. Steps: SUNDIALS' own limit per advance_to is set to what is left of the run's,
+  // so a runaway sample stops at the budget, not at the 500 000 steps of IntegratorOptions.
+  /// advance_to(t1) from t0 within the step budget.
+  void advance(OdeIntegrator& integrator, double t0, double t1, double* y) {
+    if (opt_.max_steps <= 0) return integrator.advance_to(t1, y);
+    const long left = opt_.max_steps - integrator.stats().steps;
+    if (left <= 0) throw budget_exhausted(integrator, t0);
+    integrator.set_max_steps(std::min(opt_.integrator.max_steps, left));
+    try {
+      integrator.advance_to(t1, y);
+    } catch (const IntegrationError& e) {
+      // CV_TOO_MUCH_WORK and ARK_TOO_MUCH_WORK are both -1: the limit just set was reached.
+      if (e.flag() == -1 && integrator.stats().steps >= opt_.max_steps) throw budget_exhausted(integrator, e.t());
+      throw;
+    }
+  }
+  BudgetExceeded budget_exhausted(const OdeIntegrator& integrator, double t) {
+    result_.stats = integrator.stats();
+    return {"budget exceeded (simulation.max_steps " + std::to_string(opt_.max_steps) + ")", t};
+  }
+  void check_clock(double t) const {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() <= opt_.max_seconds) return;
+    std::ostringstream os;
+    os << "budget exceeded (simulation.max_seconds " << opt_.max_seconds << ")";
+    throw BudgetExceeded{os.str(), t};
+  }
 
   void measure(const double* s, double* y) {
     if (!loop_.sensor) return exact_measurement(plant_, s, y);
@@ -213,6 +256,8 @@ class Runner {
   systems::Configuration X_, X_e_;
   Vec v_;
   double c_[kMaxP] = {};
+  std::chrono::steady_clock::time_point start_;
+  long rhs_calls_ = 0;
 };
 
 /// The plant with a held command, for sample_step.
@@ -273,6 +318,7 @@ const char* outcome_name(Outcome o) {
     case Outcome::diverged: return "diverged";
     case Outcome::integrator_failure: return "integrator failure";
     case Outcome::singularity: return "singularity";
+    case Outcome::budget_exceeded: return "budget exceeded";
     case Outcome::invalid_input: return "invalid input";
   }
   return "?";

@@ -28,6 +28,11 @@ struct LoopOptions {
   double divergence_limit = 1e6;    ///< end the run when |any plant state| exceeds this
   bool reuse_step = true;           ///< sampled data: restart each sample with the previous step size
   bool keep_rows = true;            ///< store the rows in RunResult::data (false: metrics only)
+  /// Per-run budget (0: none): end the run as `budget_exceeded` once the integrator would need
+  /// more than `max_steps` internal steps in all, or once the run has taken more than
+  /// `max_seconds` of wall time (checked at every sample and every 64 RHS calls).
+  long max_steps = 0;
+  double max_seconds = 0.0;
 };
 
 /// Receives the logged rows of a run as they are produced (streamed to a file, say), so that a
@@ -53,6 +58,7 @@ enum class Outcome {
   diverged,            ///< a plant state beyond the divergence limit, or a non-finite command
   integrator_failure,  ///< SUNDIALS returned an error (flag name and time in the text)
   singularity,         ///< the measured J came closer to a singularity than allowed
+  budget_exceeded,     ///< the run's step or wall-time budget (LoopOptions::max_steps, max_seconds) ran out
   invalid_input,       ///< the run could not start: a non-finite or non-positive gain, a model whose M(q(0)) is not SPD, ... (simulation::run)
 };
 const char* outcome_name(Outcome o);

@@ -358,6 +358,12 @@ void OdeIntegrator::advance_to(double t_stop, double* y_out) {
   std::copy_n(y, s.n, y_out);
 }
 
+void OdeIntegrator::set_max_steps(long n) {
+  if (n <= 0) throw std::invalid_argument("OdeIntegrator::set_max_steps: n must be positive");
+  Impl& s = *impl_;
+  check(s.erk() ? ERKStepSetMaxNumSteps(s.mem.get(), n) : CVodeSetMaxNumSteps(s.mem.get(), n), "SetMaxNumSteps");
+}
+
 IntegratorStats OdeIntegrator::stats() const {
   const Impl& s = *impl_;
   return {s.done_steps + s.seg_steps, s.done_rhs + s.seg_rhs, s.reinits, s.failures};

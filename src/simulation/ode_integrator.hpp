@@ -108,6 +108,10 @@ class OdeIntegrator {
   /// initialised. On a throw y_out is untouched and a reset is required before the next advance.
   void advance_to(double t_stop, double* y_out);
 
+  /// Replaces IntegratorOptions::max_steps (internal steps allowed per advance_to, > 0) for
+  /// the following calls: how a caller enforces a budget of steps across calls.
+  void set_max_steps(long n);
+
   IntegratorStats stats() const;
   int size() const;
   double time() const;  ///< the time of the current state (t0 after reset, then the last t_stop)
