@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <unistd.h>
 
@@ -238,14 +239,13 @@ bool sweep_file_complete(const std::string& path, const SweepFileHeader& header)
 }
 
 SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const std::string& out) {
+  // Constant memory: the shards are read three times (headers, then each shard's slice and
+  // order, then a k-way merge), and no row is held beyond the one being copied.
   if (shards.empty()) throw InputError("command line", "SHARD.csv", "expected at least one shard file");
   SweepFileHeader first;
   std::map<int, std::string> seen;
-  std::map<long, std::string> rows;
   for (const std::string& path : shards) {
-    const SweepFileHeader h = read_sweep_file(path, [&](const std::vector<std::string>&, const std::string& line) {
-      rows.emplace(parse_index(line), line);
-    });
+    const SweepFileHeader h = read_sweep_file(path, [](const std::vector<std::string>&, const std::string&) {});
     if (h.shards == 0) throw InputError(path, "line 1", "expected a shard file (`shard K/N` in its first line), got a whole sweep");
     if (seen.empty()) first = h;
     if (h.fingerprint != first.fingerprint || h.runs != first.runs)
@@ -263,26 +263,41 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
   for (int k = 1; k <= first.shards; ++k)
     if (!seen.count(k))
       throw InputError(shards.front(), "line 1", "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing");
-  // Every index exactly once, each from the shard that owns it.
+  // Every index exactly once, each from the shard that owns it, in the order a shard is written
+  // (its c-th row is run c N + K - 1): then the merge below needs one row of each shard at a time.
   for (const auto& [k, path] : seen) {
     long count = 0;
     read_sweep_file(path, [&, k = k, path = path](const std::vector<std::string>& f, const std::string&) {
       const long idx = std::stol(f[0]);
       if (idx % first.shards != k - 1)
         throw InputError(path, "index " + f[0], "a run of another shard (shard " + std::to_string(k) + "/" + std::to_string(first.shards) + ")");
+      if (idx != shard_run_index(count, k, first.shards))
+        throw InputError(path, "index " + f[0], "expected run " + std::to_string(shard_run_index(count, k, first.shards)) +
+                                                    " here: rows out of run order or given twice (not a shard as ofc writes it)");
       ++count;
     });
     if (count != shard_run_count(first.runs, k, first.shards))
       throw InputError(path, "", "holds " + std::to_string(count) + " of its " + std::to_string(shard_run_count(first.runs, k, first.shards)) +
                                      " runs: an unfinished shard (resume it with --resume)");
   }
-  if (static_cast<long>(rows.size()) != first.runs)
-    throw InputError(shards.front(), "", "the shards hold " + std::to_string(rows.size()) + " distinct runs of " + std::to_string(first.runs));
   SweepFileHeader whole = first;
   whole.shard = whole.shards = 0;
+  std::vector<std::unique_ptr<LineReader>> readers;  // readers[k - 1]: shard k, past its two header lines
+  std::string line;
+  bool complete = false;
+  for (const auto& [k, path] : seen) {
+    readers.push_back(std::make_unique<LineReader>(path));
+    for (int j = 0; j < 2; ++j)
+      if (!readers.back()->next(line, complete)) throw InputError(path, "", "changed while being merged");
+  }
   write_atomically(out, [&](std::ostream& o) {
     o << whole.first_line() << whole.header_row();
-    for (const auto& [idx, line] : rows) o << line << '\n';
+    for (long i = 0; i < whole.runs; ++i) {
+      LineReader& r = *readers[static_cast<std::size_t>(i % first.shards)];
+      if (!r.next(line, complete) || !complete || parse_index(line) != i)
+        throw InputError(seen[static_cast<int>(i % first.shards) + 1], "index " + std::to_string(i), "changed while being merged");
+      o << line << '\n';
+    }
   });
   return whole;
 }
