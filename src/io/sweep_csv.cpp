@@ -267,18 +267,21 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
   // (its c-th row is run c N + K - 1): then the merge below needs one row of each shard at a time.
   for (const auto& [k, path] : seen) {
     long count = 0;
+    std::string disorder;  // the first row out of place; reported after the count, which says more
     read_sweep_file(path, [&, k = k, path = path](const std::vector<std::string>& f, const std::string&) {
       const long idx = std::stol(f[0]);
       if (idx % first.shards != k - 1)
         throw InputError(path, "index " + f[0], "a run of another shard (shard " + std::to_string(k) + "/" + std::to_string(first.shards) + ")");
-      if (idx != shard_run_index(count, k, first.shards))
-        throw InputError(path, "index " + f[0], "expected run " + std::to_string(shard_run_index(count, k, first.shards)) +
-                                                    " here: rows out of run order or given twice (not a shard as ofc writes it)");
+      if (disorder.empty() && idx != shard_run_index(count, k, first.shards))
+        disorder = "index " + f[0] + ": expected run " + std::to_string(shard_run_index(count, k, first.shards)) + " here";
       ++count;
     });
     if (count != shard_run_count(first.runs, k, first.shards))
       throw InputError(path, "", "holds " + std::to_string(count) + " of its " + std::to_string(shard_run_count(first.runs, k, first.shards)) +
                                      " runs: an unfinished shard (resume it with --resume)");
+    if (!disorder.empty())
+      throw InputError(path, disorder.substr(0, disorder.find(':')),
+                       disorder.substr(disorder.find(':') + 2) + ": rows out of run order or given twice (not a shard as ofc writes it)");
   }
   SweepFileHeader whole = first;
   whole.shard = whole.shards = 0;

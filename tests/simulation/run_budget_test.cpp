@@ -116,5 +116,22 @@ TEST(RunBudget, ABadBudgetIsAnInputErrorNamingTheKey) {
   EXPECT_THROW(test::scenario_from(j), std::exception);
 }
 
+class RunBudgetSweep : public test::CliTest {};
+
+TEST_F(RunBudgetSweep, ARunOverItsBudgetIsAFailedRowWithItsReasonAndTheOthersRun) {
+  json base = short_run("cvode");
+  write_scenario(base, "base.json");
+  // CVODE takes about 6 steps per 5 ms sample: 50 steps end the 0.5 s run early, 100 000 do not.
+  const json sweep = {{"base", "base.json"}, {"grid", {{"simulation.max_steps", {50, 100000}}}}};
+  test::write_text(path("sweep.json"), sweep.dump());
+  const auto r = test::run_ofc("sweep " + path("sweep.json") + " --csv " + path("out.csv") + " -j 1 -q");
+  ASSERT_EQ(r.status, 0) << r.output;  // failed rows are rows, not an error
+  const std::string csv = test::read_text(path("out.csv"));
+  EXPECT_NE(csv.find("\n0,50,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",budget exceeded (simulation.max_steps 50) at t="), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,100000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",ok,"), std::string::npos) << csv;
+}
+
 }  // namespace
 }  // namespace ofc::simulation
