@@ -87,7 +87,7 @@ if(OFC_BUILD_TESTS)
   add_executable(ofc_tests ${OFC_TEST_SOURCES})
   target_include_directories(ofc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_include_directories(ofc_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})  # Eigen's folder: its warnings are not ours
-  ofc_warnings(ofc_tests)
+  ofc_warnings(ofc_tests -Wno-missing-field-initializers)  # C++20 designated initializers leave the rest at their defaults
   ofc_pch(ofc_tests <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>)
   target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
   target_compile_definitions(ofc_tests PRIVATE

@@ -32,7 +32,11 @@ void attitude(double, const double* y, double* yd, void* user) {
 }
 
 IntegratorOptions options_for(const benchmark::State& state) {
-  return {.method = static_cast<Method>(state.range(0)), .rtol = 1e-8, .atol = 1e-10};
+  IntegratorOptions o;
+  o.method = static_cast<Method>(state.range(0));
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  return o;
 }
 
 // One closed-loop sample: a new (PD-like) torque, reset at the jump, advance 5 ms.

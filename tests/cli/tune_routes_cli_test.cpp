@@ -176,7 +176,9 @@ TEST_F(TuneRoutesCli, SpectralRadiusConstraintIsTheHandBuiltSampledMapsRadius) {
     const double radius = test::hand_spectral_radius(1.4, T);
     const double g = std::stod(e.at("g_spectral_radius"));
     EXPECT_NEAR(g, (radius - 0.99) / 0.99, 2e-5) << "T = " << T;
-    if (std::abs(radius - 0.99) > 2e-5) EXPECT_EQ(e.at("feasible"), e.at("failed") == "0" && radius < 0.99 ? "1" : "0") << "T = " << T;
+    if (std::abs(radius - 0.99) > 2e-5) {  // braces: gtest's EXPECT is an if-else
+      EXPECT_EQ(e.at("feasible"), e.at("failed") == "0" && radius < 0.99 ? "1" : "0") << "T = " << T;
+    }
     (e.at("feasible") == "1" ? feasible : infeasible)++;
   }
   EXPECT_GT(feasible, 0);

@@ -47,7 +47,7 @@ TEST(OutputFeedback, MatchesThePapersRigidBodyForm35And36) {
     Vec u;
     of.derivative(t, y, Vec(), xc, u, xc_dot);
 
-    const Matrix3d R = Q.toRotationMatrix(), Re = Qe.toRotationMatrix();
+    const Matrix3d R = Q.toRotationMatrix();
     const Eigen::Quaterniond Qt_d = Q.conjugate() * Qd, Qt_e = Q.conjugate() * Qe, Qt_de = Qe.conjugate() * Qd;
     const Vector3d eps_d = Qt_d.vec(), eps_e = Qt_e.vec(), eps_de = Qt_de.vec();
     const Vector3d w_e = M.inverse() * (z - lv * eps_e) - le * eps_e;

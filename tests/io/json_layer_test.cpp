@@ -84,7 +84,7 @@ bool exercise(const std::string& text, const std::string& file) {
 std::vector<fs::path> inputs() {
   std::vector<fs::path> out;
   const fs::path src(OFC_SOURCE_DIR);
-  for (const fs::path dir : {src / "configs", src / "configs" / "robots"})
+  for (const fs::path& dir : {src / "configs", src / "configs" / "robots"})
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_regular_file()) out.push_back(e.path());
   for (const auto& e : fs::recursive_directory_iterator(src / "tests" / "io" / "bad_inputs"))

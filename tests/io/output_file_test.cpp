@@ -61,7 +61,7 @@ TEST_F(OutputFile, UnwritableTargetsAreOutputErrorsNamingTheFile) {
   // with the path in the message, before anything is written, and nothing is left behind.
   fs::create_directories(path("taken"));
   test::write_text(path("plain"), "x");
-  for (const std::string target : {path("taken"), path("plain/r.csv"), path("plain/sub/r.csv")}) {
+  for (const std::string& target : {path("taken"), path("plain/r.csv"), path("plain/sub/r.csv")}) {
     SCOPED_TRACE(target);
     EXPECT_THROW(check_writable(target), OutputError);
     try {

@@ -101,7 +101,7 @@ TEST(RunBudget, ContinuousTimeHonoursTheStepBudget) {
 }
 
 TEST(RunBudget, ABadBudgetIsAnInputErrorNamingTheKey) {
-  for (const json bad : {json(0), json(-3), json(2.5), json("many")}) {
+  for (const json& bad : {json(0), json(-3), json(2.5), json("many")}) {
     json j = short_run("cvode");
     j["simulation"]["max_steps"] = bad;
     try {

@@ -151,7 +151,7 @@ TEST_F(NoisePredictionCli, PredictedChatterMatchesALongSeededSimulation) {
   const int u1 = col("u_1");
   ASSERT_LT(u1 + 2, static_cast<int>(names.size()));
   std::vector<double> d2;
-  Eigen::Vector3d prev;
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();  // read only once `have` is set
   bool have = false;
   while (std::getline(in, line)) {
     std::stringstream r(line);

@@ -188,8 +188,9 @@ TEST(Formation, TwoBodiesTogetherAreTwoIndependentLoops) {
       const auto sq = [](double x) { return x * x; };
       EXPECT_NEAR(sq(both.metrics.rms_att), sq(alone[0].metrics.rms_att) + sq(alone[1].metrics.rms_att), 1e-12 * sq(both.metrics.rms_att));
       EXPECT_NEAR(sq(both.metrics.chatter), sq(alone[0].metrics.chatter) + sq(alone[1].metrics.chatter), 1e-10 * sq(both.metrics.chatter));
-      if (translation)
+      if (translation) {  // braces: gtest's EXPECT is an if-else
         EXPECT_NEAR(sq(both.metrics.rms_pos), sq(alone[0].metrics.rms_pos) + sq(alone[1].metrics.rms_pos), 1e-12 * sq(both.metrics.rms_pos));
+      }
     }
   }
 }
