@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The per-run overhead of a sweep: what it costs to make each run's scenario, beside the run.
-# A 392-run grid of the paper's spacecraft (controller.Kp x 49 values, 8 seeds) whose runs last
-# one sample (t_final = T = 5 ms), so that preparing each run dominates; then the same grid with
-# the 3 s runs of the preset. Each binary is timed REPS times (interleaved, one thread), and the
+# A 1960-run grid of the paper's spacecraft (controller.Kp x 49 values, 40 seeds) whose runs last
+# one sample (t_final = T = 5 ms), so that preparing each run dominates; then a 392-run grid (8
+# seeds) with the 3 s runs of the preset. Each binary is timed REPS times (interleaved, one thread), and the
 # median user+sys CPU seconds per run are printed (docs/studies/performance.md, "Sweep overhead").
 #   bash scripts/sweep_overhead.sh OLD_OFC NEW_OFC [REPS]
 set -euo pipefail
@@ -20,7 +20,7 @@ for name, t in (("short", 0.005), ("long", 3.0)):
     s = dict(sc); s["name"] = "overhead_" + name; s["simulation"] = dict(sc["simulation"], t_final=t)
     json.dump(s, open(f"{work}/{name}.json", "w"))
     kp = [400 * 1.05 ** k for k in range(49)]
-    json.dump({"base": f"{name}.json", "grid": {"controller.Kp": kp}, "seeds": list(range(1, 9))},
+    json.dump({"base": f"{name}.json", "grid": {"controller.Kp": kp}, "seeds": list(range(1, 41 if name == "short" else 9))},
               open(f"{work}/sweep_{name}.json", "w"))
 EOF
 cpu() {  # cpu OFC SWEEP: user+sys seconds of one single-threaded sweep
@@ -37,7 +37,9 @@ for kind in short long; do
   done
   o=$(median < "$work/old.$kind")
   n=$(median < "$work/new.$kind")
-  awk -v k="$kind" -v o="$o" -v n="$n" -v r="$reps" 'BEGIN {
-    printf "%s runs (392, median of %d): old %.3f s = %.1f us/run, new %.3f s = %.1f us/run, ratio %.2f\n",
-           k, r, o, o / 392 * 1e6, n, n / 392 * 1e6, (n > 0 ? o / n : 0) }'
+  runs=392
+  [ "$kind" = short ] && runs=1960
+  awk -v k="$kind" -v o="$o" -v n="$n" -v r="$reps" -v m="$runs" 'BEGIN {
+    printf "%s runs (%d, median of %d): old %.3f s = %.1f us/run, new %.3f s = %.1f us/run, ratio %.2f\n",
+           k, m, r, o, o / m * 1e6, n, n / m * 1e6, (n > 0 ? o / n : 0) }'
 done
