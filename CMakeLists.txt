@@ -36,6 +36,12 @@ endif()
 function(ofc_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN} $<$<BOOL:${OFC_WERROR}>:-Werror>)
 endfunction()
+# Tests and benchmarks: the same warnings, shown but not fatal. Their OFC_SOURCE_DIR string
+# literals, whose length is the clone's path, trip gcc 12's known -Warray-bounds false positive
+# in std::string's operator+ (seen on a clone in a longer path than the developer's).
+function(ofc_test_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN})
+endfunction()
 function(ofc_pch target)
   if(OFC_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})
@@ -87,7 +93,7 @@ if(OFC_BUILD_TESTS)
   add_executable(ofc_tests ${OFC_TEST_SOURCES})
   target_include_directories(ofc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_include_directories(ofc_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})  # Eigen's folder: its warnings are not ours
-  ofc_warnings(ofc_tests -Wno-missing-field-initializers)  # C++20 designated initializers leave the rest at their defaults
+  ofc_test_warnings(ofc_tests -Wno-missing-field-initializers)  # C++20 designated initializers leave the rest at their defaults
   ofc_pch(ofc_tests <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>)
   target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES})
   target_compile_definitions(ofc_tests PRIVATE
@@ -99,7 +105,7 @@ if(OFC_BUILD_TESTS)
   file(GLOB OFC_IO_TEST_SOURCES CONFIGURE_DEPENDS tests/io/*_test.cpp)
   add_executable(ofc_io_tests EXCLUDE_FROM_ALL ${OFC_IO_TEST_SOURCES})
   target_include_directories(ofc_io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  ofc_warnings(ofc_io_tests)
+  ofc_test_warnings(ofc_io_tests)
   target_link_libraries(ofc_io_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofc_io_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -109,7 +115,7 @@ if(OFC_BUILD_TESTS)
   # (scripts/test.sh); the whole suite under the sanitizers is scripts/sanitize.sh.
   add_executable(ofc_json_sanitized_tests EXCLUDE_FROM_ALL tests/io/json_layer_test.cpp src/io/json_reader.cpp)
   target_include_directories(ofc_json_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  ofc_warnings(ofc_json_sanitized_tests)
+  ofc_test_warnings(ofc_json_sanitized_tests)
   target_compile_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   target_link_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined)
   target_link_libraries(ofc_json_sanitized_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -144,7 +150,7 @@ if(OFC_BUILD_BENCHMARKS)
     add_executable(ofc_bench ${OFC_BENCH_SOURCES})
     target_compile_definitions(ofc_bench PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_libraries(ofc_bench PRIVATE ofc_core benchmark::benchmark benchmark::benchmark_main)
-    ofc_warnings(ofc_bench)
+    ofc_test_warnings(ofc_bench)
     ofc_pch(ofc_bench <benchmark/benchmark.h> <Eigen/Dense> <nlohmann/json.hpp>)
   endif()
 endif()
