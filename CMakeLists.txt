@@ -36,11 +36,18 @@ endif()
 function(ofc_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN} $<$<BOOL:${OFC_WERROR}>:-Werror>)
 endfunction()
-# Tests and benchmarks: the same warnings, shown but not fatal. Their OFC_SOURCE_DIR string
-# literals, whose length is the clone's path, trip gcc 12's known -Warray-bounds false positive
-# in std::string's operator+ (seen on a clone in a longer path than the developer's).
+# Tests and benchmarks: the same warnings, fatal too under OFC_WERROR, but for two of gcc's.
+# Their OFC_SOURCE_DIR string literals, whose length is the clone's path, trip libstdc++'s
+# false positives in std::string's operator+ (-Warray-bounds "forming offset [32, N] is out of
+# the bounds [0, 32]", -Wstringop-overflow "writing N bytes into a region of size 16": the
+# moved temporary taken for a short string; reported against gcc 12 to 14 by other projects).
+# Where they fire depends on the clone's path and the inlining, so they are off for these
+# targets with gcc; the library and `ofc` keep them.
 function(ofc_test_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN})
+  target_compile_options(${target} PRIVATE -Wall -Wextra ${ARGN} $<$<BOOL:${OFC_WERROR}>:-Werror>)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+  endif()
 endfunction()
 function(ofc_pch target)
   if(OFC_PCH)
@@ -111,6 +118,16 @@ if(OFC_BUILD_TESTS)
     target_compile_options(ofc_tests PRIVATE -O1)
   endif()
   ofc_pch(ofc_tests <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp>)
+  # Unity build of the test files, a few per translation unit: each file instantiates the same
+  # GoogleTest, Eigen and json templates, and compiling them once per batch instead of once per
+  # file cuts the tests' compile time by about 40% (docs/build_and_ci.md). Test files therefore
+  # keep their helpers distinct (shared ones are in tests/support/). Off under ccache, like the
+  # precompiled headers: an edited test file then recompiles alone.
+  set(OFC_UNITY_BATCH 6 CACHE STRING "Test files per unity translation unit")
+  option(OFC_UNITY_TESTS "Compile the test files in batches (CMake UNITY_BUILD)" ${OFC_PCH_DEFAULT})
+  if(OFC_UNITY_TESTS)
+    set_target_properties(ofc_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${OFC_UNITY_BATCH})
+  endif()
   target_link_libraries(ofc_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main ${orocos_kdl_LIBRARIES} ${KDL_PARSER_LIBRARY})
   target_compile_definitions(ofc_tests PRIVATE
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "io/sweep_csv.hpp"
+#include "support/csv_rows.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 
@@ -21,25 +22,6 @@ namespace ofc::cli {
 namespace {
 
 using nlohmann::json;
-
-/// A CSV line's fields (quoted fields as the writers quote them).
-std::vector<std::string> split(const std::string& line) { return io::split_csv_line(line); }
-
-/// Rows of a CSV with a header, as column -> text.
-std::vector<std::map<std::string, std::string>> read_csv(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  const auto cols = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    std::map<std::string, std::string> r;
-    for (std::size_t k = 0; k < cols.size() && k < f.size(); ++k) r[cols[k]] = f[k];
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 class MarginsLimitsCli : public test::CliTest {
  protected:
@@ -52,7 +34,7 @@ class MarginsLimitsCli : public test::CliTest {
   /// the arm, else the u_ columns (the scenarios here log every control sample, so this is the
   /// metric max_command).
   double max_command(const std::string& name) {
-    const auto rows = read_csv(test::read_text(path(name + ".csv")));
+    const auto rows = test::read_csv_rows(test::read_text(path(name + ".csv")));
     const std::string prefix = rows.at(0).count("tau_1") ? "tau_" : "u_";
     double m = 0;
     for (const auto& r : rows)
@@ -118,7 +100,7 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
   const auto meets = [&](const Run& x) {
     return x.ok && x.rms_att <= factor * nominal.rms_att && (!x.has_pos || x.rms_pos <= factor * nominal.rms_pos);
   };
-  const auto table = read_csv(test::read_text(path("m.csv")));
+  const auto table = test::read_csv_rows(test::read_text(path("m.csv")));
   ASSERT_EQ(table.size(), 7u);  // model_scale down and up, noise_power, bits, period, delay, limit
   int bound_hits = 0;
   for (const auto& row : table) {
@@ -165,7 +147,7 @@ TEST_F(MarginsLimitsCli, ArmLimitsOfNoiseBitsPeriodAndFrictionHoldInSeparateRuns
     return x.ok && x.rms_att <= factor * nominal.rms_att && x.rms_pos <= factor * nominal.rms_pos;
   };
   int checked = 0, hits = 0;
-  for (const auto& row : read_csv(test::read_text(path("m.csv")))) {
+  for (const auto& row : test::read_csv_rows(test::read_text(path("m.csv")))) {
     const std::string stress = row.at("stress"), dir = row.at("direction");
     if (stress == "model_scale") continue;
     SCOPED_TRACE(stress + "/" + dir + ": limit " + row.at("limit") + ", " + row.at("reason"));
@@ -206,7 +188,7 @@ TEST_F(MarginsLimitsCli, RmsFactorIsTheBoundOfEveryCurvePointAndTFinalOverridesT
   // within 1.3 x the nominal's, the nominal from a separate simulate of the 1.5 s scenario.
   const Run nominal = simulate(shorter, "nominal");
   int met = 0, missed = 0;
-  for (const auto& p : read_csv(test::read_text(path("a_curves.csv")))) {
+  for (const auto& p : test::read_csv_rows(test::read_text(path("a_curves.csv")))) {
     const bool want = p.at("status") == "ok" && std::stod(p.at("rms_att")) <= 1.3 * nominal.rms_att;
     EXPECT_EQ(p.at("meets_bound"), want ? "1" : "0") << p.at("stress") << " at " << p.at("value") << ": rms_att " << p.at("rms_att");
     (want ? met : missed)++;

@@ -17,12 +17,6 @@ using nlohmann::json;
 using ProgressCli = test::CliTest;
 
 /// The paper's spacecraft with a short run: a few milliseconds per simulation.
-json short_spacecraft() {
-  auto j = test::spacecraft_scenario();
-  j["simulation"]["t_final"] = 2.5;
-  return j;
-}
-
 /// The output's lines that start with `prefix`.
 std::vector<std::string> lines_starting(const std::string& text, const std::string& prefix) {
   std::vector<std::string> out;
@@ -33,7 +27,7 @@ std::vector<std::string> lines_starting(const std::string& text, const std::stri
 }
 
 TEST_F(ProgressCli, RegionCountsEveryDirectionOfBothPhasesAndOnlyWithProgress) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string args = "region " + s + " --directions 3 --resolution 0.2 --slice-directions 4 -q --csv " + path("r.csv") +
                            " --json " + path("r.json") + " --slice-csv " + path("s.csv");
   const auto quiet = test::run_ofc(args);
@@ -62,7 +56,7 @@ TEST_F(ProgressCli, RegionCountsEveryDirectionOfBothPhasesAndOnlyWithProgress) {
 }
 
 TEST_F(ProgressCli, MarginsCountsTheStepsTheCurvesFileHolds) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const auto p = test::run_ofc("margins " + s + " --seeds 2 --resolution 0.2 --max-factor 4 --progress --csv " + path("m.csv") +
                                " --json " + path("m.json"));
   ASSERT_EQ(p.status, 0) << p.output;

@@ -19,14 +19,8 @@ using nlohmann::json;
 using RegionCli = test::CliTest;
 
 /// The paper's spacecraft with a short run: a few milliseconds per simulation.
-json short_spacecraft() {
-  auto j = test::spacecraft_scenario();
-  j["simulation"]["t_final"] = 2.5;
-  return j;
-}
-
 TEST_F(RegionCli, WritesCsvJsonAndSliceAndIsTheSameForAnyJobs) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string common = "region " + s + " --directions 3 --resolution 0.2 --slice-directions 4 -q";
   const auto one = test::run_ofc(common + " --jobs 1 --csv " + path("r1.csv") + " --json " + path("r1.json") +
                                  " --slice-csv " + path("s1.csv"));
@@ -78,7 +72,7 @@ TEST_F(RegionCli, SliceRadiusConvergesInASeparateSimulateAndTheNextScaleDoesNot)
   // (initial.velocity, controller.initial_velocity_estimate). So `ofc simulate` runs the same
   // initial state independently of `region`'s own map: it must converge at the radius and not
   // at radius x (1 + resolution).
-  const json base = short_spacecraft();
+  const json base = test::spacecraft_scenario(2.5);
   const auto r = test::run_ofc("region " + write_scenario(base) + " --directions 1 --slice 1,4 --slice-directions 4 " +
                                "--max-scale 1000 --resolution 0.1 -q --csv " + path("r.csv") + " --json " + path("r.json") +
                                " --slice-csv " + path("s.csv"));
@@ -110,7 +104,7 @@ TEST_F(RegionCli, SliceRadiusConvergesInASeparateSimulateAndTheNextScaleDoesNot)
 }
 
 TEST_F(RegionCli, BadInputIsExitTwoAndNothingIsWritten) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string out = " --csv " + path("r.csv") + " --json " + path("r.json") + " --slice-csv " + path("s.csv");
   for (const char* slice : {"1", "0,2", "1,13", "3,3", "a,b", "1,2,3"}) {
     const auto r = test::run_ofc("region " + s + " --directions 1 --slice " + slice + out);
@@ -121,7 +115,7 @@ TEST_F(RegionCli, BadInputIsExitTwoAndNothingIsWritten) {
   EXPECT_EQ(test::run_ofc("region " + s + " --directions 0" + out).status, 2);
   EXPECT_EQ(test::run_ofc("region " + s + " --tolerance -1" + out).status, 2);
   EXPECT_EQ(test::run_ofc("region " + path("missing.json") + out).status, 2);
-  auto passivity = short_spacecraft();
+  auto passivity = test::spacecraft_scenario(2.5);
   passivity["controller"] = {{"type", "passivity"}, {"Kp", 1600}, {"Kv", 35}, {"Lambda_d", 0.01}, {"velocity", "true"}};
   const auto p = test::run_ofc("region " + write_scenario(passivity, "p.json") + " --directions 1" + out);
   EXPECT_EQ(p.status, 2) << p.output;
@@ -132,7 +126,7 @@ TEST_F(RegionCli, BadInputIsExitTwoAndNothingIsWritten) {
 
 TEST_F(RegionCli, NothingConvergingAtTheSmallestScaleIsExitOne) {
   // A tolerance far below what the noisy 12-bit sensor leaves at t_final: no scale converges.
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const auto r = test::run_ofc("region " + s + " --directions 2 --tolerance 1e-9 --slice-directions 0 --csv " + path("r.csv") +
                                " --json " + path("r.json"));
   EXPECT_EQ(r.status, 1) << r.output;
@@ -141,7 +135,7 @@ TEST_F(RegionCli, NothingConvergingAtTheSmallestScaleIsExitOne) {
 }
 
 TEST_F(RegionCli, MarginsWritesTheTableCurvesAndJsonTheSameForAnyJobs) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string common = "margins " + s + " --seeds 2 --resolution 0.2 --max-factor 4";
   const auto one = test::run_ofc(common + " --jobs 1 --csv " + path("m1.csv") + " --json " + path("m1.json"));
   ASSERT_EQ(one.status, 0) << one.output;
@@ -168,13 +162,13 @@ TEST_F(RegionCli, MarginsWritesTheTableCurvesAndJsonTheSameForAnyJobs) {
 }
 
 TEST_F(RegionCli, MarginsBadInputIsTwoAndAFailingNominalRunIsOne) {
-  const std::string s = write_scenario(short_spacecraft());
+  const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string out = " --csv " + path("m.csv") + " --json " + path("m.json");
   EXPECT_EQ(test::run_ofc("margins " + s + " --rms-factor -2" + out).status, 2);
   EXPECT_EQ(test::run_ofc("margins " + s + " --seeds 0" + out).status, 2);
   EXPECT_EQ(test::run_ofc("margins " + path("missing.json") + out).status, 2);
   // Gains far beyond what 5 ms sampling supports (simulate_cli_test): the nominal run diverges.
-  auto j = short_spacecraft();
+  auto j = test::spacecraft_scenario(2.5);
   j["controller"]["Kv"] = 10000;
   j["controller"]["Kp"] = 1e6;
   j["simulation"]["t_final"] = 30.0;

@@ -19,9 +19,6 @@ namespace {
 
 using nlohmann::json;
 
-/// A CSV line's fields (quoted fields as the writers quote them).
-std::vector<std::string> split(const std::string& line) { return io::split_csv_line(line); }
-
 /// Rows of the per-direction CSV: radius, capped, reason, and the direction.
 struct Radius {
   double radius;
@@ -35,7 +32,7 @@ std::vector<Radius> read_radii(const std::string& text) {
   std::getline(in, line);
   std::vector<Radius> out;
   while (std::getline(in, line)) {
-    const auto f = split(line);
+    const auto f = io::split_csv_line(line);
     Radius r{std::stod(f[1]), f[2] == "1", f[3], {}};
     for (std::size_t k = 4; k < f.size(); ++k) r.d.push_back(std::stod(f[k]));
     out.push_back(r);

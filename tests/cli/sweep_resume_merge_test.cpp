@@ -26,9 +26,6 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-/// A CSV line's fields (quoted fields as the writers quote them).
-std::vector<std::string> split(const std::string& line) { return io::split_csv_line(line); }
-
 std::string join(const std::vector<std::string>& f) {
   std::string s;
   for (std::size_t k = 0; k < f.size(); ++k) s += (k ? "," : "") + f[k];
@@ -53,16 +50,16 @@ TEST_F(SweepJournalCli, ResumeKeepsTheCompleteRowsAndRecomputesOnlyTheCutOne) {
   ASSERT_EQ(test::run_ofc("sweep " + sweep + " -q --jobs 1 --csv " + path("full.csv")).status, 0);
   const std::vector<std::string> full = lines_of(test::read_text(path("full.csv")));
   ASSERT_EQ(full.size(), 2u + 6u);  // first line, header, 6 rows
-  const std::vector<std::string> cols = split(full[1]);
+  const std::vector<std::string> cols = io::split_csv_line(full[1]);
   const auto rms = std::find(cols.begin(), cols.end(), "rms_att") - cols.begin();
   ASSERT_LT(rms, static_cast<long>(cols.size()));
 
   // The partial file of a sweep killed while writing its 5th row (index 4): rows 0-3 complete,
   // row 1 doctored to a valid but different rms_att (a recomputation would restore the true
   // one), row 4 cut in the middle of a number.
-  std::vector<std::string> doctored = split(full[2 + 1]);
+  std::vector<std::string> doctored = io::split_csv_line(full[2 + 1]);
   doctored[rms] = "123.5";
-  ASSERT_NE(split(full[2 + 1])[rms], "123.5");
+  ASSERT_NE(io::split_csv_line(full[2 + 1])[rms], "123.5");
   std::string partial = full[0] + "\n" + full[1] + "\n" + full[2] + "\n" + join(doctored) + "\n" + full[4] + "\n" + full[5] + "\n";
   partial += full[6].substr(0, full[6].size() / 2);  // no newline: cut by the kill
   test::write_text(path("k.csv.partial"), partial);
@@ -88,8 +85,8 @@ TEST_F(SweepJournalCli, ResumeOfACompleteFileRunsNothing) {
   // Doctor a row of the finished file: --resume must leave it, not run the sweep again.
   std::string text = test::read_text(path("full.csv"));
   std::vector<std::string> l = lines_of(text);
-  std::vector<std::string> f = split(l[2]);
-  f[split(l[1]).size() - 2] = "0.5";  // rho_max, a valid number
+  std::vector<std::string> f = io::split_csv_line(l[2]);
+  f[io::split_csv_line(l[1]).size() - 2] = "0.5";  // rho_max, a valid number
   l[2] = join(f);
   text.clear();
   for (const auto& x : l) text += x + "\n";

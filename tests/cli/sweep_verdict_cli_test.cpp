@@ -24,9 +24,6 @@ using test::Gains;
 using test::Verdict;
 using test::by_hand;
 
-/// A CSV line's fields (quoted fields as the writers quote them).
-std::vector<std::string> split(const std::string& line) { return io::split_csv_line(line); }
-
 using SweepVerdictCli = test::CliTest;
 
 TEST_F(SweepVerdictCli, RhoMaxAndBindingAreTheoremOnesVerdictComputedByHand) {
@@ -62,14 +59,14 @@ TEST_F(SweepVerdictCli, RhoMaxAndBindingAreTheoremOnesVerdictComputedByHand) {
   std::string line;
   std::getline(in, line);  // provenance
   std::getline(in, line);
-  const auto cols = split(line);
+  const auto cols = io::split_csv_line(line);
   const auto at = [&](const char* name) { return std::find(cols.begin(), cols.end(), name) - cols.begin(); };
   const auto rho_col = at("rho_max"), binding_col = at("binding");
   ASSERT_LT(binding_col, static_cast<long>(cols.size()));
   std::array<int, 4> seen{};
   for (std::size_t k = 0; k < sets.size(); ++k) {
     ASSERT_TRUE(std::getline(in, line));
-    const auto f = split(line);
+    const auto f = io::split_csv_line(line);
     const Verdict want = by_hand(sets[k], M_M, C_M, v_dM);
     SCOPED_TRACE("gain set " + std::to_string(k) + ": " + line);
     EXPECT_EQ(f[binding_col], "(B1" + std::to_string(want.binding + 1) + ")");
@@ -98,7 +95,7 @@ TEST_F(SweepVerdictCli, CheckColumnIsTheSpectralRadiusOfOfcCheck) {
   std::string line;
   std::getline(in, line);
   std::getline(in, line);
-  ASSERT_EQ(split(line).back(), "spectral_radius") << line;
+  ASSERT_EQ(io::split_csv_line(line).back(), "spectral_radius") << line;
   for (const double kv : {35.0, 70.0}) {
     ASSERT_TRUE(std::getline(in, line));
     json sc = base;
@@ -108,7 +105,7 @@ TEST_F(SweepVerdictCli, CheckColumnIsTheSpectralRadiusOfOfcCheck) {
     ASSERT_NE(chk.status, 2) << chk.output;
     const double want = read_json(name + ".out.json")["linearisation"]["sampled"]["spectral_radius"];
     // The same linearisation of the same scenario: the same double, printed to round trip.
-    EXPECT_EQ(std::stod(split(line).back()), want) << line;
+    EXPECT_EQ(std::stod(io::split_csv_line(line).back()), want) << line;
     EXPECT_GT(want, 0.0);
     EXPECT_LT(want, 1.0);  // both gain sets are locally stable at T = 5 ms (README, sampled spectral radius)
   }
@@ -128,14 +125,14 @@ TEST_F(SweepVerdictCli, PredictColumnsAreTheNoisePredictionOfOfcCheck) {
   std::string line;
   std::getline(in, line);
   std::getline(in, line);
-  const auto cols = split(line);
+  const auto cols = io::split_csv_line(line);
   ASSERT_GE(cols.size(), 4u);
   const std::vector<std::string> want_cols{"predicted_chatter", "predicted_rms_pos", "predicted_rms_att", "predicted_rms_est"};
   EXPECT_EQ(std::vector<std::string>(cols.end() - 4, cols.end()), want_cols) << line;
   EXPECT_EQ(std::find(cols.begin(), cols.end(), "spectral_radius"), cols.end());  // --check not given
   for (const double lv : {120.0, 240.0}) {
     ASSERT_TRUE(std::getline(in, line));
-    const auto f = split(line);
+    const auto f = io::split_csv_line(line);
     json sc = base;
     sc["controller"]["Lv"] = lv;
     const std::string name = "lv" + std::to_string(static_cast<int>(lv));

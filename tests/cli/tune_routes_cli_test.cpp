@@ -21,6 +21,7 @@
 
 #include "io/sweep_csv.hpp"
 #include "support/hand_axis_model.hpp"
+#include "support/csv_rows.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "support/theorem_one.hpp"
@@ -30,26 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-/// A CSV line's fields (quoted fields as the writers quote them).
-std::vector<std::string> split(const std::string& line) { return io::split_csv_line(line); }
-
-/// Rows of a CSV (after `skip` leading lines) as column -> text.
-std::vector<std::map<std::string, std::string>> read_csv(const std::string& text, int skip) {
-  std::istringstream in(text);
-  std::string line;
-  for (int k = 0; k < skip; ++k) std::getline(in, line);
-  std::getline(in, line);
-  const auto cols = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    std::map<std::string, std::string> r;
-    for (std::size_t k = 0; k < cols.size() && k < f.size(); ++k) r[cols[k]] = f[k];
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 constexpr double kKpStar = 1440.0;  // 2400 sqrt(1 - 0.8^2)
 
@@ -91,7 +72,7 @@ TEST_F(TuneRoutesCli, EveryConstraintRouteEndsFeasibleNearTheKnownOptimum) {
   write_scenario(base(), "base.json");
   test::write_text(path("sw.json"), R"({"base": "base.json", "grid": {"controller.Kp": [1000, 1300, 1440, 1600, 2000]}})");
   ASSERT_EQ(test::run_ofc("sweep " + path("sw.json") + " -q --jobs 2 --csv " + path("sw.csv")).status, 0);
-  const auto rows = read_csv(test::read_text(path("sw.csv")), 1);
+  const auto rows = test::read_csv_rows(test::read_text(path("sw.csv")), 1);
   ASSERT_EQ(rows.size(), 5u);
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_LT(std::stod(rows[k].at("rms_att")), std::stod(rows[k - 1].at("rms_att")));
   // (2) (B13) is the only inequality that binds at 0.8 near Kp*: the closed form, bounds from check.
@@ -134,7 +115,7 @@ TEST_F(TuneRoutesCli, EveryConstraintRouteEndsFeasibleNearTheKnownOptimum) {
   }
   // The polish: the global stage has two thirds of the budget (19 after the start point), the
   // local one the rest, and its stop reason is reported.
-  const auto polish = read_csv(test::read_text(path("polish_ev.csv")), 1);
+  const auto polish = test::read_csv_rows(test::read_text(path("polish_ev.csv")), 1);
   EXPECT_GT(polish.size(), 20u);
   EXPECT_LE(polish.size(), 30u);
 }
@@ -145,7 +126,7 @@ TEST_F(TuneRoutesCli, NoFeasiblePointIsExitOneAndNoTunedFile) {
   EXPECT_EQ(t.run.status, 1) << t.run.output;
   EXPECT_NE(t.run.output.find("no feasible point found"), std::string::npos) << t.run.output;
   EXPECT_FALSE(fs::exists(path("none_out.json")));
-  const auto ev = read_csv(test::read_text(path("none_ev.csv")), 1);
+  const auto ev = test::read_csv_rows(test::read_text(path("none_ev.csv")), 1);
   ASSERT_FALSE(ev.empty());
   for (const auto& e : ev) EXPECT_EQ(e.at("feasible"), "0");
 }
@@ -164,7 +145,7 @@ TEST_F(TuneRoutesCli, SpectralRadiusConstraintIsTheHandBuiltSampledMapsRadius) {
     "constraints": {"spectral_radius": 0.99}})");
   const auto r = test::run_ofc("tune " + path("t.json") + " -q --jobs 1 --out " + path("o.json") + " --evaluations " + path("ev.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto ev = read_csv(test::read_text(path("ev.csv")), 1);
+  const auto ev = test::read_csv_rows(test::read_text(path("ev.csv")), 1);
   ASSERT_GE(ev.size(), 3u);
   int feasible = 0, infeasible = 0;
   for (const auto& e : ev) {
@@ -193,7 +174,7 @@ TEST_F(TuneRoutesCli, MaxSecondsStopsASearchWhoseEvaluationBudgetIsFarAway) {
   // 1 s of search plus start-up and the final held-out evaluation (two 1 s runs): well under 20 s
   // even on a loaded machine, against about 100000 x 2 ms = 200 s for the evaluation budget.
   EXPECT_LT(wall, 20.0);
-  EXPECT_LT(read_csv(test::read_text(path("time_ev.csv")), 1).size(), 100000u);
+  EXPECT_LT(test::read_csv_rows(test::read_text(path("time_ev.csv")), 1).size(), 100000u);
 }
 
 class TuneSeedsCli : public TuneRoutesCli {
@@ -211,7 +192,7 @@ class TuneSeedsCli : public TuneRoutesCli {
     test::write_text(path("seeds.json"), json({{"base", "noisy.json"}, {"grid", {{"controller.Kp", {1600}}}}, {"seeds", seeds}}).dump());
     EXPECT_EQ(test::run_ofc("sweep " + path("seeds.json") + " -q --jobs 2 --csv " + path("seeds.csv")).status, 0);
     std::vector<double> out;
-    for (const auto& r : read_csv(test::read_text(path("seeds.csv")), 1)) out.push_back(std::stod(r.at(metric)));
+    for (const auto& r : test::read_csv_rows(test::read_text(path("seeds.csv")), 1)) out.push_back(std::stod(r.at(metric)));
     return out;
   }
 };
@@ -233,7 +214,7 @@ TEST_F(TuneSeedsCli, AggregateMaxAndP95AreTheOrderStatisticsOfTheSeedsRuns) {
     test::write_text(path("agg.json"), t.dump());
     const auto r = test::run_ofc("tune " + path("agg.json") + " -q --jobs 2 --out " + path("agg_out.json") + " --evaluations " + path("agg.csv"));
     ASSERT_EQ(r.status, 0) << r.output;
-    const auto ev = read_csv(test::read_text(path("agg.csv")), 1);
+    const auto ev = test::read_csv_rows(test::read_text(path("agg.csv")), 1);
     ASSERT_EQ(ev.size(), 1u);  // the start point, the base's Kp = 1600
     EXPECT_EQ(std::stod(ev[0].at("controller.Kp")), 1600.0);
     EXPECT_EQ(std::stod(ev[0].at("J")), want);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "support/run_ofc.hpp"
+#include "support/source_tree.hpp"
 
 namespace {
 
@@ -17,13 +18,12 @@ using ofc::test::read_text;
 using ofc::test::run_ofc;
 using ofc::test::write_text;
 
-std::string source(const std::string& rel) { return std::string(OFC_SOURCE_DIR) + "/" + rel; }
 
 class UrdfCli : public ofc::test::CliTest {
  protected:
   /// The joint-space scenario of the Panda preset with `model` as its robot, t_final short.
   json joint_scenario(const std::string& model) {
-    json j = json::parse(read_text(source("configs/panda_joint_output_feedback.json")));
+    json j = json::parse(read_text(ofc::test::source_file("configs/panda_joint_output_feedback.json")));
     j["system"]["model"] = model;
     j["simulation"]["t_final"] = 0.01;
     return j;
@@ -62,20 +62,20 @@ TEST_F(UrdfCli, BadUrdfEndsWithStatusTwoNamingFileLineAndElement) {
 }
 
 TEST_F(UrdfCli, OperationalSpaceNeedsSixJointsAndJointKeysNeedTheRightSize) {
-  json j = joint_scenario(source("configs/robots/panda.urdf"));
+  json j = joint_scenario(ofc::test::source_file("configs/robots/panda.urdf"));
   j["system"].erase("space");
   auto p = simulate(j);
   EXPECT_EQ(p.status, 2) << p.output;
   EXPECT_NE(p.output.find("system.space"), std::string::npos) << p.output;
   EXPECT_NE(p.output.find("7 joints"), std::string::npos) << p.output;
 
-  j = joint_scenario(source("configs/robots/panda.urdf"));
+  j = joint_scenario(ofc::test::source_file("configs/robots/panda.urdf"));
   j["trajectory"]["joints"]["goal"] = {0.0, 0.1};
   p = simulate(j);
   EXPECT_EQ(p.status, 2) << p.output;
   EXPECT_NE(p.output.find("trajectory.joints.goal: expected 7 numbers"), std::string::npos) << p.output;
 
-  j = joint_scenario(source("configs/robots/panda.urdf"));
+  j = joint_scenario(ofc::test::source_file("configs/robots/panda.urdf"));
   j["trajectory"]["joints"]["goal"] = {0.0, 0.0, 0.0, 0.5, 0.0, 1.0, 0.0};  // q4 = 0.5 beyond its upper limit -0.0698
   p = simulate(j);
   EXPECT_EQ(p.status, 2) << p.output;
@@ -84,10 +84,10 @@ TEST_F(UrdfCli, OperationalSpaceNeedsSixJointsAndJointKeysNeedTheRightSize) {
 
 TEST_F(UrdfCli, IgnoredTagsArePrintedAndTheRunGoesOn) {
   const std::string f = path("arm.urdf");
-  std::string text = read_text(source("configs/robots/panda.urdf"));
+  std::string text = read_text(ofc::test::source_file("configs/robots/panda.urdf"));
   text.replace(text.rfind("</robot>"), 8, "<transmission name=\"t\"><type>x</type></transmission>\n</robot>");
   write_text(f, text);
-  write_text(path("arm.robot.json"), read_text(source("configs/robots/panda.robot.json")));
+  write_text(path("arm.robot.json"), read_text(ofc::test::source_file("configs/robots/panda.robot.json")));
   json j = joint_scenario(f);
   const std::string s = write_scenario(j);
   const auto p = run_ofc("simulate '" + s + "' --csv '" + path("out.csv") + "' --metrics '" + path("m.json") + "'");

@@ -11,6 +11,8 @@
 #include "io/urdf_file.hpp"
 #include "systems/chain_dynamics.hpp"
 #include "systems/robot_dynamics.hpp"
+#include "support/source_tree.hpp"
+#include "support/max_abs.hpp"
 
 namespace ofc {
 namespace {
@@ -19,8 +21,6 @@ using systems::ChainDynamics;
 using systems::ChainTerms;
 using systems::JointVec;
 
-std::string source(const std::string& rel) { return std::string(OFC_SOURCE_DIR) + "/" + rel; }
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 /// The DH implementation (systems/robot_dynamics, tested against KDL built from DH rows in
 /// robot_dynamics_test) against a chain, at 50 random poses: FK, J, M_q with rotors, g_q,
@@ -44,22 +44,22 @@ void expect_same_arm(const systems::RobotDynamics& dh, const ChainDynamics& chai
     ChainTerms t;
     chain.evaluate(JointVec(q), t);
     EXPECT_LE((t.p_ee - d.kin.p()).norm(), 1e-12) << what << " pose " << k;
-    EXPECT_LE(max_abs(t.R_ee - d.kin.R_ee()), 1e-12) << what << " pose " << k;
-    EXPECT_LE(max_abs(Eigen::MatrixXd(t.J) - d.kin.J), 1e-12 * max_abs(d.kin.J)) << what << " pose " << k;
-    EXPECT_LE(max_abs(Eigen::MatrixXd(t.M_q) - d.M_q), 1e-12 * max_abs(d.M_q)) << what << " pose " << k;
-    EXPECT_LE(max_abs(Eigen::VectorXd(t.g_q) - d.g_q), 1e-12 * max_abs(d.g_q)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(t.R_ee - d.kin.R_ee()), 1e-12) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J) - d.kin.J), 1e-12 * test::max_abs(d.kin.J)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - d.M_q), 1e-12 * test::max_abs(d.M_q)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - d.g_q), 1e-12 * test::max_abs(d.g_q)) << what << " pose " << k;
     const Matrix6d C = systems::RobotDynamics::C_q(d, a);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(ChainDynamics::C_q(t, JointVec(a))) - C), 1e-12 * max_abs(C)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::C_q(t, JointVec(a))) - C), 1e-12 * test::max_abs(C)) << what << " pose " << k;
     const Vector6d cqd = dh.C_q_qdot(d, qd);
-    EXPECT_LE(max_abs(Eigen::VectorXd(chain.C_q_qdot(t, JointVec(qd))) - cqd), 1e-12 * max_abs(cqd)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(chain.C_q_qdot(t, JointVec(qd))) - cqd), 1e-12 * test::max_abs(cqd)) << what << " pose " << k;
     const Matrix6d Jd = systems::RobotDynamics::Jdot(d, qd);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, JointVec(qd))) - Jd), 1e-12 * max_abs(Jd)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, JointVec(qd))) - Jd), 1e-12 * test::max_abs(Jd)) << what << " pose " << k;
   }
 }
 
 TEST(UrdfFile, ComauUrdfIsTheDhFilesArm) {
-  const systems::RobotModel model = io::load_robot_model(source("configs/robots/comau_smart3s_proxy.json"));
-  const io::UrdfRobot urdf = io::load_urdf(source("configs/robots/comau_smart3s_proxy.urdf"));
+  const systems::RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
+  const io::UrdfRobot urdf = io::load_urdf(test::source_file("configs/robots/comau_smart3s_proxy.urdf"));
   const systems::RobotDynamics dh(model);
   expect_same_arm(dh, ChainDynamics(urdf.chain), "URDF");
   // The rest of the model: limits, friction (URDF <dynamics> + the side file), rotors, rest pose,
@@ -80,7 +80,7 @@ TEST(UrdfFile, ComauUrdfIsTheDhFilesArm) {
 }
 
 TEST(UrdfFile, JointListFromDhRowsIsTheSameArm) {
-  const systems::RobotModel model = io::load_robot_model(source("configs/robots/comau_smart3s_proxy.json"));
+  const systems::RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
   expect_same_arm(systems::RobotDynamics(model), ChainDynamics(systems::chain_from_dh(model)), "chain_from_dh");
 }
 

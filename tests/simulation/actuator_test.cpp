@@ -11,6 +11,7 @@
 #include "scenario/assembly.hpp"
 #include "scenario/knob.hpp"
 #include "support/scenarios.hpp"
+#include "support/run_columns.hpp"
 
 namespace {
 
@@ -40,12 +41,6 @@ json free_axis(const json& actuator) {
 
 ofc::simulation::RunResult simulate(const json& j) { return ofc::scenario::simulate(ofc::test::scenario_from(j)); }
 
-std::size_t column(const ofc::simulation::RunResult& r, const std::string& name) {
-  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
-  EXPECT_NE(it, r.columns.end()) << name;
-  return static_cast<std::size_t>(it - r.columns.begin());
-}
-
 double at(const ofc::simulation::RunResult& r, std::size_t row, std::size_t col) { return r.data[row * r.columns.size() + col]; }
 
 // The integrator restarts at every sample (the command may jump there); each restart costs a local
@@ -58,7 +53,7 @@ TEST(Actuator, SaturatedCommandMovesTheFreeMassAsAConstantForce) {
   const double L = 0.5;
   const auto r = simulate(free_axis({{"limit", L}}));
   ASSERT_TRUE(r.ok()) << r.status;
-  const std::size_t ed = column(r, "ed_1"), ua = column(r, "ua_1"), t = column(r, "t");
+  const std::size_t ed = ofc::test::column(r, "ed_1"), ua = ofc::test::column(r, "ua_1"), t = ofc::test::column(r, "t");
   ASSERT_EQ(r.row_count(), 101u);
   for (std::size_t k = 0; k < r.row_count(); ++k) {
     const double tk = at(r, k, t);
@@ -78,7 +73,7 @@ TEST(Actuator, DelayBeyondOneSampleStartsTheForceAtTheDelay) {
   const double L = 0.5, d = 2.5 * kT;
   const auto r = simulate(free_axis({{"limit", L}, {"delay", d}}));
   ASSERT_TRUE(r.ok()) << r.status;
-  const std::size_t ed = column(r, "ed_1"), ua = column(r, "ua_1"), t = column(r, "t");
+  const std::size_t ed = ofc::test::column(r, "ed_1"), ua = ofc::test::column(r, "ua_1"), t = ofc::test::column(r, "t");
   for (std::size_t k = 0; k < r.row_count(); ++k) {
     const double tk = at(r, k, t), s = std::max(0.0, tk - d);
     EXPECT_NEAR(std::abs(at(r, k, ed)), kOffset - L * s * s / (2 * kMass), kPosTol) << "t = " << tk;
@@ -93,7 +88,7 @@ TEST(Actuator, RateLimitRampsTheForceAndTheMassFollowsTheRamp) {
   const double L = 0.5, rate = 5.0;  // r T = 0.05: the limit is reached at k = 9
   const auto r = simulate(free_axis({{"limit", L}, {"rate_limit", rate}}));
   ASSERT_TRUE(r.ok()) << r.status;
-  const std::size_t ed = column(r, "ed_1"), ua = column(r, "ua_1");
+  const std::size_t ed = ofc::test::column(r, "ed_1"), ua = ofc::test::column(r, "ua_1");
   double x = 0.0, v = 0.0;  // displacement towards the target
   for (std::size_t k = 0; k < r.row_count(); ++k) {
     const double a = std::min(static_cast<double>(k + 1) * rate * kT, L);
@@ -152,13 +147,13 @@ TEST(Actuator, DelayOfOneSampleEqualsTheControllerOutputShiftedByOneSample) {
   // different evaluation order and would catch a delay off by one sample (errors differ by 1e-4).
   for (int jcol = 1; jcol <= 3; ++jcol) {
     const std::string name = "ed_" + std::to_string(jcol);
-    const std::size_t a = column(delayed, name), b = column(shifted, name);
+    const std::size_t a = ofc::test::column(delayed, name), b = ofc::test::column(shifted, name);
     for (std::size_t k = 0; k < delayed.row_count(); ++k)
       ASSERT_NEAR(at(delayed, k, a), at(shifted, k, b), 1e-12) << name << " row " << k;
   }
   // The applied command of the delayed run is the shifted run's command column.
   for (int jcol = 1; jcol <= 3; ++jcol) {
-    const std::size_t a = column(delayed, "ua_" + std::to_string(jcol)), b = column(shifted, "u_" + std::to_string(jcol));
+    const std::size_t a = ofc::test::column(delayed, "ua_" + std::to_string(jcol)), b = ofc::test::column(shifted, "u_" + std::to_string(jcol));
     for (std::size_t k = 0; k < delayed.row_count(); ++k) ASSERT_EQ(at(delayed, k, a), at(shifted, k, b)) << "row " << k;
   }
   // `chatter` stays the commanded one; chatter_applied is taken over the applied sequence

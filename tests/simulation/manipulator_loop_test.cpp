@@ -12,7 +12,7 @@ namespace {
 
 using namespace scenario;
 
-nlohmann::json arm_scenario() {
+nlohmann::json continuous_arm_scenario() {
   auto j = nlohmann::json::parse(R"({
     "name": "arm_continuous",
     "system": { "type": "manipulator", "friction": "none" },
@@ -35,7 +35,7 @@ TEST(ManipulatorLoop, ContinuousTimeExactModelConvergesWithVDecreasing) {
   // The initial position error is 1 cm along each axis (the file's p0 has 4 digits). V (B1) must not increase at any
   // logged instant (beyond round-off, 1e-9 relative), and the errors must fall by three orders
   // of magnitude in 3 s (they fall by ~6e3: fast transient, then the slow mode of the attitude).
-  const RunResult r = simulate(io::parse_scenario(arm_scenario(), "/tmp/ofc_test/arm.json"));
+  const RunResult r = simulate(io::parse_scenario(continuous_arm_scenario(), "/tmp/ofc_test/arm.json"));
   ASSERT_TRUE(r.ok()) << r.status;
   const std::size_t w = r.columns.size(), rows = r.row_count();
   const auto col = [&](const char* c) { return std::size_t(std::find(r.columns.begin(), r.columns.end(), c) - r.columns.begin()); };
@@ -56,7 +56,7 @@ TEST(ManipulatorLoop, ContinuousTimeExactModelConvergesWithVDecreasing) {
 TEST(ManipulatorLoop, SingularityEndsTheRunWithItsStatus) {
   // A commanded motion that stretches the wrist through q5 = 0 (the start pose has q5 = 90 deg):
   // the run must stop with `singularity at t=...`, never produce NaNs.
-  auto j = arm_scenario();
+  auto j = continuous_arm_scenario();
   j["initial"] = {{"q", {0.0, -0.349066, 0.0, 0.0, 0.3, 0.0}}};
   j["trajectory"]["position"].erase("start");
   j["trajectory"]["position"]["displacement"] = {0, 0, 0};

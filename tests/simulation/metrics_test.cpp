@@ -11,6 +11,7 @@
 
 #include "scenario/assembly.hpp"
 #include "support/scenarios.hpp"
+#include "support/run_columns.hpp"
 
 namespace ofc::simulation {
 namespace {
@@ -41,25 +42,19 @@ TEST(Metrics, AccumulatorFollowsTheDefinitionsOnAHandSequence) {
   EXPECT_EQ(single.result().chatter, 0.0);
 }
 
-std::size_t column(const RunResult& r, const std::string& name) {
-  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
-  EXPECT_NE(it, r.columns.end()) << name;
-  return static_cast<std::size_t>(it - r.columns.begin());
-}
-
 /// docs/reference/outputs.md by hand over the logged rows of the columns prefix1..prefix_count.
 double chatter_of(const RunResult& r, const std::string& prefix, int count) {
   const std::size_t w = r.columns.size();
   double sum = 0.0;
   for (std::size_t k = 1; k < r.row_count(); ++k)
     for (int j = 1; j <= count; ++j) {
-      const std::size_t c = column(r, prefix + std::to_string(j));
+      const std::size_t c = test::column(r, prefix + std::to_string(j));
       sum += std::pow(r.data[k * w + c] - r.data[(k - 1) * w + c], 2);
     }
   return std::sqrt(sum / static_cast<double>(r.row_count() - 1));
 }
 
-nlohmann::json arm_scenario() {
+nlohmann::json paper_arm_scenario() {
   std::ifstream in(std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json");
   return nlohmann::json::parse(in);
 }
@@ -71,7 +66,7 @@ TEST(Metrics, ArmChatterIsThatOfTheJointTorquesAtEverySample) {
   // 1e-12 relative (the same sums in another order). The u columns (N, N m in operational space)
   // give another value, by more than 10%, so the test sees which command is used.
   const std::string file = std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json";
-  nlohmann::json j = arm_scenario();
+  nlohmann::json j = paper_arm_scenario();
   j["simulation"]["t_final"] = 0.3;
   j["simulation"]["log_every"] = 1;
   const RunResult all = simulate(test::scenario_from(j, file));
@@ -104,7 +99,7 @@ TEST(Metrics, ContinuousTimeChatterIsOverTheLoggedRows) {
   const std::size_t w = r.columns.size();
   for (std::size_t k = 0; k < r.row_count(); ++k) {
     double e2 = 0.0;
-    for (int i = 1; i <= 3; ++i) e2 += std::pow(r.data[k * w + column(r, "ed_" + std::to_string(i))], 2);
+    for (int i = 1; i <= 3; ++i) e2 += std::pow(r.data[k * w + test::column(r, "ed_" + std::to_string(i))], 2);
     sum += e2;
     mx = std::max(mx, std::sqrt(e2));
     last = std::sqrt(e2);

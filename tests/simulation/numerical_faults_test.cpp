@@ -41,29 +41,27 @@ Loop spacecraft_run(json j = test::spacecraft_scenario()) {
   return r;
 }
 
-bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
-
 TEST(NumericalFaults, NonFiniteOrNonPositiveGainsAreAnInvalidInputStatus) {
   for (const double bad : {kNaN, kInf, 0.0, -1.0}) {
     Loop r = spacecraft_run();
     r.instance.gains.Kv(1) = bad;
     const RunResult res = run(r.problem, r.instance);
     EXPECT_EQ(res.outcome, Outcome::invalid_input);
-    EXPECT_TRUE(starts_with(res.status, "invalid input: gain Kv entry 2 is ")) << res.status;
+    EXPECT_TRUE(res.status.starts_with("invalid input: gain Kv entry 2 is ")) << res.status;
     EXPECT_EQ(res.rows, 0);
   }
   Loop r = spacecraft_run();
   r.instance.gains.Lambda_e(0) = kNaN;  // an observer gain
-  EXPECT_TRUE(starts_with(run(r.problem, r.instance).status, "invalid input: gain Lambda_e entry 1")) << run(r.problem, r.instance).status;
+  EXPECT_TRUE(run(r.problem, r.instance).status.starts_with("invalid input: gain Lambda_e entry 1")) << run(r.problem, r.instance).status;
 }
 
 TEST(NumericalFaults, NonFiniteTimesAndStatesAreAnInvalidInputStatus) {
   Loop r = spacecraft_run();
   r.instance.options.T = kNaN;
-  EXPECT_TRUE(starts_with(run(r.problem, r.instance).status, "invalid input: sampling period"));
+  EXPECT_TRUE(run(r.problem, r.instance).status.starts_with("invalid input: sampling period"));
   r = spacecraft_run();
   r.instance.options.t_final = kInf;
-  EXPECT_TRUE(starts_with(run(r.problem, r.instance).status, "invalid input: t_final"));
+  EXPECT_TRUE(run(r.problem, r.instance).status.starts_with("invalid input: t_final"));
   r = spacecraft_run();
   r.instance.s0(5) = kNaN;
   EXPECT_EQ(run(r.problem, r.instance).status, "invalid input: the initial state is not finite");
@@ -174,7 +172,7 @@ TEST(NumericalFaults, AMotionThroughTheWristSingularityEndsWithASingularityStatu
   j.erase("sensor");
   const RunResult r = simulate(test::scenario_from(j, arm_file));
   EXPECT_EQ(r.outcome, Outcome::singularity);
-  ASSERT_TRUE(starts_with(r.status, "singularity at t=")) << r.status;
+  ASSERT_TRUE(r.status.starts_with("singularity at t=")) << r.status;
   const double t = std::stod(r.status.substr(std::string("singularity at t=").size()));
   EXPECT_GT(t, 0.25 * duration) << r.status;
   EXPECT_LT(t, 0.75 * duration) << r.status;

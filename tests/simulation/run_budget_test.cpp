@@ -29,7 +29,6 @@ json short_run(const char* integrator) {
   return j;
 }
 
-bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 
 /// The time in "... at t=X".
 double time_in(const std::string& status) { return std::stod(status.substr(status.rfind("at t=") + 5)); }
@@ -54,7 +53,7 @@ TEST(RunBudget, ExactlyTheStepsARunTakesSufficeAndOneLessEndsTheRun) {
     j["simulation"]["max_steps"] = N - 1;
     const RunResult cut = run_with(j);
     EXPECT_EQ(cut.outcome, Outcome::budget_exceeded);
-    EXPECT_TRUE(starts_with(cut.status, "budget exceeded (simulation.max_steps " + std::to_string(N - 1) + ")")) << cut.status;
+    EXPECT_TRUE(cut.status.starts_with("budget exceeded (simulation.max_steps " + std::to_string(N - 1) + ")")) << cut.status;
     // It ends in the last sample (the one step missing is that sample's), having taken no more
     // steps than allowed.
     EXPECT_LE(cut.stats.steps, N - 1);
@@ -83,7 +82,7 @@ TEST(RunBudget, AWallTimeBudgetEndsTheRun) {
   j["simulation"]["max_seconds"] = 1e-7;  // less than any run's first sample costs
   const RunResult r = run_with(j);
   EXPECT_EQ(r.outcome, Outcome::budget_exceeded);
-  EXPECT_TRUE(starts_with(r.status, "budget exceeded (simulation.max_seconds 1e-07)")) << r.status;
+  EXPECT_TRUE(r.status.starts_with("budget exceeded (simulation.max_seconds 1e-07)")) << r.status;
   EXPECT_LT(time_in(r.status), 3.0);
   // A generous budget changes nothing.
   j["simulation"]["max_seconds"] = 1e4;

@@ -14,7 +14,7 @@
 namespace {
 
 using nlohmann::json;
-constexpr double kT = 0.005;
+constexpr double kPeriod = 0.005;
 
 ofc::stability::Linearisation linearise_with_delay(double d) {
   json j = ofc::test::spacecraft_scenario();
@@ -26,20 +26,20 @@ ofc::stability::Linearisation linearise_with_delay(double d) {
 /// The hand model's delay limit: the first T/4 grid point with radius >= 1, then bisection to 1e-7 T.
 double hand_delay_limit() {
   auto radius = [](double d) {
-    const double m = std::floor(d / kT * (1 + 1e-12));
-    double r = d - m * kT;
-    if (r < 1e-9 * kT) r = 0;
-    return ofc::test::hand_delayed_spectral_radius(1.4, kT, static_cast<long>(m), r);
+    const double m = std::floor(d / kPeriod * (1 + 1e-12));
+    double r = d - m * kPeriod;
+    if (r < 1e-9 * kPeriod) r = 0;
+    return ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, static_cast<long>(m), r);
   };
   double lo = 0, hi = 0;
   for (int i = 1; i <= 160; ++i)
-    if (radius(i * kT / 4) >= 1) {
-      hi = i * kT / 4;
-      lo = hi - kT / 4;
+    if (radius(i * kPeriod / 4) >= 1) {
+      hi = i * kPeriod / 4;
+      lo = hi - kPeriod / 4;
       break;
     }
   EXPECT_GT(hi, 0.0) << "no delay limit within 40 T";
-  while (hi - lo > 1e-7 * kT) (radius(0.5 * (lo + hi)) < 1 ? lo : hi) = 0.5 * (lo + hi);
+  while (hi - lo > 1e-7 * kPeriod) (radius(0.5 * (lo + hi)) < 1 ? lo : hi) = 0.5 * (lo + hi);
   return lo;
 }
 
@@ -63,10 +63,10 @@ TEST(DelayLinearisation, SpectralRadiusMatchesTheHandAugmentedModel) {
     // The undelayed chart (12: 4 states per axis) and 3 per command in flight.
     EXPECT_EQ(lin.dimension, 12);
     EXPECT_EQ(static_cast<int>(lin.multipliers.size()), 12 + 3 * lin.delayed_commands);
-    EXPECT_NEAR(lin.spectral_radius, ofc::test::hand_delayed_spectral_radius(1.4, kT, c.m, c.r), kRadiusTol);
+    EXPECT_NEAR(lin.spectral_radius, ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, c.m, c.r), kRadiusTol);
   }
   // And the delay matters: at 2.5 T the radius is not the undelayed one.
-  EXPECT_GT(std::abs(ofc::test::hand_delayed_spectral_radius(1.4, kT, 2, 0.0025) - ofc::test::hand_spectral_radius(1.4, kT)), 1e-3);
+  EXPECT_GT(std::abs(ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, 2, 0.0025) - ofc::test::hand_spectral_radius(1.4, kPeriod)), 1e-3);
 }
 
 TEST(DelayLinearisation, DelayLimitMatchesTheHandModelAndBracketsTheSimulation) {
@@ -76,7 +76,7 @@ TEST(DelayLinearisation, DelayLimitMatchesTheHandModelAndBracketsTheSimulation) 
   const double d_star = hand_delay_limit();
   // The code bisects to 1e-4 T; the radius error of 1e-5 moves the crossing by 1e-5 / slope, with
   // the slope of the radius in d of order 1 / T near the crossing: 1e-3 T covers both.
-  EXPECT_NEAR(*lin.delay_limit, d_star, 1e-3 * kT);
+  EXPECT_NEAR(*lin.delay_limit, d_star, 1e-3 * kPeriod);
 
   // The nonlinear, noisy loop: settled below the limit, not settled beyond it. After the motion
   // (2 s) the error decays (or grows) at the rate of the slowest multiplier.

@@ -15,7 +15,7 @@ struct Base {
   ModelBounds bounds;
 };
 
-Base prepare(const nlohmann::json& j) {
+Base prepare_base(const nlohmann::json& j) {
   Base b{scenario::build_setup(test::scenario_from(j)), {}};
   b.bounds = model_bounds(*b.setup.model, *b.setup.motion, b.setup.s0.data());
   return b;
@@ -25,7 +25,7 @@ TEST(StabilitySynthesis, SynthesisedGainsHoldAndShrinkingAnyByTenPercentBreaksOn
   // Shrinking K_p, K_v, L_p or L_v alone by 10% must break (B11), (B12), (B13) or (B14)
   // respectively (the factors sit 1e-6 above their minima); K_p's shrink also lowers (B13)'s
   // right-hand side, which then still holds. Checked at three radii.
-  const Base b = prepare(test::spacecraft_scenario());
+  const Base b = prepare_base(test::spacecraft_scenario());
   for (double rho : {0.1, 0.5, 0.9}) {
     const Synthesis syn = synthesize(b.bounds, b.setup.gains, rho);
     for (bool m : syn.minimal) EXPECT_TRUE(m);
@@ -55,7 +55,7 @@ TEST(StabilitySynthesis, KeepsTheBlockRatiosAndTheLambdas) {
   j.erase("sensor");
   j["controller"]["Kp"] = {{"position", {100, 200, 300, 400, 500, 600}}, {"attitude", {1600, 800}}};
   j["controller"]["Lv"] = {{"position", 50}, {"attitude", {120, 90}}};
-  const Base b = prepare(j);
+  const Base b = prepare_base(j);
   const Synthesis syn = synthesize(b.bounds, b.setup.gains, 0.5);
   EXPECT_TRUE(evaluate_conditions(b.bounds, gain_eigenvalues(syn.gains), 0.5).all_hold());
   for (int k = 0; k < b.setup.gains.Kp.size(); ++k) {
@@ -71,7 +71,7 @@ TEST(StabilitySynthesis, KeepsTheBlockRatiosAndTheLambdas) {
   EXPECT_DOUBLE_EQ(doc["controller"]["Lv"]["position"].get<double>(), 50 * syn.factor[3]);
   EXPECT_DOUBLE_EQ(doc["controller"]["Kv"].get<double>(), 35 * syn.factor[1]);
   EXPECT_EQ(doc["controller"]["Lambda_d"], j["controller"]["Lambda_d"]);
-  const Base again = prepare(doc);  // and it is a valid scenario with the synthesised gains
+  const Base again = prepare_base(doc);  // and it is a valid scenario with the synthesised gains
   for (int k = 0; k < again.setup.gains.Kp.size(); ++k)
     EXPECT_NEAR(again.setup.gains.Kp(k), syn.gains.Kp(k), 1e-12 * syn.gains.Kp(k));
 }
@@ -80,7 +80,7 @@ TEST(StabilitySynthesis, WithoutMotionTheProportionalGainsAreUnconstrainedAndKep
   // v_dM = 0 (no rotation): beta = 0, so (B11) holds for every K_p and the factor stays 1.
   auto j = test::spacecraft_scenario();
   j["trajectory"]["attitude"][0]["angle"] = 0.0;
-  const Base b = prepare(j);
+  const Base b = prepare_base(j);
   const Synthesis syn = synthesize(b.bounds, b.setup.gains, 0.5);
   EXPECT_FALSE(syn.minimal[0]);
   EXPECT_EQ(syn.factor[0], 1.0);

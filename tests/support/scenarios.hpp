@@ -8,8 +8,9 @@
 
 namespace ofc::test {
 
-inline nlohmann::json spacecraft_scenario() {
-  return nlohmann::json::parse(R"({
+/// The paper's spacecraft case with short runs: 3 s unless `t_final` says otherwise.
+inline nlohmann::json spacecraft_scenario(double t_final = 3.0) {
+  auto j = nlohmann::json::parse(R"({
     "name": "test_spacecraft",
     "system": { "type": "rigid_body", "inertia": [1.0, 0.63, 0.85] },
     "controller_model": { "inertia": [1.4, 0.882, 1.19] },
@@ -22,6 +23,8 @@ inline nlohmann::json spacecraft_scenario() {
     "sensor": { "noise_power": 1e-12, "bits": 12, "range": [-1, 1], "seed": 1 },
     "simulation": { "t_final": 3.0, "rtol": 1e-8, "atol": 1e-10 }
   })");
+  j["simulation"]["t_final"] = t_final;
+  return j;
 }
 
 inline scenario::Scenario scenario_from(const nlohmann::json& j, const std::string& file = "/tmp/ofc_test/scenario.json") {

@@ -25,6 +25,8 @@
 
 #include "io/urdf_file.hpp"
 #include "systems/chain_dynamics.hpp"
+#include "support/source_tree.hpp"
+#include "support/max_abs.hpp"
 
 namespace ofc {
 namespace {
@@ -39,15 +41,13 @@ struct Case {
   const char* tip;   // KDL chain's end segment = our end effector
 };
 
-std::string source(const std::string& rel) { return std::string(OFC_SOURCE_DIR) + "/" + rel; }
 
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 class ChainKdl : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
   const Case c = GetParam();
-  const std::string path = source(c.file);
+  const std::string path = test::source_file(c.file);
   io::UrdfRobot robot = io::load_urdf(path);
   // KDL's ChainDynParam has no rotor inertias (armature): compare without them.
   robot.chain.rotor_inertia.setZero();
@@ -87,25 +87,25 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
     for (int r = 0; r < 3; ++r)
       for (int s = 0; s < 3; ++s) R_kdl(r, s) = F.M(r, s);
     EXPECT_LE((t.p_ee - p_kdl).norm(), 1e-10 * std::max(1.0, p_kdl.norm())) << c.file << " pose " << k;
-    EXPECT_LE(max_abs(t.R_ee - R_kdl), 1e-10) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(t.R_ee - R_kdl), 1e-10) << c.file << " pose " << k;
 
     KDL::Jacobian J(n);
     ASSERT_GE(jac.JntToJac(kq, J), 0);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(t.J_geometric) - J.data), 1e-10 * max_abs(J.data)) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J_geometric) - J.data), 1e-10 * test::max_abs(J.data)) << c.file << " pose " << k;
 
     KDL::JntSpaceInertiaMatrix H(n);
     ASSERT_GE(param.JntToMass(kq, H), 0);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(t.M_q) - H.data), 1e-10 * max_abs(H.data)) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - H.data), 1e-10 * test::max_abs(H.data)) << c.file << " pose " << k;
 
     KDL::JntArray cor(n), grav(n);
     ASSERT_GE(param.JntToCoriolis(kq, kqd, cor), 0);
     ASSERT_GE(param.JntToGravity(kq, grav), 0);
     const Eigen::VectorXd cor_kdl = cor.data, grav_kdl = grav.data;
     const double cs = std::max(cor_kdl.cwiseAbs().maxCoeff(), 1e-300);
-    EXPECT_LE(max_abs(Eigen::VectorXd(dyn.C_q_qdot(t, qd)) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(dyn.C_q_qdot(t, qd)) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
     const JointVec Cqd = ChainDynamics::C_q(t, qd) * qd;
-    EXPECT_LE(max_abs(Eigen::VectorXd(Cqd) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
-    EXPECT_LE(max_abs(Eigen::VectorXd(t.g_q) - grav_kdl), 1e-10 * grav_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(Cqd) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - grav_kdl), 1e-10 * grav_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
   }
 }
 
@@ -129,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, ChainKdl,
 // The Christoffel C_q: C_q(a) b = C_q(b) a and Mdot_q - 2 C_q skew (docs/model.md §1.1), to 1e-12
 // relative (exact identities of the formula, round-off only).
 TEST(ChainDynamics, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) {
-  const io::UrdfRobot robot = io::load_urdf(source("tests/data/urdf/twisted_arm.urdf"));
+  const io::UrdfRobot robot = io::load_urdf(test::source_file("tests/data/urdf/twisted_arm.urdf"));
   const ChainDynamics dyn(robot.chain);
   const int n = dyn.n();
   std::mt19937_64 rng(7);
@@ -149,9 +149,9 @@ TEST(ChainDynamics, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) 
     dyn.kinematics(q + h * qd, tp);
     dyn.kinematics(q - h * qd, tm);
     const Eigen::MatrixXd fd = (Eigen::MatrixXd(tp.J) - Eigen::MatrixXd(tm.J)) / (2 * h);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, qd)) - fd), 1e-7 * std::max(1.0, max_abs(fd)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, qd)) - fd), 1e-7 * std::max(1.0, test::max_abs(fd)));
     const Eigen::MatrixXd fdg = (Eigen::MatrixXd(tp.J_geometric) - Eigen::MatrixXd(tm.J_geometric)) / (2 * h);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(ChainDynamics::Jdot_geometric(t, qd)) - fdg), 1e-7 * std::max(1.0, max_abs(fdg)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot_geometric(t, qd)) - fdg), 1e-7 * std::max(1.0, test::max_abs(fdg)));
 
     const JointVec qdd = dyn.forward_dynamics(q, qd, tau);
     const JointVec resid = t.M_q * qdd + dyn.C_q_qdot(t, qd) + t.g_q - tau;
@@ -160,12 +160,12 @@ TEST(ChainDynamics, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) 
     const JointVec ab = ChainDynamics::C_q(t, a) * b, ba = ChainDynamics::C_q(t, b) * a;
     EXPECT_LE((ab - ba).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, ab.cwiseAbs().maxCoeff()));
     const JointMat N = ChainDynamics::Mdot_q(t, qd) - 2.0 * ChainDynamics::C_q(t, qd);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(N + N.transpose())), 1e-12 * std::max(1.0, max_abs(Eigen::MatrixXd(N))));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(N + N.transpose())), 1e-12 * std::max(1.0, test::max_abs(Eigen::MatrixXd(N))));
     // dM_q/dq_i against a central difference of M_q (same truncation argument as for Jdot).
     dyn.evaluate(q + h * qd, tp, systems::DynamicsLevel::mass_gravity);
     dyn.evaluate(q - h * qd, tm, systems::DynamicsLevel::mass_gravity);
     const Eigen::MatrixXd fdM = (Eigen::MatrixXd(tp.M_q) - Eigen::MatrixXd(tm.M_q)) / (2 * h);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(ChainDynamics::Mdot_q(t, qd)) - fdM), 1e-7 * std::max(1.0, max_abs(fdM)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Mdot_q(t, qd)) - fdM), 1e-7 * std::max(1.0, test::max_abs(fdM)));
   }
 }
 

@@ -12,14 +12,14 @@
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "systems/manipulator.hpp"
+#include "support/source_tree.hpp"
+#include "support/max_abs.hpp"
 
 namespace ofc::systems {
 namespace {
 
 using nlohmann::json;
 
-std::string source(const std::string& rel) { return std::string(OFC_SOURCE_DIR) + "/" + rel; }
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 // The DH arm as a joint list in joint space against RobotDynamics (tested against KDL in
 // robot_dynamics_test): M = M_q, C(X, a) = C_q(q, a), g = g_q to 1e-12 relative (the same exact
@@ -27,7 +27,7 @@ double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 // against the operational-space Manipulator's (articulated-body algorithm) for the same state and
 // torques, to 1e-9 relative (M_q's condition number ~1e3 times round-off).
 TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBody) {
-  const RobotModel model = io::load_robot_model(source("configs/robots/comau_smart3s_proxy.json"));
+  const RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
   const RobotDynamics dh(model);
   const JointSpaceArm arm(chain_from_dh(model), chain_friction(model.friction));
   const Manipulator op(model, model.friction);
@@ -47,12 +47,12 @@ TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBod
     arm.evaluate(q.data(), *pt);
     DynamicTerms d;
     dh.evaluate(q, d);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(pt->M) - d.M_q), 1e-12 * max_abs(d.M_q));
-    EXPECT_LE(max_abs(Eigen::VectorXd(pt->g) - d.g_q), 1e-12 * max_abs(d.g_q));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(pt->M) - d.M_q), 1e-12 * test::max_abs(d.M_q));
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(pt->g) - d.g_q), 1e-12 * test::max_abs(d.g_q));
     Mat C;
     arm.C(*pt, Vec(a), C);
     const Matrix6d Cq = RobotDynamics::C_q(d, a);
-    EXPECT_LE(max_abs(Eigen::MatrixXd(C) - Cq), 1e-12 * max_abs(Cq));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(C) - Cq), 1e-12 * test::max_abs(Cq));
     // Plant: friction included on both sides.
     double s[12], sd_joint[12], sd_op[12];
     for (int j = 0; j < 6; ++j) {
@@ -73,7 +73,7 @@ TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBod
 json panda_scenario(const char* controller) {
   json j;
   j["name"] = "panda_test";
-  j["system"] = {{"type", "manipulator"}, {"model", source("configs/robots/panda.urdf")}, {"space", "joint"}};
+  j["system"] = {{"type", "manipulator"}, {"model", test::source_file("configs/robots/panda.urdf")}, {"space", "joint"}};
   const std::vector<double> rest = {0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483};
   std::vector<double> goal = rest, q0 = rest;
   for (std::size_t i = 0; i < 7; ++i) {
@@ -129,11 +129,11 @@ TEST(JointSpaceArm, SevenJointTrackingConvergesWithBothControllers) {
 // less than 1e-7. Bounds: 1e-7 relative for rms_pos and chatter, 1e-5 for rms_att, far below any
 // modelling difference (an inertia not rotated changes M_q by O(1) and these metrics by > 1e-2).
 TEST(JointSpaceArm, UrdfArmInOperationalSpaceRunsLikeTheDhArm) {
-  json j = json::parse(test::read_text(source("configs/manipulator_output_feedback.json")));
+  json j = json::parse(test::read_text(test::source_file("configs/manipulator_output_feedback.json")));
   j["simulation"]["t_final"] = 0.3;
-  j["system"]["model"] = source("configs/robots/comau_smart3s_proxy.json");
+  j["system"]["model"] = test::source_file("configs/robots/comau_smart3s_proxy.json");
   const scenario::Scenario sc_dh = test::scenario_from(j);
-  j["system"]["model"] = source("configs/robots/comau_smart3s_proxy.urdf");
+  j["system"]["model"] = test::source_file("configs/robots/comau_smart3s_proxy.urdf");
   const scenario::Scenario sc_urdf = test::scenario_from(j);
   const scenario::Problem p_dh = scenario::build_problem(sc_dh), p_urdf = scenario::build_problem(sc_urdf);
   const auto a = scenario::run(p_dh, scenario::build_instance(sc_dh, p_dh));

@@ -19,6 +19,7 @@
 #include "io/input_error.hpp"
 #include "scenario/assembly.hpp"
 #include "support/scenarios.hpp"
+#include "support/run_columns.hpp"
 
 namespace ofc::simulation {
 namespace {
@@ -109,12 +110,6 @@ RunResult run(const json& j) {
   return r;
 }
 
-std::size_t column(const RunResult& r, const std::string& name) {
-  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
-  EXPECT_NE(it, r.columns.end()) << name;
-  return static_cast<std::size_t>(it - r.columns.begin());
-}
-
 /// Largest |single - stacked| over the rows, for the columns of body `b` of the stacked run
 /// (`stacked_n`, `single_n`: position coordinates of each run), relative to the largest |value|
 /// of that column group; `prefix` is ed_, ee_ or u_.
@@ -123,10 +118,10 @@ double body_mismatch(const RunResult& stacked, int stacked_n, const RunResult& s
   EXPECT_EQ(stacked.row_count(), single.row_count());
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (column in single, column in stacked)
   for (int j = 0; j < single_n; ++j)
-    pairs.emplace_back(column(single, prefix + std::to_string(j + 1)), column(stacked, prefix + std::to_string(3 * b + j + 1)));
+    pairs.emplace_back(test::column(single, prefix + std::to_string(j + 1)), test::column(stacked, prefix + std::to_string(3 * b + j + 1)));
   for (int j = 0; j < 3; ++j)
-    pairs.emplace_back(column(single, prefix + std::to_string(single_n + j + 1)),
-                       column(stacked, prefix + std::to_string(stacked_n + 3 * b + j + 1)));
+    pairs.emplace_back(test::column(single, prefix + std::to_string(single_n + j + 1)),
+                       test::column(stacked, prefix + std::to_string(stacked_n + 3 * b + j + 1)));
   double diff = 0.0, scale = 0.0;
   const std::size_t ws = single.columns.size(), wk = stacked.columns.size();
   for (std::size_t k = 0; k < std::min(stacked.row_count(), single.row_count()); ++k)
@@ -175,7 +170,7 @@ TEST(Formation, TwoBodiesTogetherAreTwoIndependentLoops) {
       // V (B1) is a sum over the blocks, so V of the pair is the sum of the bodies' V.
       if (observer) {
         double V_diff = 0.0, V_max = 0.0;
-        const std::size_t i2 = column(both, "V"), i1 = column(alone[0], "V");
+        const std::size_t i2 = test::column(both, "V"), i1 = test::column(alone[0], "V");
         for (std::size_t k = 0; k < both.row_count(); ++k) {
           const double V = both.data[k * both.columns.size() + i2];
           const double V_ab = alone[0].data[k * alone[0].columns.size() + i1] + alone[1].data[k * alone[1].columns.size() + i1];
@@ -270,7 +265,7 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
     slowest = std::min(slowest, -Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues().real().maxCoeff());
     const double x_d0 = b.position_start[c % 3], x0 = b.position[c % 3], xdot0 = b.linear_velocity[c % 3];
     const Eigen::Vector4d xi0(x_d0 - x0, 0.0, -xdot0 + g("Lambda_d") * (x_d0 - x0), -xdot0);
-    const std::size_t ied = column(r, "ed_" + std::to_string(c + 1)), iee = column(r, "ee_" + std::to_string(c + 1));
+    const std::size_t ied = test::column(r, "ed_" + std::to_string(c + 1)), iee = test::column(r, "ee_" + std::to_string(c + 1));
     for (std::size_t k = 0; k < rows; ++k) {
       const double t = r.data[k * w];
       const Eigen::Vector4d xi = (A * t).exp() * xi0;
@@ -279,7 +274,7 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
   }
   EXPECT_LT(mismatch, 1e-10) << "largest |e(t) - exp(A t) xi(0)| [m]";
   for (int c = 6; c < 12; ++c)  // the attitudes never moved
-    for (std::size_t k = 0; k < rows; ++k) EXPECT_EQ(r.data[k * w + column(r, "ed_" + std::to_string(c + 1))], 0.0);
+    for (std::size_t k = 0; k < rows; ++k) EXPECT_EQ(r.data[k * w + test::column(r, "ed_" + std::to_string(c + 1))], 0.0);
 
   // (b) The decay rate: least-squares fit of log ||[x~_d; x~_e]|| = a - lambda t over [2, 5] s,
   // where ||.|| falls from 1.9e-4 to 1.7e-8 m (from 5.2e-2 m at t = 0), far above the
@@ -294,8 +289,8 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
     if (t < 2.0 - 1e-9 || t > 5.0 + 1e-9) continue;
     double e2 = 0.0;
     for (int c = 0; c < 6; ++c)
-      e2 += std::pow(r.data[k * w + column(r, "ed_" + std::to_string(c + 1))], 2) +
-            std::pow(r.data[k * w + column(r, "ee_" + std::to_string(c + 1))], 2);
+      e2 += std::pow(r.data[k * w + test::column(r, "ed_" + std::to_string(c + 1))], 2) +
+            std::pow(r.data[k * w + test::column(r, "ee_" + std::to_string(c + 1))], 2);
     const double y = 0.5 * std::log(e2);
     st += t, sy += y, stt += t * t, sty += t * y, n += 1;
   }
@@ -384,11 +379,11 @@ TEST(Formation, PositionsAreQuantisedWithTheirOwnStep) {
   for (int c = 0; c < 6; ++c) {
     const double x0 = bodies[c / 3].position[c % 3];
     const double expected = sensors::quantise(x0, 4, -8, 8) - x0;  // -8 + round(x0 + 8)
-    EXPECT_NEAR(r.data[column(r, "ee_" + std::to_string(c + 1))], expected, 1e-15) << "position " << c;
+    EXPECT_NEAR(r.data[test::column(r, "ee_" + std::to_string(c + 1))], expected, 1e-15) << "position " << c;
     EXPECT_NEAR(expected, std::round(x0) - x0, 1e-15);  // the 1 m grid, independently
   }
   double att = 0.0;
-  for (int c = 6; c < 12; ++c) att = std::max(att, std::abs(r.data[column(r, "ee_" + std::to_string(c + 1))]));
+  for (int c = 6; c < 12; ++c) att = std::max(att, std::abs(r.data[test::column(r, "ee_" + std::to_string(c + 1))]));
   EXPECT_LT(att, q_att);
 }
 
@@ -468,7 +463,7 @@ TEST(Formation, ConfigShowsThePapersComparisonForTwoSpacecraft) {
   ASSERT_EQ(ex.row_count(), static_cast<std::size_t>(K + 1));
   double worst = 0.0;
   for (int c = 0; c < 6; ++c) {
-    const std::size_t j = column(ex, "ed_" + std::to_string(c + 1));
+    const std::size_t j = test::column(ex, "ed_" + std::to_string(c + 1));
     for (long k = 0; k <= K; ++k) worst = std::max(worst, std::abs(ex.data[k * ex.columns.size() + j] - hand[c][k]));
   }
   EXPECT_LT(worst, 1e-6) << "largest |x~_d - hand| [m]";

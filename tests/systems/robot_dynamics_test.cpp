@@ -19,6 +19,7 @@
 
 #include "io/robot_file.hpp"
 #include "systems/robot_dynamics.hpp"
+#include "support/max_abs.hpp"
 
 #ifndef OFC_SOURCE_DIR
 #error "OFC_SOURCE_DIR is set by CMake (paths come from the build, never from a literal)"
@@ -93,7 +94,6 @@ KDL::JntArray jnt(const Vector6d& v) {
   return a;
 }
 
-double max_abs(const Matrix6d& m) { return m.cwiseAbs().maxCoeff(); }
 
 class RobotDynamicsTest : public ::testing::Test {
  protected:
@@ -186,7 +186,7 @@ TEST_F(RobotDynamicsTest, MassMatrixMatchesKdl) {
     ASSERT_GE(dyn_param_.JntToMass(jnt(c.q), H), 0);
     const Matrix6d M_kdl = H.data + Matrix6d(proxy().rotor_inertia.asDiagonal());
     const DynamicTerms d = at(c.q);
-    EXPECT_LE(max_abs(d.M_q - M_kdl), 1e-10 * max_abs(M_kdl));
+    EXPECT_LE(test::max_abs(d.M_q - M_kdl), 1e-10 * test::max_abs(M_kdl));
   }
 }
 
@@ -245,10 +245,10 @@ TEST_F(RobotDynamicsTest, MassMatrixIsSymmetricPositiveDefinite) {
       const Matrix3d I0 = R * li.I * R.transpose();
       M_ref += li.m * Jv.transpose() * Jv + Jw.transpose() * I0 * Jw;
     }
-    const double scale = max_abs(M_ref);
-    EXPECT_LE(max_abs(M_ref - M_ref.transpose()), 1e-12 * scale);
+    const double scale = test::max_abs(M_ref);
+    EXPECT_LE(test::max_abs(M_ref - M_ref.transpose()), 1e-12 * scale);
     const Matrix6d M = at(c.q).M_q;
-    EXPECT_LE(max_abs(M - M_ref), 1e-10 * scale);  // upper and lower triangle alike
+    EXPECT_LE(test::max_abs(M - M_ref), 1e-10 * scale);  // upper and lower triangle alike
     const double lowest = Eigen::SelfAdjointEigenSolver<Matrix6d>(M).eigenvalues()[0];
     EXPECT_GE(lowest, model.rotor_inertia.minCoeff() * (1 - 1e-12));
     EXPECT_EQ(Eigen::LLT<Matrix6d>(M).info(), Eigen::Success);
@@ -263,11 +263,11 @@ TEST_F(RobotDynamicsTest, MassMatrixDerivativesMatchCentralDifferences) {
   const double h = 1e-5;
   for (const Case& c : cases(8)) {
     const DynamicTerms d = at(c.q);
-    const double tol = 1e-9 * max_abs(d.M_q);
+    const double tol = 1e-9 * test::max_abs(d.M_q);
     for (int i = 0; i < 6; ++i) {
       const Vector6d e = Vector6d::Unit(i) * h;
       const Matrix6d fd = (dynamics_.M_q(c.q + e) - dynamics_.M_q(c.q - e)) / (2 * h);
-      EXPECT_LE(max_abs(d.dM_q[i] - fd), tol) << "dM/dq_" << i + 1;
+      EXPECT_LE(test::max_abs(d.dM_q[i] - fd), tol) << "dM/dq_" << i + 1;
     }
   }
 }
@@ -289,7 +289,7 @@ TEST_F(RobotDynamicsTest, ChristoffelMatrixMatchesFiniteDifferenceSymbols) {
         for (int i = 0; i < 6; ++i) C_fd(k, j) += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * c.a[i];
       }
     }
-    EXPECT_LE(max_abs(RobotDynamics::C_q(d, c.a) - C_fd), 12 * 1e-9 * max_abs(d.M_q));
+    EXPECT_LE(test::max_abs(RobotDynamics::C_q(d, c.a) - C_fd), 12 * 1e-9 * test::max_abs(d.M_q));
   }
 }
 
@@ -299,7 +299,7 @@ TEST_F(RobotDynamicsTest, ChristoffelMatrixIsSymmetricInItsTwoVelocities) {
   for (const Case& c : cases(10)) {
     const DynamicTerms d = at(c.q);
     double scale = 0.0;
-    for (int i = 0; i < 6; ++i) scale = std::max(scale, max_abs(d.dM_q[i]));
+    for (int i = 0; i < 6; ++i) scale = std::max(scale, test::max_abs(d.dM_q[i]));
     scale *= c.a.cwiseAbs().sum() * c.b.cwiseAbs().sum();
     const Vector6d ab = RobotDynamics::C_q(d, c.a) * c.b;
     const Vector6d ba = RobotDynamics::C_q(d, c.b) * c.a;
@@ -316,10 +316,10 @@ TEST_F(RobotDynamicsTest, MdotMinusTwoCIsSkew) {
     const DynamicTerms d = at(c.q);
     const Matrix6d C = RobotDynamics::C_q(d, c.qdot);
     const Matrix6d N = RobotDynamics::Mdot_q(d, c.qdot) - 2 * C;
-    EXPECT_LE(max_abs(N + N.transpose()), 1e-12 * max_abs(d.M_q) * c.qdot.cwiseAbs().sum());
+    EXPECT_LE(test::max_abs(N + N.transpose()), 1e-12 * test::max_abs(d.M_q) * c.qdot.cwiseAbs().sum());
     const Matrix6d Mdot_fd = (dynamics_.M_q(c.q + h * c.qdot) - dynamics_.M_q(c.q - h * c.qdot)) / (2 * h);
     const Matrix6d N_fd = Mdot_fd - 2 * C;
-    EXPECT_LE(max_abs(N_fd + N_fd.transpose()), 2 * 8 * 1e-9 * max_abs(d.M_q));
+    EXPECT_LE(test::max_abs(N_fd + N_fd.transpose()), 2 * 8 * 1e-9 * test::max_abs(d.M_q));
   }
 }
 
@@ -335,10 +335,10 @@ TEST_F(RobotDynamicsTest, JdotMatchesCentralDifferences) {
     const Matrix6d fd = (kin.J(qp) - kin.J(qm)) / (2 * h);
     const Matrix6d fd_geometric = (kin.J_geometric(qp) - kin.J_geometric(qm)) / (2 * h);
     const DynamicTerms d = at(c.q);
-    EXPECT_LE(max_abs(RobotDynamics::Jdot(d, c.qdot) - fd), 1e-8);
-    EXPECT_LE(max_abs(RobotKinematics::Jdot_geometric(d.kin, c.qdot) - fd_geometric), 1e-8);
+    EXPECT_LE(test::max_abs(RobotDynamics::Jdot(d, c.qdot) - fd), 1e-8);
+    EXPECT_LE(test::max_abs(RobotKinematics::Jdot_geometric(d.kin, c.qdot) - fd_geometric), 1e-8);
     // The one-shot convenience against the differences too (not against the other wrapper).
-    EXPECT_LE(max_abs(kin.Jdot(c.q, c.qdot) - fd), 1e-8);
+    EXPECT_LE(test::max_abs(kin.Jdot(c.q, c.qdot) - fd), 1e-8);
   }
 }
 
