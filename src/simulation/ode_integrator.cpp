@@ -20,6 +20,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "simulation/serial_kernels.hpp"
+
 namespace ofc::simulation {
 
 // The RHS hands SUNDIALS' arrays straight to a double-based callback.
@@ -97,39 +99,6 @@ std::string format_time(double t) {
 
 }  // namespace
 
-namespace detail {
-// N_VLinearCombination for the small serial vectors of a closed loop: ERKStep forms every stage
-// and both solutions with it, and SUNDIALS 6.4's N_VLinearCombination_Serial (a loop over the
-// vectors, then over the entries, reloading c[i] and re-storing z on each pass) was 23% of a
-// spacecraft sample (callgrind; docs/studies/performance_limits.md). This one keeps each entry in a
-// register across the vectors. Same operations in the same order for every entry as SUNDIALS'
-// (z_j = c_0 x_0j, then z_j += c_i x_ij for i = 1, 2, ...; z_j *= c_0 first when X[0] is z; no
-// multiply when also c_0 = 1), so the sums round alike and the results are bit for bit those of
-// SUNDIALS (-O2 without -ffast-math or FMA contraction, CMakeLists.txt); a z that is also one
-// of X[1..] (where the order of the passes matters) goes to SUNDIALS' own function.
-int small_linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z);  // also for tests/simulation/linear_combination_test.cpp
-int small_linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
-  constexpr int kMax = 16;
-  if (nvec < 3 || nvec > kMax) return N_VLinearCombination_Serial(nvec, c, X, z);
-  const double* x[kMax];
-  for (int i = 1; i < nvec; ++i) {
-    if (X[i] == z) return N_VLinearCombination_Serial(nvec, c, X, z);
-    x[i] = NV_DATA_S(X[i]);
-  }
-  const sunindextype n = NV_LENGTH_S(z);
-  double* zd = NV_DATA_S(z);
-  const double* x0 = NV_DATA_S(X[0]);
-  const double c0 = c[0];
-  const int mode = X[0] != z ? 0 : c0 == 1.0 ? 1 : 2;  // as N_VLinearCombination_Serial's three cases
-  for (sunindextype j = 0; j < n; ++j) {
-    double acc = mode == 0 ? c0 * x0[j] : mode == 1 ? zd[j] : zd[j] * c0;
-    for (int i = 1; i < nvec; ++i) acc += c[i] * x[i][j];
-    zd[j] = acc;
-  }
-  return 0;
-}
-}  // namespace detail
-
 const std::vector<std::string>& erk_table_names() {
   // ARKODE_MIN_ERK_NUM .. ARKODE_MAX_ERK_NUM of SUNDIALS 6.4 (arkode_butcher_erk.h).
   static const std::vector<std::string> names{
@@ -188,7 +157,9 @@ OdeIntegrator::Impl::Impl(int size, RhsFn f_, void* user_, const IntegratorOptio
   // Fused vector kernels: one pass over y for the linear combinations of an RK stage instead of
   // one call per term (the state is small, so the per-call overhead dominates).
   N_VEnableFusedOps_Serial(y.get(), SUNTRUE);
-  y->ops->nvlinearcombination = &detail::small_linear_combination;  // the integrators' clones of y inherit it
+  // The hot vector operations compiled with ofc (Debian's SUNDIALS is built unoptimised; same
+  // bits, simulation/serial_kernels.hpp). The integrators' clones of y inherit them.
+  detail::install_serial_kernels(y.get());
   N_VConst(0.0, y.get());
   if (erk())
     setup_erk();
