@@ -20,19 +20,6 @@ bool gnu_parallel_on_path() {
   return std::system("parallel --version 2>/dev/null | grep -q 'GNU parallel'") == 0;
 }
 
-/// Runs a shell command, stdout and stderr together.
-test::Process shell(const std::string& cmd) {
-  test::Process p;
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return p;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) p.output.append(buf, n);
-  const int raw = pclose(f);
-  p.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return p;
-}
-
 class SweepShards : public test::CliTest {};
 
 TEST_F(SweepShards, ThreeShardsRunByGnuParallelMergeToTheBytesOfOneProcess) {
@@ -52,7 +39,7 @@ TEST_F(SweepShards, ThreeShardsRunByGnuParallelMergeToTheBytesOfOneProcess) {
   // One process per shard, all three at once; --halt: any failing shard fails the command.
   const std::string cmd = "parallel --will-cite --halt now,fail=1 -j 3 " + std::string(OFC_BINARY) + " sweep " + path("sweep.json") +
                           " --shard {}/3 --csv " + path("shard_{}.csv") + " --jobs 1 -q ::: 1 2 3 </dev/null";
-  auto par = shell(cmd);
+  auto par = test::shell(cmd);
   ASSERT_EQ(par.status, 0) << cmd << "\n" << par.output;
   for (int k = 1; k <= 3; ++k) {
     const std::string s = test::read_text(path("shard_" + std::to_string(k) + ".csv"));

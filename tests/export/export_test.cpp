@@ -24,19 +24,6 @@ namespace fs = std::filesystem;
 std::string config(const std::string& name) { return std::string(OFC_SOURCE_DIR) + "/configs/" + name; }
 std::string replay_source() { return std::string(OFC_SOURCE_DIR) + "/tests/export/replay.c"; }
 
-/// A shell command with its output and exit status.
-test::Process shell(const std::string& cmd) {
-  test::Process p;
-  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return p;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) p.output.append(buf, n);
-  const int raw = pclose(f);
-  p.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return p;
-}
-
 // The flags the generated code promises to compile warning-free with (docs/reference/export.md).
 const std::string kStrict = " -std=c99 -pedantic -Wall -Wextra -Werror -Wconversion -O2 ";
 
@@ -55,13 +42,13 @@ class ExportC : public test::CliTest {
   /// The replay harness built with `cc` and the strict flags against the code in `dir`.
   std::string build_replay(const std::string& cc, const std::string& dir) {
     const std::string exe = path(dir + "/replay");
-    const auto r = shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + path(dir) + "/ofc_controller.c -lm -o " + exe);
+    const auto r = test::shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + path(dir) + "/ofc_controller.c -lm -o " + exe);
     EXPECT_EQ(r.status, 0) << cc << ":\n" << r.output;
     return exe;
   }
   std::string build_shared(const std::string& dir) {
     const std::string so = path(dir + "/libctl.so");
-    const auto r = shell(std::string(OFC_C_COMPILER) + kStrict + "-fPIC -shared " + path(dir) + "/ofc_controller.c -lm -o " + so);
+    const auto r = test::shell(std::string(OFC_C_COMPILER) + kStrict + "-fPIC -shared " + path(dir) + "/ofc_controller.c -lm -o " + so);
     EXPECT_EQ(r.status, 0) << r.output;
     return so;
   }
@@ -92,12 +79,12 @@ TEST_P(ExportReplay, ReproducesEveryCommandOfTheTrace) {
   export_to(sc, "gen");
   const std::string exe = build_replay(OFC_C_COMPILER, "gen");
   const std::string tol = std::string(" 1e-12 ") + GetParam().abs_tol;
-  const auto r = shell(exe + " " + path("run.trace.csv") + tol);
+  const auto r = test::shell(exe + " " + path("run.trace.csv") + tol);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(std::string("rows ") + GetParam().rows + " "), std::string::npos) << r.output;
   const std::string clang = OFC_CLANG;
   if (clang.empty()) GTEST_SKIP() << "clang-14 not found: the gcc build was checked only";
-  const auto c = shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + tol);
+  const auto c = test::shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + tol);
   EXPECT_EQ(c.status, 0) << c.output;
 }
 
@@ -161,11 +148,11 @@ TEST_F(ExportC, FloatBuildStaysWithinItsBound) {
   const std::string gen = test::read_text(path("f/ofc_controller.h"));
   EXPECT_NE(gen.find("typedef float ofc_real;"), std::string::npos);
   const std::string exe = build_replay(OFC_C_COMPILER, "f");
-  const auto r = shell(exe + " " + path("run.trace.csv") + " 1e-3 0.048");
+  const auto r = test::shell(exe + " " + path("run.trace.csv") + " 1e-3 0.048");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("sizeof_real 4"), std::string::npos) << r.output;
   // And it is not the double code: float round-off is visible.
-  const auto exact = shell(exe + " " + path("run.trace.csv") + " 1e-12 1e-12");
+  const auto exact = test::shell(exe + " " + path("run.trace.csv") + " 1e-12 1e-12");
   EXPECT_EQ(exact.status, 1) << exact.output;
 }
 
@@ -303,7 +290,7 @@ TEST_F(ExportC, PrefixRenamesEveryPublicName) {
   for (const char* name : {"#define ATT_NY 4", "#define ATT_NU 3", "att_state;", "int att_step(", "int att_step_ref(", "void att_init("})
     EXPECT_NE(h.find(name), std::string::npos) << name;
   EXPECT_EQ(h.find("ofc_"), std::string::npos);
-  const auto r = shell(std::string(OFC_C_COMPILER) + kStrict + "-c " + path("p/att_controller.c") + " -o " + path("p/att.o"));
+  const auto r = test::shell(std::string(OFC_C_COMPILER) + kStrict + "-c " + path("p/att_controller.c") + " -o " + path("p/att.o"));
   EXPECT_EQ(r.status, 0) << r.output;
 }
 

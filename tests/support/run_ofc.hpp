@@ -19,12 +19,11 @@ struct Process {
   std::string output;  ///< stdout and stderr together
 };
 
-/// `ofc ARGS` with the working folder `cwd` (relative paths in ARGS, and ofc's default output
-/// paths, are then inside it); "" keeps the test's own working folder.
-inline Process run_ofc_in(const std::string& cwd, const std::string& args) {
+/// A shell command, its stdout and stderr together, and its exit status (-1 when it did not
+/// exit normally).
+inline Process shell(const std::string& cmd) {
   Process p;
-  const std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(OFC_BINARY) + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
+  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
   if (!f) return p;
   std::array<char, 4096> buf;
   std::size_t n;
@@ -32,6 +31,12 @@ inline Process run_ofc_in(const std::string& cwd, const std::string& args) {
   const int raw = pclose(f);
   p.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return p;
+}
+
+/// `ofc ARGS` with the working folder `cwd` (relative paths in ARGS, and ofc's default output
+/// paths, are then inside it); "" keeps the test's own working folder.
+inline Process run_ofc_in(const std::string& cwd, const std::string& args) {
+  return shell((cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(OFC_BINARY) + " " + args);
 }
 
 inline Process run_ofc(const std::string& args) { return run_ofc_in("", args); }
