@@ -13,24 +13,14 @@ inline double* data(N_Vector v) { return NV_DATA_S(v); }
 
 // z = a x + b y, by SUNDIALS' cases in SUNDIALS' order (N_VLinearSum_Serial of 6.4): each case
 // is written as the library computes it, which matters where the rounding differs (a == b:
-// a (x + y), not a x + a y) and for the sign of a zero result (a == b == -1: -y - x).
+// a (x + y), not a x + a y) and for the sign of a zero result (a == b == -1: -y - x). The
+// library sends z == y with b == 1, and z == x with a == 1, to an in-place axpy first; entry by
+// entry that computes what the cases below compute for the same a and b, so they need no branch.
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
   const double* yd = data(y);
   double* zd = data(z);
-  if (b == 1.0 && z == y) {  // y <- a x + y
-    if (a == 1.0) for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
-    else if (a == -1.0) for (sunindextype i = 0; i < n; ++i) zd[i] = yd[i] - xd[i];
-    else for (sunindextype i = 0; i < n; ++i) zd[i] = yd[i] + a * xd[i];
-    return;
-  }
-  if (a == 1.0 && z == x) {  // x <- b y + x
-    if (b == 1.0) for (sunindextype i = 0; i < n; ++i) zd[i] = yd[i] + xd[i];
-    else if (b == -1.0) for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] - yd[i];
-    else for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b * yd[i];
-    return;
-  }
   if (a == 1.0 && b == 1.0) {
     for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
     return;

@@ -24,7 +24,19 @@ using test::Gains;
 using test::Verdict;
 using test::by_hand;
 
-using SweepVerdictCli = test::CliTest;
+class SweepVerdictCli : public test::CliTest {
+ protected:
+  /// `ofc check --json` of the base with controller.`gain` = value (the scenario of one sweep
+  /// row, written by hand), into `out`.
+  void check_row(const json& base, const char* gain, double value, json& out) {
+    json sc = base;
+    sc["controller"][gain] = value;
+    const std::string name = std::string(gain) + std::to_string(static_cast<int>(value));
+    const auto chk = test::run_ofc("check " + write_scenario(sc, name + ".json") + " --json " + path(name + ".out.json"));
+    ASSERT_NE(chk.status, 2) << chk.output;
+    out = read_json(name + ".out.json");
+  }
+};
 
 TEST_F(SweepVerdictCli, RhoMaxAndBindingAreTheoremOnesVerdictComputedByHand) {
   json base = test::spacecraft_scenario();
@@ -98,12 +110,9 @@ TEST_F(SweepVerdictCli, CheckColumnIsTheSpectralRadiusOfOfcCheck) {
   ASSERT_EQ(io::split_csv_line(line).back(), "spectral_radius") << line;
   for (const double kv : {35.0, 70.0}) {
     ASSERT_TRUE(std::getline(in, line));
-    json sc = base;
-    sc["controller"]["Kv"] = kv;
-    const std::string name = "kv" + std::to_string(static_cast<int>(kv));
-    const auto chk = test::run_ofc("check " + write_scenario(sc, name + ".json") + " --json " + path(name + ".out.json"));
-    ASSERT_NE(chk.status, 2) << chk.output;
-    const double want = read_json(name + ".out.json")["linearisation"]["sampled"]["spectral_radius"];
+    json checked;
+    ASSERT_NO_FATAL_FAILURE(check_row(base, "Kv", kv, checked));
+    const double want = checked["linearisation"]["sampled"]["spectral_radius"];
     // The same linearisation of the same scenario: the same double, printed to round trip.
     EXPECT_EQ(std::stod(io::split_csv_line(line).back()), want) << line;
     EXPECT_GT(want, 0.0);
@@ -133,12 +142,9 @@ TEST_F(SweepVerdictCli, PredictColumnsAreTheNoisePredictionOfOfcCheck) {
   for (const double lv : {120.0, 240.0}) {
     ASSERT_TRUE(std::getline(in, line));
     const auto f = io::split_csv_line(line);
-    json sc = base;
-    sc["controller"]["Lv"] = lv;
-    const std::string name = "lv" + std::to_string(static_cast<int>(lv));
-    const auto chk = test::run_ofc("check " + write_scenario(sc, name + ".json") + " --json " + path(name + ".out.json"));
-    ASSERT_NE(chk.status, 2) << chk.output;
-    const json end = read_json(name + ".out.json")["predicted"]["end"];
+    json checked;
+    ASSERT_NO_FATAL_FAILURE(check_row(base, "Lv", lv, checked));
+    const json end = checked["predicted"]["end"];
     const std::size_t k = f.size() - 4;
     EXPECT_EQ(std::stod(f[k]), end["chatter"].get<double>()) << line;
     EXPECT_EQ(f[k + 1], "") << "no position part";
