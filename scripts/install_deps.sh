@@ -24,6 +24,8 @@ packages=(
   libclang-rt-14-dev     # libFuzzer, ASan and UBSan runtimes for clang-14 (clang-14 also compiles the exported C in tests/export)
   gcc-arm-linux-gnueabihf  # 32-bit ARM cross compiler: the exported controller's processor-in-the-loop test (scripts/export_pil.sh)
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
+  valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
+  gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
 )
 missing=()
 for p in "${packages[@]}"; do
