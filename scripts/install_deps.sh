@@ -23,6 +23,7 @@ packages=(
   clang-14               # libFuzzer harnesses (scripts/fuzz.sh)
   libclang-rt-14-dev     # libFuzzer, ASan and UBSan runtimes for clang-14 (clang-14 also compiles the exported C in tests/export)
   gcc-arm-linux-gnueabihf  # 32-bit ARM cross compiler: the exported controller's processor-in-the-loop test (scripts/export_pil.sh)
+  libc6-dev-armhf-cross  # its C library headers (bits/libc-header-start.h): only a recommendation of the compiler, which --no-install-recommends skips
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
   valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
