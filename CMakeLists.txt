@@ -70,8 +70,10 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom tinyxml2)
 # The library: every concept under src/, the CLI a thin layer over it.
 file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/systems/*.cpp src/trajectory/*.cpp src/controllers/*.cpp
-  src/sensors/*.cpp src/simulation/*.cpp src/scenario/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp src/export/*.cpp)
+  src/sensors/*.cpp src/simulation/*.cpp src/scenario/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp src/export/*.cpp src/api/*.cpp)
 add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
+# Position-independent: the Python module (src/python/) is a shared object that links it.
+set_target_properties(ofc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 ofc_warnings(ofc_core -Wpedantic)
 ofc_pch(ofc_core <Eigen/Dense> <nlohmann/json.hpp>)
@@ -97,6 +99,28 @@ add_dependencies(ofc ofc_version_stamp)
 ofc_warnings(ofc -Wpedantic)
 ofc_pch(ofc <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense>)
 target_link_libraries(ofc PRIVATE ofc_core CLI11::CLI11)
+
+# The Python module `ofc` (src/python/, docs/python.md): Debian's pybind11 over the same library,
+# built for Debian's /usr/bin/python3 (where python3-numpy is), into build/python/ (PYTHONPATH).
+# Off under the sanitizers and the fuzzer (an instrumented module does not load into python3).
+if(OFC_SANITIZE OR OFC_FUZZ)
+  set(OFC_PYTHON_DEFAULT OFF)
+else()
+  set(OFC_PYTHON_DEFAULT ON)
+endif()
+option(OFC_PYTHON "Build the Python module ofc (pybind11) and its pytest tests" ${OFC_PYTHON_DEFAULT})
+if(OFC_PYTHON)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built and tested for")
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB OFC_PYTHON_SOURCES CONFIGURE_DEPENDS src/python/*.cpp)
+  pybind11_add_module(ofc_python MODULE ${OFC_PYTHON_SOURCES} ${OFC_VERSION_CPP})
+  add_dependencies(ofc_python ofc_version_stamp)
+  set_target_properties(ofc_python PROPERTIES OUTPUT_NAME ofc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
+  ofc_warnings(ofc_python)
+  target_link_libraries(ofc_python PRIVATE ofc_core)
+endif()
 
 if(OFC_BUILD_TESTS)
   enable_testing()
@@ -178,6 +202,18 @@ if(OFC_BUILD_TESTS)
   add_test(NAME KillStress COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_stress.py
            --ofc $<TARGET_FILE:ofc> --kills 15 --seed 1)
   set_tests_properties(KillStress PROPERTIES TIMEOUT 300)
+  # The Python module's pytest files (tests/python/), one ctest each so that they run in parallel,
+  # with Debian's interpreter (python3-numpy, python3-pytest) and the module from the build tree.
+  # pytest's exit status 5 (no test collected) fails the ctest like any other non-zero status.
+  if(OFC_PYTHON)
+    file(GLOB OFC_PYTEST_FILES CONFIGURE_DEPENDS tests/python/test_*.py)
+    foreach(f ${OFC_PYTEST_FILES})
+      get_filename_component(name ${f} NAME_WE)
+      add_test(NAME Python.${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f})
+      set_tests_properties(Python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+        "PYTHONPATH=$<TARGET_FILE_DIR:ofc_python>;PYTHONDONTWRITEBYTECODE=1;OFC_BINARY=$<TARGET_FILE:ofc>;OFC_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}")
+    endforeach()
+  endif()
   # The exported controller on an emulated 32-bit ARM (scripts/export_pil.sh); 77: no toolchain.
   add_test(NAME ExportPil COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/export_pil.sh $<TARGET_FILE:ofc>
            ${CMAKE_CURRENT_BINARY_DIR}/export_pil)

@@ -27,6 +27,10 @@ packages=(
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
   valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
+  python3-dev            # Python headers and libpython: the `ofc` Python module (src/python/, docs/python.md)
+  pybind11-dev           # pybind11: the bindings of the `ofc` Python module (src/python/)
+  python3-numpy          # numpy: the module's time histories and sweep columns (src/python/, tests/python/)
+  python3-pytest         # pytest: the Python module's tests (tests/python/, registered with ctest)
 )
 missing=()
 for p in "${packages[@]}"; do

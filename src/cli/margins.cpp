@@ -9,12 +9,12 @@
 #include <thread>
 
 
+#include "api/margins_study.hpp"
 #include "campaign/margins.hpp"
 #include "cli/commands.hpp"
 #include "io/scenario.hpp"
 #include "cli/report_format.hpp"
 #include "io/campaign_results.hpp"
-#include "scenario/knob.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "io/input_error.hpp"
@@ -76,64 +76,44 @@ void print_table(const io::MarginsReport& r, double period, const io::MarginsFil
 
 int run_margins(const MarginsOptions& opt) {
   scenario::Scenario sc = io::load_scenario(opt.scenario);
-  if (opt.t_final) {
-    if (!(*opt.t_final > 0)) throw InputError("--t-final", num(*opt.t_final), "expected a positive time");
-    scenario::Knob::compile("simulation.t_final", sc).apply(sc, *opt.t_final);
-  }
+  if (opt.t_final && !(*opt.t_final > 0)) throw InputError("--t-final", num(*opt.t_final), "expected a positive time");
   const std::string csv = opt.csv.empty() ? "results/" + sc.name + "_margins.csv" : opt.csv;
   const io::MarginsFiles files{csv, curves_path(csv), opt.json.empty() ? "results/" + sc.name + "_margins.json" : opt.json};
   io::check_writable(files.csv);
   io::check_writable(files.curves);
   io::check_writable(files.json);
 
-  io::MarginsReport r{opt.scenario, sc.name, OFC_VERSION, {}, sc.simulation.t_final.value_or(sc.trajectory.duration + 1.0), {}, {}, {}, {}, {}, {}};
-  campaign::MarginsOptions& mo = r.options;
-  mo.rms_factor = opt.rms_factor;
-  mo.resolution = opt.resolution;
-  mo.max_factor = opt.max_factor;
-  for (int k = 0; k < opt.seeds; ++k) mo.seeds.push_back(sc.sensor.seed + static_cast<std::uint64_t>(k));
-  mo.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
-  r.nominal = campaign::nominal_run(sc);
-  const campaign::NominalRun& nominal = r.nominal;
-  std::cout << "ofc margins: " << sc.name << " (" << sc.file << ")\n  nominal run: " << nominal.status
+  api::MarginsRequest q;
+  q.rms_factor = opt.rms_factor;
+  q.seeds = opt.seeds;
+  q.resolution = opt.resolution;
+  q.max_factor = opt.max_factor;
+  q.t_final = opt.t_final;
+  q.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  api::MarginsStudy study(std::move(sc), opt.scenario, q);
+  const scenario::Scenario& s = study.scenario();
+  const campaign::NominalRun& nominal = study.report().nominal;
+  const campaign::MarginsOptions& mo = study.report().options;
+  std::cout << "ofc margins: " << s.name << " (" << s.file << ")\n  nominal run: " << nominal.status
             << ", rms_pos " << (nominal.metrics.has_position ? num(nominal.metrics.rms_pos) : "-") << ", rms_att "
             << num(nominal.metrics.rms_att) << ", chatter " << num(nominal.metrics.chatter) << "\n  bound: status ok and rms within "
             << num(mo.rms_factor) << "x the nominal's; noise-dependent stresses over " << mo.seeds.size()
-            << " seeds from " << sc.sensor.seed << "; relative resolution " << num(mo.resolution) << "\n";
-  if (nominal.status != "ok") {
+            << " seeds from " << s.sensor.seed << "; relative resolution " << num(mo.resolution) << "\n";
+  if (!study.nominal_ok()) {
     std::cout << "the nominal run fails: no margins\n";
     return 1;
   }
   const std::atomic<bool>& stop = install_interrupt_handlers();
   ProgressLine line("margins", false, opt.progress);
-  Counter progress(line, "", 0, "steps over " + std::to_string(campaign::stresses_for(sc, nominal, mo).size()) + " stresses");
-  mo.on_step = [&](const std::string& stress, double v) { progress.run(stress + " at " + num(v)); };
-  r.rows = campaign::margins(sc, nominal, mo, stop);
+  Counter progress(line, "", 0, "steps over " + std::to_string(study.stress_count()) + " stresses");
+  const bool complete = study.run(stop, [&](const std::string& stress, double v) { progress.run(stress + " at " + num(v)); });
   line.finish();
-  if (r.rows.size() < campaign::stresses_for(sc, nominal, mo).size()) {
+  if (!complete) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }
-  // Initialised where declared: assigning into an empty optional made gcc 12 warn -Wmaybe-uninitialized.
-  r.lin = [&]() -> std::optional<campaign::PeriodLimit> {
-    try {
-      return campaign::spectral_radius_period_limit(sc);
-    } catch (const std::exception& e) {
-      r.lin_error = e.what();
-      return std::nullopt;
-    }
-  }();
-  r.lin_delay = [&]() -> std::optional<campaign::DelayLimit> {
-    try {
-      return campaign::linearised_delay_limit(sc);
-    } catch (const std::exception& e) {
-      r.lin_delay_error = e.what();
-      return std::nullopt;
-    }
-  }();
-  io::write_margins_files(files, r);
-  print_table(r, sc.period, files);
+  io::write_margins_files(files, study.report());
+  print_table(study.report(), s.period, files);
   return 0;
 }
 

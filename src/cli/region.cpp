@@ -9,18 +9,16 @@
 #include <thread>
 
 
+#include "api/region_study.hpp"
 #include "campaign/region.hpp"
-#include "campaign/region_initial_state.hpp"
 #include "cli/commands.hpp"
 #include "io/scenario.hpp"
 #include "cli/report_format.hpp"
 #include "io/campaign_results.hpp"
-#include "scenario/knob.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
-#include "stability/analysis.hpp"
 
 namespace ofc::cli {
 
@@ -94,67 +92,52 @@ void print_region(const RegionOptions& opt, const io::RegionReport& r, const io:
 
 int run_region(const RegionOptions& opt) {
   scenario::Scenario sc = io::load_scenario(opt.scenario);
-  if (!sc.output_feedback())
-    throw InputError(sc.file, "controller.type", "expected \"output_feedback\": zeta (33) includes the observer's error");
-  if (opt.t_final) {
-    if (!(*opt.t_final > 0)) throw InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
-    scenario::Knob::compile("simulation.t_final", sc).apply(sc, *opt.t_final);
-  }
+  if (opt.t_final && !(*opt.t_final > 0)) throw InputError("--t-final", std::to_string(*opt.t_final), "expected a positive time");
   if (!(opt.min_scale < opt.max_scale))
     throw InputError("--min-scale", num(opt.min_scale), "expected less than --max-scale (" + num(opt.max_scale) + ")");
-  const scenario::Problem problem = scenario::build_problem(sc);
-  const scenario::Instance instance = scenario::build_instance(sc, problem);
-  const systems::Layout L = problem.plant->layout();
-  const int K = 4 * L.p();
-  // Default slice: the first component of e_d against the same component of sigma_d (a phase
-  // plane of the tracking error).
-  const auto [si, sj] = opt.slice.empty() ? std::pair<int, int>{L.p(), 0} : parse_slice(opt.slice, K);
-  const io::RegionFiles files{opt.csv.empty() ? "results/" + sc.name + "_region.csv" : opt.csv,
-                              opt.json.empty() ? "results/" + sc.name + "_region.json" : opt.json,
-                              opt.slice_csv.empty() ? "results/" + sc.name + "_region_slice.csv" : opt.slice_csv};
+  api::RegionRequest q;
+  q.directions = opt.directions;
+  q.seed = opt.seed;
+  q.tolerance = opt.tolerance;
+  q.resolution = opt.resolution;
+  q.min_scale = opt.min_scale;
+  q.max_scale = opt.max_scale;
+  q.t_final = opt.t_final;
+  q.slice_directions = opt.slice_directions;
+  q.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  api::RegionStudy study(std::move(sc), opt.scenario, q);
+  const int K = study.dimension();
+  if (!opt.slice.empty()) {
+    const auto [si, sj] = parse_slice(opt.slice, K);
+    study.set_slice(si, sj);
+  }
+  const scenario::Scenario& s = study.scenario();
+  const io::RegionFiles files{opt.csv.empty() ? "results/" + s.name + "_region.csv" : opt.csv,
+                              opt.json.empty() ? "results/" + s.name + "_region.json" : opt.json,
+                              opt.slice_csv.empty() ? "results/" + s.name + "_region_slice.csv" : opt.slice_csv};
   io::check_writable(files.csv);
   io::check_writable(files.json);
   if (opt.slice_directions > 0) io::check_writable(files.slice_csv);
-
-  const stability::Analysis a = stability::analyse(sc, problem, instance, {std::nullopt, false});
-  io::RegionReport r{opt.scenario, sc.name, OFC_VERSION, opt.directions, opt.seed.value_or(sc.sensor.seed), {}, instance.options.t_final,
-                     a.rho_max.exists ? a.region.radius : NAN, a.initial_norm, a.rho_max.exists ? std::optional<double>(a.rho_max.rho) : std::nullopt,
-                     {}, {}, campaign::zeta_labels(L), si, sj, {}};
-  campaign::RegionOptions& ro = r.options;
-  ro.tolerance = opt.tolerance;
-  ro.resolution = opt.resolution;
-  ro.min_scale = opt.min_scale;
-  ro.max_scale = opt.max_scale;
-  ro.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.direction_vectors = campaign::sphere_directions(K, opt.directions, r.seed);
   const std::atomic<bool>& stop = install_interrupt_handlers();
-
-  std::cout << "ofc region: " << sc.name << " (" << sc.file << "), " << opt.directions << " directions of zeta(0) in R^" << K
-            << ", seed " << r.seed << "\n"
+  const campaign::RegionOptions& ro = study.report().options;
+  std::cout << "ofc region: " << s.name << " (" << s.file << "), " << opt.directions << " directions of zeta(0) in R^" << K
+            << ", seed " << study.report().seed << "\n"
             << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance) << " at t_final = "
-            << num(instance.options.t_final) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
+            << num(study.t_final()) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
             << " (and |eps~| <= 1), relative resolution " << num(ro.resolution) << "\n";
   ProgressLine line("region", opt.quiet, opt.progress);
   Counter progress(line, "directions", opt.directions);
-  ro.on_run = [&] { progress.run(); };
-  ro.on_direction = [&](long) { progress.item(); };
-  r.radii = campaign::radii_along(problem, instance, r.direction_vectors, ro, stop);
-  if (r.radii.size() < r.direction_vectors.size()) {
+  const bool complete = study.run(
+      stop, [&] { progress.run(); }, [&](long) { progress.item(); },
+      [&] { progress.next("slice directions", opt.slice_directions); });
+  if (!complete) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }
-  if (opt.slice_directions > 0) {
-    progress.next("slice directions", opt.slice_directions);
-    r.slice = campaign::radii_along(problem, instance, campaign::slice_directions(K, si, sj, opt.slice_directions), ro, stop);
-    if (static_cast<int>(r.slice.size()) < opt.slice_directions) {
-      std::cout << "interrupted: nothing written\n";
-      return interrupt_status();
-    }
-  }
   line.finish();
-  io::write_region_files(files, r);
-  print_region(opt, r, files);
-  return campaign::summarise(r.radii).max > 0 ? 0 : 1;
+  io::write_region_files(files, study.report());
+  print_region(opt, study.report(), files);
+  return campaign::summarise(study.report().radii).max > 0 ? 0 : 1;
 }
 
 }  // namespace ofc::cli

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "api/tune_stages.hpp"
 #include "cli/commands.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
@@ -53,13 +54,9 @@ std::string short_num(double x) {
   return o.str();
 }
 
-/// The provenance a tuned scenario carries in its description.
+/// The provenance a tuned scenario carries in its description (api::tuned_description).
 std::string tuned_description(const tuning::TuneSpec& spec, const tuning::Evaluation& best, const tuning::TuneResult& r) {
-  std::ostringstream d;
-  d << "ofc tune " << spec.file << ": " << spec.algorithm << (spec.local_algorithm.empty() ? "" : " + " + spec.local_algorithm)
-    << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << io::format_double(best.J) << " on " << spec.seeds.size()
-    << " search seeds (ofc " << version_string() << ")";
-  return d.str();
+  return api::tuned_description(spec, best, r, version_string());
 }
 
 /// A metric's column in the printed table: 12 characters, or its name and two spaces.
@@ -167,28 +164,22 @@ int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   io::CsvStreamWriter csv(out.evaluations, io::evaluation_columns(J), "ofc " + version_string() + " tune " + spec.file);
   const std::atomic<bool>& stop = install_interrupt_handlers();
   Progress progress(opt.quiet, opt.progress, spec.max_evals);
-  tuning::TunerOptions topt;
-  topt.stop = &stop;
-  std::size_t offset = 0;  // the second stage's evaluations continue the numbering
-  topt.on_evaluation = [&](std::size_t k, const tuning::Evaluation& e, bool improved) {
-    csv.line(io::csv_line(io::evaluation_fields(offset + k, e, staged)));
-    progress.evaluation(offset + k, e, improved);
-  };
-  tuning::TuneResult r = tuning::tune(J, topt);
-  std::cout << (staged ? "predicted search: " : "") << "stopped: " << r.stop_reason << " after " << r.evaluations.size()
-            << " evaluations in " << short_num(r.seconds) << " s\n";
-  // Two stages: polish on simulation from the predicted search's best point (its start).
-  tuning::TuneSpec polish_spec = spec;
-  std::optional<tuning::Objective> polish;
-  if (spec.fidelity == tuning::Fidelity::two_stage && r.best && !r.interrupted) {
-    for (std::size_t i = 0; i < spec.parameters.size(); ++i) polish_spec.parameters[i].start = r.evaluations[*r.best].p[i];
-    polish.emplace(polish_spec, jobs, false);
-    offset = r.evaluations.size();
-    progress.restart();
-    r = tuning::tune(*polish, topt);
+  const api::TuneStages stages = api::tune_stages(
+      file, J, jobs, &stop,
+      [&](std::size_t k, const tuning::Evaluation& e, bool improved) {
+        csv.line(io::csv_line(io::evaluation_fields(k, e, staged)));
+        progress.evaluation(k, e, improved);
+      },
+      [&](const tuning::TuneResult& search) {
+        std::cout << (staged ? "predicted search: " : "") << "stopped: " << search.stop_reason << " after " << search.evaluations.size()
+                  << " evaluations in " << short_num(search.seconds) << " s\n";
+        progress.restart();
+      });
+  const tuning::TuneResult& r = stages.final_result();
+  const std::size_t offset = stages.offset();
+  if (stages.polish)
     std::cout << "simulated polish from its best point: stopped: " << r.stop_reason << " after " << r.evaluations.size()
               << " evaluations (" << r.evaluations.size() * spec.seeds.size() << " runs) in " << short_num(r.seconds) << " s\n";
-  }
   progress.end();
   csv.commit();
   std::cout << "evaluations -> " << out.evaluations << "\n";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "io/json_reader.hpp"
 #include "io/output_file.hpp"
@@ -35,9 +36,11 @@ json metrics_json(const simulation::Metrics& m) {
 
 }  // namespace
 
-void write_region_files(const RegionFiles& files, const RegionReport& r) {
+RegionTexts region_texts(const RegionFiles& files, const RegionReport& r) {
+  RegionTexts t;
   const std::size_t K = r.labels.size();
-  write_atomically(files.csv, [&](std::ostream& o) {
+  {
+    std::ostringstream o;
     o << "direction,radius,capped,reason";
     for (std::size_t k = 1; k <= K; ++k) o << ",d_" << k;
     o << "\n";
@@ -46,17 +49,19 @@ void write_region_files(const RegionFiles& files, const RegionReport& r) {
       for (double x : r.direction_vectors[k]) o << "," << format_double(x);
       o << "\n";
     }
-  });
+    t.csv = o.str();
+  }
   const int n = static_cast<int>(r.slice.size());
-  if (n > 0)
-    write_atomically(files.slice_csv, [&](std::ostream& o) {
-      o << "angle,radius,x,y\n";
-      for (int k = 0; k < n; ++k) {
-        const double ang = 2.0 * M_PI * k / n, rad = r.slice[k].radius;
-        o << format_double(ang) << "," << format_double(rad) << "," << format_double(rad * std::cos(ang)) << ","
-          << format_double(rad * std::sin(ang)) << "\n";
-      }
-    });
+  if (n > 0) {
+    std::ostringstream o;
+    o << "angle,radius,x,y\n";
+    for (int k = 0; k < n; ++k) {
+      const double ang = 2.0 * M_PI * k / n, rad = r.slice[k].radius;
+      o << format_double(ang) << "," << format_double(rad) << "," << format_double(rad * std::cos(ang)) << ","
+        << format_double(rad * std::sin(ang)) << "\n";
+    }
+    t.slice_csv = o.str();
+  }
   const campaign::RadiusSummary s = campaign::summarise(r.radii);
   json j;
   j["ofc_version"] = r.version;
@@ -77,31 +82,44 @@ void write_region_files(const RegionFiles& files, const RegionReport& r) {
   j["max"] = s.max;
   j["capped"] = std::count_if(r.radii.begin(), r.radii.end(), [](const auto& x) { return x.capped; });
   j["labels"] = r.labels;
-  j["csv"] = file_name(files.csv);
-  if (n > 0)
-    j["slice"] = {{"components", {r.slice_i + 1, r.slice_j + 1}},
-                  {"labels", {r.labels[r.slice_i], r.labels[r.slice_j]}},
-                  {"csv", file_name(files.slice_csv)}};
-  else
+  if (!files.csv.empty()) j["csv"] = file_name(files.csv);
+  if (n > 0) {
+    j["slice"] = {{"components", {r.slice_i + 1, r.slice_j + 1}}, {"labels", {r.labels[r.slice_i], r.labels[r.slice_j]}}};
+    if (!files.slice_csv.empty()) j["slice"]["csv"] = file_name(files.slice_csv);
+  } else {
     j["slice"] = nullptr;
-  write_atomically(files.json, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  }
+  t.json = j.dump(2) + "\n";
+  return t;
 }
 
-void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
-  write_atomically(files.csv, [&](std::ostream& o) {
+void write_region_files(const RegionFiles& files, const RegionReport& r) {
+  const RegionTexts t = region_texts(files, r);
+  write_atomically(files.csv, [&](std::ostream& o) { o << t.csv; });
+  if (!r.slice.empty()) write_atomically(files.slice_csv, [&](std::ostream& o) { o << t.slice_csv; });
+  write_atomically(files.json, [&](std::ostream& o) { o << t.json; });
+}
+
+MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
+  MarginsTexts t;
+  {
+    std::ostringstream o;
     o << "stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n";
     for (const auto& m : r.rows)
       o << m.stress.name << "," << m.stress.direction << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
         << (m.bound_hit ? 1 : 0) << "," << m.binding_metric << "," << csv_text(m.reason) << "," << format_double(m.resolution) << "\n";
-  });
-  write_atomically(files.curves, [&](std::ostream& o) {
+    t.csv = o.str();
+  }
+  {
+    std::ostringstream o;
     o << "stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n";
     for (const auto& m : r.rows)
       for (const auto& p : m.points)
         o << m.stress.name << "," << format_double(p.value) << "," << p.seed << "," << csv_text(p.status) << ","
           << (p.metrics.has_position ? format_double(p.metrics.rms_pos) : "") << "," << format_double(p.metrics.rms_att) << ","
           << format_double(p.metrics.chatter) << "," << (p.meets ? 1 : 0) << "\n";
-  });
+    t.curves = o.str();
+  }
   json j;
   j["ofc_version"] = r.version;
   j["scenario"] = r.scenario_file;
@@ -112,8 +130,8 @@ void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
   j["t_final"] = r.t_final;
   j["nominal"] = metrics_json(r.nominal.metrics);
   j["nominal"]["status"] = r.nominal.status;
-  j["csv"] = file_name(files.csv);
-  j["curves_csv"] = file_name(files.curves);
+  if (!files.csv.empty()) j["csv"] = file_name(files.csv);
+  if (!files.curves.empty()) j["curves_csv"] = file_name(files.curves);
   json table = json::array();
   for (const auto& m : r.rows)
     table.push_back({{"stress", m.stress.name}, {"direction", m.stress.direction}, {"nominal", m.stress.nominal},
@@ -131,7 +149,15 @@ void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
                                         {"searched_to", r.lin_delay->searched_to},
                                         {"stable_without_delay", r.lin_delay->stable_without_delay}};
   if (!r.lin_delay_error.empty()) j["spectral_radius_delay_error"] = r.lin_delay_error;
-  write_atomically(files.json, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  t.json = j.dump(2) + "\n";
+  return t;
+}
+
+void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
+  const MarginsTexts t = margins_texts(files, r);
+  write_atomically(files.csv, [&](std::ostream& o) { o << t.csv; });
+  write_atomically(files.curves, [&](std::ostream& o) { o << t.curves; });
+  write_atomically(files.json, [&](std::ostream& o) { o << t.json; });
 }
 
 }  // namespace ofc::io

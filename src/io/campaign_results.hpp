@@ -30,8 +30,14 @@ struct RegionFiles {
   std::string csv, json, slice_csv;
 };
 
-/// csv: direction, radius, capped, reason, d_1..d_K; slice_csv: angle, radius, x, y; json: the
-/// summary (min / median / max, Theorem 1's radius, the options).
+/// The contents of region's three files. csv: direction, radius, capped, reason, d_1..d_K;
+/// slice_csv: angle, radius, x, y (empty without a slice); json: the summary (min / median /
+/// max, Theorem 1's radius, the options), naming the CSV files of `files` (no name when empty:
+/// the Python module's ofc.region writes no file).
+struct RegionTexts {
+  std::string csv, slice_csv, json;
+};
+RegionTexts region_texts(const RegionFiles& files, const RegionReport& r);
 void write_region_files(const RegionFiles& files, const RegionReport& r);
 
 struct MarginsReport {
@@ -50,8 +56,13 @@ struct MarginsFiles {
   std::string csv, curves, json;
 };
 
-/// csv: one row per stress; curves: every evaluated run; json: the summary with the linearised
-/// period limit.
+/// The contents of margins' three files. csv: one row per stress; curves: every evaluated run;
+/// json: the summary with the linearised period limit, naming the CSV files of `files` (no name
+/// when empty).
+struct MarginsTexts {
+  std::string csv, curves, json;
+};
+MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r);
 void write_margins_files(const MarginsFiles& files, const MarginsReport& r);
 
 }  // namespace ofc::io

@@ -39,8 +39,7 @@ void write_metrics_json(const std::string& path, const simulation::RunResult& r,
   write_atomically(path, [&](std::ostream& o) { o << metrics_json(r, version).dump(2) << "\n"; });
 }
 
-void write_check_json(const std::string& path, const std::string& scenario_name, const stability::Analysis& r,
-                      const std::string& version) {
+std::string check_json_text(const std::string& scenario_name, const stability::Analysis& r, const std::string& version) {
   json j;
   j["scenario"] = scenario_name;
   j["ofc_version"] = version;
@@ -76,7 +75,13 @@ void write_check_json(const std::string& path, const std::string& scenario_name,
     j["linearisation"] = {{"error", r.lin_error}};
   }
   add_prediction(j, r);
-  write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  return j.dump(2) + "\n";
+}
+
+void write_check_json(const std::string& path, const std::string& scenario_name, const stability::Analysis& r,
+                      const std::string& version) {
+  const std::string text = check_json_text(scenario_name, r, version);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
 }  // namespace ofc::io

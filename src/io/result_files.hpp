@@ -13,7 +13,9 @@ std::string metrics_json_text(const simulation::RunResult& r, const std::string&
 void write_metrics_json(const std::string& path, const simulation::RunResult& r, const std::string& version);
 
 /// `check --json`: (B11)-(B14) at rho, rho_max, the region estimate, zeta(0), the bounds, the
-/// gain eigenvalues and the linearisation (or why there is none).
+/// gain eigenvalues and the linearisation (or why there is none). The text is what the file
+/// holds (the Python module's ofc.check parses the same text).
+std::string check_json_text(const std::string& scenario_name, const stability::Analysis& a, const std::string& version);
 void write_check_json(const std::string& path, const std::string& scenario_name, const stability::Analysis& a,
                       const std::string& version);
 

@@ -52,6 +52,12 @@ void write_synthesized_scenario(const std::string& out, const std::string& sourc
 
 void write_tuned_scenario(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec, const std::vector<double>& p,
                           const std::string& suffix, const std::string& description) {
+  const std::string text = tuned_scenario_text(out, file, spec, p, suffix, description);
+  write_atomically(out, [&](std::ostream& o) { o << text; });
+}
+
+std::string tuned_scenario_text(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec,
+                                const std::vector<double>& p, const std::string& suffix, const std::string& description) {
   json doc = with_tuned_values(file.base_document, spec, p);
   doc["name"] = spec.base.name + suffix;
   doc["description"] = description;  // provenance in the one free-text key the scenario reader accepts
@@ -59,7 +65,7 @@ void write_tuned_scenario(const std::string& out, const TuneFile& file, const tu
   // (knobs vary no model path, so the base's resolved paths are the tuned scenario's).
   const scenario::Scenario& sc = spec.base;
   rebase_model_paths(doc, out, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
-  write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
+  return doc.dump(2) + "\n";
 }
 
 }  // namespace ofc::io

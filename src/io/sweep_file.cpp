@@ -156,9 +156,10 @@ void apply_override(json& doc, const std::string& path, const json& value, bool 
   }
 }
 
-campaign::SweepSpec load_sweep(const std::string& path) {
+campaign::SweepSpec load_sweep(const std::string& path) { return parse_sweep(read_text_file(path), path); }
+
+campaign::SweepSpec parse_sweep(const std::string& text, const std::string& path) {
   using campaign::SweepSpec;
-  const std::string text = read_text_file(path);
   const json doc = parse_json_text(text, path);
   SweepSpec s;
   s.file = path;

@@ -16,6 +16,9 @@ class RobotLibrary;
 
 /// Read and check a sweep file and its base scenario. Throws InputError.
 campaign::SweepSpec load_sweep(const std::string& path);
+/// The same from the text of a sweep document that came from `file` (`base` resolves against the
+/// folder of `file`; the Python module's dicts come as text). Throws InputError.
+campaign::SweepSpec parse_sweep(const std::string& text, const std::string& file);
 
 /// A JSON value as a knob's value (a number, an array of numbers, an array of such arrays, a
 /// word), and its text as a sweep CSV field. Throws InputError(file, key) for anything else.

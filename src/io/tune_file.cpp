@@ -93,8 +93,9 @@ std::optional<double> number_at_path(const json& doc, const std::string& path) {
   return node->get<double>();
 }
 
-TuneFile load_tune(const std::string& path) {
-  const std::string text = read_text_file(path);
+TuneFile load_tune(const std::string& path) { return parse_tune(read_text_file(path), path); }
+
+TuneFile parse_tune(const std::string& text, const std::string& path) {
   const json doc = parse_json_text(text, path);
   TuneFile file;
   TuneSpec& s = file.spec;

@@ -21,6 +21,9 @@ struct TuneFile {
 
 /// Read and check a tune file and its base scenario. Throws InputError.
 TuneFile load_tune(const std::string& path);
+/// The same from the text of a tune document that came from `file` (`base` resolves against the
+/// folder of `file`). Throws InputError.
+TuneFile parse_tune(const std::string& text, const std::string& file);
 
 /// The number at a dotted path of a scenario document (a gain written as one number counts for
 /// its `position` and `attitude` blocks); nullopt when the path holds no number.
