@@ -31,6 +31,21 @@ void error_between(const systems::Configuration& a, const systems::Configuration
 void desired_velocity(const trajectory::DesiredState& d, const systems::Configuration& X, const systems::Layout& L,
                       Vec& v_d, Vec& a_d);
 
+/// What a controller with a velocity observer (24) lets the loop and the analyses read of it.
+class Observer {
+ public:
+  /// Offset in xc of Q_e of body i.
+  virtual int q_e_offset(int i) const = 0;
+  /// Estimated configuration {x_e, Q_e} stored in xc.
+  virtual void estimated_configuration(const double* xc, systems::Configuration& X_e) const = 0;
+  /// v_e (24) of the last evaluation (sample or derivative).
+  virtual const Vec& estimated_velocity() const = 0;
+  virtual const Gains& gains() const = 0;
+
+ protected:
+  ~Observer() = default;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -43,8 +58,9 @@ class Controller {
   /// Continuous time: u(t) and xc_dot.
   virtual void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u,
                           double* xc_dot) = 0;
-  /// True for the output-feedback controller, whose state carries an observer.
-  virtual bool has_observer() const { return false; }
+  /// The observer whose state xc carries (the output-feedback controller), or nullptr.
+  virtual const Observer* observer() const { return nullptr; }
+  bool has_observer() const { return observer() != nullptr; }
 };
 
 }  // namespace ofc::controllers

@@ -25,7 +25,7 @@ struct ObserverTerms {
   ErrorTerms e_d, e_e, e_de;
 };
 
-class OutputFeedback final : public Controller {
+class OutputFeedback final : public Controller, public Observer {
  public:
   /// `model` is the controller's model (it may differ from the plant); `v_e0` the initial
   /// velocity estimate (size p; empty: zero); `X_e0` the initial estimate {x_e(0), Q_e(0)}
@@ -38,15 +38,16 @@ class OutputFeedback final : public Controller {
   void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
               double* xc_next) override;
   void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) override;
-  bool has_observer() const override { return true; }
+  const Observer* observer() const override { return this; }
 
   /// The terms of the last evaluation.
   const ObserverTerms& terms() const { return terms_; }
-  const Gains& gains() const { return gains_; }
+  const Gains& gains() const override { return gains_; }
+  const Vec& estimated_velocity() const override { return terms_.v_e; }
   /// Offset in xc of Q_e of body i (x_e starts at p, z at 0).
-  int q_e_offset(int i) const { return L_.p() + L_.n + 4 * i; }
+  int q_e_offset(int i) const override { return L_.p() + L_.n + 4 * i; }
   /// Estimated configuration {x_e, Q_e} stored in xc.
-  void estimated_configuration(const double* xc, systems::Configuration& X_e) const;
+  void estimated_configuration(const double* xc, systems::Configuration& X_e) const override;
 
  private:
   void compute(double t, const double* y, const double* xc, Vec& u, double* xc_dot);

@@ -37,6 +37,13 @@ class JointSpaceArm final : public MechanicalSystem {
   void normalise(double*) const override {}
   void actuator_command(const double* y, const Vec& u, double* c) const override;
   bool logs_actuator_command() const override { return true; }
+  int joint_count() const override { return n_; }
+  JointInfo joint(int j) const override {
+    const auto& jt = chain().joints[static_cast<std::size_t>(j)];
+    return {jt.name, jt.lower, jt.upper};
+  }
+  Vec rest_joints() const override { return Vec(chain().q_rest); }
+  bool joint_space() const override { return true; }
 
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;

@@ -50,6 +50,10 @@ class Manipulator final : public MechanicalSystem {
   void normalise(double*) const override {}
   void actuator_command(const double* y, const Vec& u, double* c) const override;
   bool logs_actuator_command() const override { return true; }
+  void input_from_command(const double* y, const double* c, Vec& u) const override;
+  int joint_count() const override { return kArmJoints; }
+  JointInfo joint(int j) const override;
+  Vec rest_joints() const override { return Vec(dynamics_.model().q_rest); }
 
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;

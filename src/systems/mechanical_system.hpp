@@ -14,6 +14,8 @@
 ///  - the *actuator command* c applied to the plant (u for free bodies, tau = J^T u (41)).
 #include <array>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "math/quaternion.hpp"
@@ -39,6 +41,12 @@ struct ChannelRange {
   double lo = -1.0;
   double hi = 1.0;
   bool has_default = true;  ///< false: the scenario must give a range (e.g. positions)
+};
+
+/// One joint of an arm as setup code needs it (limits checks, messages).
+struct JointInfo {
+  std::string name;   ///< the robot file's joint name, or "joint i"
+  double lower = -1.0e9, upper = 1.0e9;  ///< travel limits [rad]
 };
 
 /// The model evaluated at one configuration: M and g, plus whatever a system caches to form
@@ -100,6 +108,33 @@ class MechanicalSystem {
   virtual std::vector<int> quaternion_blocks() const { return {}; }
   /// True when c is not u itself (joint torques), so that the CSV logs it as `tau_*`.
   virtual bool logs_actuator_command() const { return false; }
+  /// The inverse of actuator_command: u from a command c at coordinates y (u = J^-T tau for the
+  /// arm in operational space; u = c otherwise). For a controller that computes c itself.
+  virtual void input_from_command(const double* /*y*/, const double* c, Vec& u) const {
+    u = Eigen::Map<const Eigen::VectorXd>(c, actuator_count());
+  }
+
+  // -- what the system is made of: setup-time queries, so that generic code asks rather than
+  //    tests the type (never used in the per-sample path) ----------------------------------------
+  /// Free rigid bodies, whose coordinates are their positions and quaternions (rigid_body: 1,
+  /// rigid_bodies: k); 0 for an arm.
+  virtual int free_body_count() const { return 0; }
+  /// Joints of an arm, whose coordinates are its joint angles; 0 for free bodies.
+  virtual int joint_count() const { return 0; }
+  /// Joint j (< joint_count()): name and limits.
+  virtual JointInfo joint(int /*j*/) const { return {}; }
+  /// The arm's rest configuration (joint_count() angles, the default initial q); empty otherwise.
+  virtual Vec rest_joints() const { return Vec(); }
+  /// True when the desired motion is a path in the coordinates themselves (the arm in joint
+  /// space: X = q, l = 0), false when it is a motion of the configuration X.
+  virtual bool joint_space() const { return false; }
+  /// Coordinates y of the configuration X, when they follow from X without an inverse problem
+  /// (free bodies: positions and quaternions, rotations up to pi): writes y and returns true.
+  /// False (y untouched) for the arm, whose y needs inverse kinematics.
+  virtual bool coordinates_from_configuration(const Configuration& /*X*/, double* /*y*/) const { return false; }
+  /// A c with ||C(X, a)|| <= c ||a|| for every X, when M is constant and the system knows such a
+  /// bound in closed form (free bodies: max_i eig(M_i)); none when the bounds must be sampled.
+  virtual std::optional<double> uniform_C_bound() const { return std::nullopt; }
 };
 
 }  // namespace ofc::systems

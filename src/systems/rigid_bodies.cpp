@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <stdexcept>
 
 namespace ofc::systems {
@@ -107,6 +109,23 @@ std::vector<int> RigidBodies::quaternion_blocks() const {
   std::vector<int> offsets;
   for (int i = 0; i < layout_.l; ++i) offsets.push_back(quaternion_offset(i));
   return offsets;
+}
+
+bool RigidBodies::coordinates_from_configuration(const Configuration& X, double* y) const {
+  for (int i = 0; i < body_count(); ++i) {
+    if (translation_)
+      for (int k = 0; k < 3; ++k) y[3 * i + k] = X.x(3 * i + k);
+    const Eigen::Vector4d q = X.Q[i].to_vector();
+    for (int k = 0; k < 4; ++k) y[quaternion_offset(i) + k] = q(k);
+  }
+  return true;
+}
+
+std::optional<double> RigidBodies::uniform_C_bound() const {
+  // C(X, a) = blockdiag(0, -S(M_i a_i)) and ||S(M_i a_i)|| = ||M_i a_i|| <= eig_max(M_i) ||a_i||.
+  double c = 0.0;
+  for (const auto& b : bodies_) c = std::max(c, Eigen::SelfAdjointEigenSolver<Matrix3d>(b.inertia).eigenvalues().maxCoeff());
+  return c;
 }
 
 }  // namespace ofc::systems

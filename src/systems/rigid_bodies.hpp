@@ -44,6 +44,9 @@ class RigidBodies final : public MechanicalSystem {
   void normalise(double* s) const override;
   void actuator_command(const double* y, const Vec& u, double* c) const override;
   std::vector<int> quaternion_blocks() const override;
+  int free_body_count() const override { return body_count(); }
+  bool coordinates_from_configuration(const Configuration& X, double* y) const override;
+  std::optional<double> uniform_C_bound() const override;
 
   /// Index of body i's quaternion [eta, eps] in y (and s).
   int quaternion_offset(int i) const { return layout_.n + 4 * i; }
