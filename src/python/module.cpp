@@ -21,7 +21,8 @@ PYBIND11_MODULE(ofc, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ofc::InputError& e) {
-      py::object error = input_error(e.what());
+      const auto type = py::reinterpret_borrow<py::object>(input_error.ptr());
+      py::object error = type(e.what());
       error.attr("file") = e.file();
       error.attr("key_path") = e.key_path();
       PyErr_SetObject(input_error.ptr(), error.ptr());

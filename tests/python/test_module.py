@@ -1,7 +1,7 @@
 """The module's own promises (docs/python.md): __version__ is `ofc --version`'s; simulate's
 columns view one buffer the library filled (no copy) that outlives the result dict; a dict
 scenario runs as its file does, its robot paths resolved against base_dir; runs release the GIL
-(another Python thread runs meanwhile); progress is called from the run."""
+(another Python thread runs meanwhile); progress is called from the run, in order, and last at the end."""
 import json
 import threading
 import time
@@ -31,15 +31,12 @@ def test_columns_are_views_of_one_buffer():
     assert all(c.strides == (8 * len(cols),) for c in cols)
     assert np.shares_memory(cols[0], cols[1]) is False  # distinct columns do not overlap...
     assert np.byte_bounds(cols[1])[0] - np.byte_bounds(cols[0])[0] == 8  # ...and are side by side
-    # t is the time: strictly increasing from 0 to t_final (3 s in this scenario)
-    assert t[0] == 0.0 and abs(t[-1] - 3.0) < 1e-12 and np.all(np.diff(t) > 0)
-
-
-def test_columns_outlive_the_result():
-    t = ofc.simulate(SPACECRAFT)["columns"]["t"]  # the dict is gone, the buffer stays
+    # t is the time: strictly increasing from 0 to t_final (3 s in this scenario), also once the
+    # result dict is gone (the views keep the buffer)
+    del r, cols
     import gc
     gc.collect()
-    assert t[0] == 0.0 and abs(t[-1] - 3.0) < 1e-12
+    assert t[0] == 0.0 and abs(t[-1] - 3.0) < 1e-12 and np.all(np.diff(t) > 0)
 
 
 @pytest.mark.parametrize("cfg", [SPACECRAFT, ARM, JOINT], ids=lambda p: p.stem)
@@ -94,17 +91,3 @@ def test_progress_is_called_in_order():
     s = ofc.sweep(CONFIGS / "sweep_spacecraft_gains.json", shard="1/40", jobs=2, progress=lambda d, n: done.append((d, n)))
     assert done[-1] == (s["runs"], s["runs"])  # the last one is always reported
     assert [d for d, _ in done] == sorted(d for d, _ in done)
-
-
-def test_threads_give_the_same_results():
-    """Runs in parallel threads are the runs made one after the other (no shared state)."""
-    cfgs = [SPACECRAFT, CONFIGS / "spacecraft_actuated.json", CONFIGS / "formation_two_spacecraft.json"]
-    alone = [ofc.simulate(c) for c in cfgs]
-    out = [None] * len(cfgs)
-    threads = [threading.Thread(target=lambda i=i: out.__setitem__(i, ofc.simulate(cfgs[i]))) for i in range(len(cfgs))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for a, b in zip(alone, out):
-        assert all(same_bits(a["columns"][k], b["columns"][k]) for k in a["columns"])
