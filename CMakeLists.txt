@@ -57,7 +57,25 @@ endfunction()
 
 # Debian 12 packages only (scripts/install_deps.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED)
+# SUNDIALS: Debian's own source of the installed version built with optimisation by
+# scripts/build_sundials.sh (called by scripts/install_deps.sh) into .deps/sundials, found first;
+# the system package (compiled at -O0) when that is absent or OFC_SUNDIALS_PREFIX is empty. Every
+# output is the same either way (scripts/sundials_equivalence.sh); docs/build_and_ci.md.
+set(OFC_SUNDIALS_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/.deps/sundials" CACHE PATH
+    "SUNDIALS built by scripts/build_sundials.sh, used when present; empty: the system package")
+unset(SUNDIALS_DIR CACHE)  # searched afresh on every configure: the prefix may have appeared or gone
+if(OFC_SUNDIALS_PREFIX AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
+  find_package(SUNDIALS 6.4 REQUIRED CONFIG PATHS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials" NO_DEFAULT_PATH)
+  set(OFC_SUNDIALS_KIND "optimised build of Debian's source (scripts/build_sundials.sh)")
+  if(EXISTS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp")
+    file(STRINGS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp" OFC_SUNDIALS_STAMP LIMIT_COUNT 1)
+    set(OFC_SUNDIALS_KIND "${OFC_SUNDIALS_KIND}: ${OFC_SUNDIALS_STAMP}")
+  endif()
+else()
+  find_package(SUNDIALS 6.4 REQUIRED)
+  set(OFC_SUNDIALS_KIND "the system package, unoptimised (scripts/build_sundials.sh builds the optimised one)")
+endif()
+message(NOTICE "ofc: SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR}, ${OFC_SUNDIALS_KIND}")
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)

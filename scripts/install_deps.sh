@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages ofc builds, tests and plots with. Idempotent: packages already
-# present are not fetched again, so the test command can call it on every run.
+# Installs the Debian 12 packages ofc builds, tests and plots with, then builds SUNDIALS' CVODE and
+# ARKODE with optimisation from Debian's own source package into .deps/sundials
+# (scripts/build_sundials.sh). Idempotent: packages already present are not fetched again and the
+# SUNDIALS build is skipped when done for this version, so the test command calls it on every run.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev          # Eigen 3.4
-  libsundials-dev        # SUNDIALS 6.4: CVODE, ARKODE
+  libsundials-dev        # SUNDIALS 6.4: CVODE, ARKODE (the fallback; the build uses the optimised one built below)
+  dpkg-dev               # apt-get source unpacks Debian's SUNDIALS source with it (scripts/build_sundials.sh)
   libnlopt-cxx-dev       # NLopt (gain search)
   libcli11-dev           # CLI11 (command line)
   nlohmann-json3-dev     # JSON scenarios
@@ -38,3 +41,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# Debian's SUNDIALS is compiled at -O0: the same version from its source package, optimised (about
+# 25 CPU s on 2 cores; docs/build_and_ci.md). CMakeLists.txt uses it when present.
+bash "$(dirname "$0")/build_sundials.sh"
