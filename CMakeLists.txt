@@ -70,7 +70,7 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom tinyxml2)
 # The library: every concept under src/, the CLI a thin layer over it.
 file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/systems/*.cpp src/trajectory/*.cpp src/controllers/*.cpp
-  src/sensors/*.cpp src/simulation/*.cpp src/scenario/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp src/export/*.cpp)
+  src/sensors/*.cpp src/simulation/*.cpp src/scenario/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/design/*.cpp src/io/*.cpp src/export/*.cpp)
 add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
 target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 ofc_warnings(ofc_core -Wpedantic)

@@ -120,4 +120,15 @@ struct ExportOptions {
 void add_export(CLI::App& app, ExportOptions& opt);
 int run_export(const ExportOptions& opt);
 
+struct DesignOptions {
+  std::string design;
+  std::string out;        ///< folder of the design's files (default results/<name>/)
+  int jobs = 0;           ///< threads per candidate; 0: all cores
+  bool quiet = false;
+  bool progress = false;  ///< progress lines even when stderr is not a terminal
+};
+
+void add_design(CLI::App& app, DesignOptions& opt);
+int run_design(const DesignOptions& opt);
+
 }  // namespace ofc::cli

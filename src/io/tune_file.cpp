@@ -15,9 +15,6 @@ namespace fs = std::filesystem;
 using tuning::TuneParameter;
 using tuning::TuneSpec;
 
-namespace {
-
-
 std::vector<std::uint64_t> seed_list(const JsonNode& sd) {
   if (!sd.is_array() || sd.size() == 0) sd.fail("a non-empty array of non-negative integers");
   std::vector<std::uint64_t> out;
@@ -29,7 +26,7 @@ std::vector<std::uint64_t> seed_list(const JsonNode& sd) {
   return out;
 }
 
-TuneParameter parameter(const std::string& path, const JsonNode& node, const json& base) {
+TuneParameter tune_parameter(const std::string& path, const JsonNode& node, const json& base) {
   TuneParameter p;
   p.path = path;
   if (!node.is_object()) node.fail("an object {\"min\": a, \"max\": b, \"log\": true, \"start\": x0, \"tie\": [paths]}");
@@ -57,8 +54,6 @@ TuneParameter parameter(const std::string& path, const JsonNode& node, const jso
   }
   return p;
 }
-
-}  // namespace
 
 std::optional<double> number_at_path(const json& doc, const std::string& path) {
   const json* node = &doc;
@@ -112,7 +107,7 @@ TuneFile load_tune(const std::string& path) {
 
   const JsonNode params = root["parameters"];
   if (!params.is_object() || params.raw().empty()) params.fail("an object {path: {\"min\": a, \"max\": b, ...}}");
-  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(parameter(k, params[k], base_document));
+  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(tune_parameter(k, params[k], base_document));
 
   s.algorithm = root["algorithm"].string();
   if (const auto l = root.get("local_algorithm")) s.local_algorithm = l->string();

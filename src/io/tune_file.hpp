@@ -3,6 +3,7 @@
 /// message names the tune file and the key path. The algorithm names are checked by the tuner
 /// (this layer knows no NLopt); the parameter paths and values by compiling their knobs against
 /// the base scenario (tuning::Objective).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,13 @@ struct TuneFile {
   tuning::TuneSpec spec;
   json base_document;
 };
+
+/// A list of seeds: a non-empty array of non-negative integers (InputError at `sd` otherwise).
+std::vector<std::uint64_t> seed_list(const JsonNode& sd);
+
+/// One entry of `parameters` ({"min", "max", "log", "start", "tie"}; docs/reference/tune.md),
+/// its start defaulting to the base document's number at `path`. Tune and design files share it.
+tuning::TuneParameter tune_parameter(const std::string& path, const JsonNode& node, const json& base);
 
 /// Read and check a tune file and its base scenario. Throws InputError.
 TuneFile load_tune(const std::string& path);

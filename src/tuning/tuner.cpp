@@ -6,6 +6,8 @@
 #include <exception>
 #include <nlopt.hpp>
 
+#include "tuning/unit_box.hpp"
+
 namespace ofc::tuning {
 
 namespace {
@@ -68,14 +70,7 @@ struct Stage {
 
   std::vector<double> values(unsigned n, const double* u) const {
     if (std::equal(u, u + n, u0.begin(), u0.end())) return p0;
-    const auto& ps = J->spec().parameters;
-    std::vector<double> p(ps.size());
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const double ui = std::clamp(u[i], 0.0, 1.0);
-      p[i] = ps[i].log ? ps[i].min * std::pow(ps[i].max / ps[i].min, ui) : ps[i].min + ui * (ps[i].max - ps[i].min);
-      p[i] = std::clamp(p[i], ps[i].min, ps[i].max);  // exact bounds despite rounding
-    }
-    return p;
+    return from_unit(J->spec().parameters, u);
   }
 
   /// J at p, from the evaluations so far when p was already evaluated (NLopt asks for f and
@@ -137,11 +132,7 @@ void constraints_callback(unsigned m, double* g, unsigned n, const double* u, do
 }
 
 std::vector<double> to_unit(const Objective& J, const std::vector<double>& p) {
-  const auto& ps = J.spec().parameters;
-  std::vector<double> u(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    u[i] = ps[i].log ? std::log(p[i] / ps[i].min) / std::log(ps[i].max / ps[i].min) : (p[i] - ps[i].min) / (ps[i].max - ps[i].min);
-  return u;
+  return tuning::to_unit(J.spec().parameters, p);
 }
 
 /// One NLopt run from `u`; returns its stop reason.
