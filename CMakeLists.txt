@@ -64,13 +64,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(OFC_SUNDIALS_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/.deps/sundials" CACHE PATH
     "SUNDIALS built by scripts/build_sundials.sh, used when present; empty: the system package")
 unset(SUNDIALS_DIR CACHE)  # searched afresh on every configure: the prefix may have appeared or gone
-if(OFC_SUNDIALS_PREFIX AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
+# The stamp is written last (scripts/build_sundials.sh): a prefix without it is a build that did not finish.
+if(OFC_SUNDIALS_PREFIX AND EXISTS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp"
+   AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
   find_package(SUNDIALS 6.4 REQUIRED CONFIG PATHS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials" NO_DEFAULT_PATH)
-  set(OFC_SUNDIALS_KIND "optimised build of Debian's source (scripts/build_sundials.sh)")
-  if(EXISTS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp")
-    file(STRINGS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp" OFC_SUNDIALS_STAMP LIMIT_COUNT 1)
-    set(OFC_SUNDIALS_KIND "${OFC_SUNDIALS_KIND}: ${OFC_SUNDIALS_STAMP}")
-  endif()
+  file(STRINGS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp" OFC_SUNDIALS_STAMP LIMIT_COUNT 1)
+  set(OFC_SUNDIALS_KIND "optimised build of Debian's source (scripts/build_sundials.sh): ${OFC_SUNDIALS_STAMP}")
 else()
   find_package(SUNDIALS 6.4 REQUIRED)
   set(OFC_SUNDIALS_KIND "the system package, unoptimised (scripts/build_sundials.sh builds the optimised one)")

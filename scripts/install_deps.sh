@@ -43,4 +43,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 # Debian's SUNDIALS is compiled at -O0: the same version from its source package, optimised (about
 # 25 CPU s on 2 cores; docs/build_and_ci.md). CMakeLists.txt uses it when present.
-bash "$(dirname "$0")/build_sundials.sh"
+# Without it (no network for the source, no deb-src entry to derive) the build falls back to the
+# system package, and CMake's "ofc: SUNDIALS ..." line says so.
+if ! bash "$(dirname "$0")/build_sundials.sh"; then
+  echo "install_deps: WARNING: the optimised SUNDIALS was not built (see above); the build will use the unoptimised system package" >&2
+fi
