@@ -29,6 +29,7 @@ packages=(
   libc6-dev-armhf-cross  # its C library headers (bits/libc-header-start.h): only a recommendation of the compiler, which --no-install-recommends skips
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
   valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
+  linux-perf             # perf stat: the start-up's task-clock and page faults (scripts/startup_cost.sh)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
 )
 missing=()
