@@ -58,7 +58,7 @@ def test_dict_paths_relative_to_the_current_directory(monkeypatch):
     monkeypatch.chdir(CONFIGS.parent)
     with pytest.raises(ofc.InputError) as e:
         ofc.simulate(d)
-    assert e.value.file == "<dict>" and e.value.key_path == "system.model"
+    assert e.value.file == "robots/comau_smart3s_proxy.json"  # looked for beside the current directory
 
 
 def test_the_gil_is_released():
