@@ -151,6 +151,21 @@ if(OFC_BUILD_TESTS)
     OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     OFC_BINARY="$<TARGET_FILE:ofc>" OFC_C_COMPILER="${CMAKE_C_COMPILER}" OFC_CLANG="${OFC_CLANG}")
   add_dependencies(ofc_export_tests ofc)
+  # The loop-margin tests alone (`ofc loop` and the margins' gain stress), for iterating on them
+  # without the whole suite.
+  set(OFC_LOOP_TEST_SOURCES tests/stability/loop_margins_test.cpp tests/stability/loop_analysis_test.cpp
+      tests/cli/loop_cli_test.cpp tests/campaign/gain_stress_test.cpp
+      # their neighbours: the margins' stresses, the linearisation with a delay
+      tests/campaign/margins_test.cpp tests/cli/margins_limits_cli_test.cpp tests/stability/delay_linearisation_test.cpp
+      tests/stability/linearisation_test.cpp)
+  add_executable(ofc_loop_tests EXCLUDE_FROM_ALL ${OFC_LOOP_TEST_SOURCES})
+  target_include_directories(ofc_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  ofc_test_warnings(ofc_loop_tests -Wno-missing-field-initializers)
+  target_link_libraries(ofc_loop_tests PRIVATE ofc_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofc_loop_tests PRIVATE
+    OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    OFC_BINARY="$<TARGET_FILE:ofc>")
+  add_dependencies(ofc_loop_tests ofc)
   # The loader tests alone (tests/io: bad-input corpus, scenario and robot readers), for the CI's
   # ASan + UBSan pass (scripts/test.sh) that cannot afford to compile the whole suite twice.
   file(GLOB OFC_IO_TEST_SOURCES CONFIGURE_DEPENDS tests/io/*_test.cpp)

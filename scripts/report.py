@@ -318,7 +318,8 @@ class Report:
 
     def extra(self, kind, table):
         files = sorted(glob.glob(os.path.join(self.results, f"*_{kind}.json")) +
-                       glob.glob(os.path.join(self.results, "region", f"*_{kind}.json")))  # scripts/region_study.sh's folder
+                       glob.glob(os.path.join(self.results, "region", f"*_{kind}.json")) +  # scripts/region_study.sh's folder
+                       (glob.glob(os.path.join(self.results, "loop", f"*_{kind}.json")) if kind == "loop" else []))  # scripts/loop_margins.sh's
         if not files:
             self.missing.append((f"{kind} (ofc {kind})", f"no <name>_{kind}.json"))
             return []
@@ -361,6 +362,19 @@ def margins_table(doc):
     return out
 
 
+def loop_table(doc):
+    keys = ("channel", "gain_low", "gain_high", "phase_margin", "delay_margin", "disk_alpha")
+    rows = []
+    for i, ch in enumerate(doc.get("channels", [])):
+        low, high = (ch.get("gain_margin") or [None, None])[:2]
+        vals = (i + 1, low, high, ch.get("phase_margin"), ch.get("delay_margin"), (ch.get("disk") or {}).get("alpha"))
+        rows.append([(k, fmt(v) if v is not None else "none") for k, v in zip(keys, vals)])
+    disk = (doc.get("all") or {}).get("disk") or {}
+    note = ("all channels", f"disk alpha in [{fmt(disk.get('alpha_lower'))}, {fmt(disk.get('alpha_upper'))}], "
+            f"exact delay margin {fmt(doc.get('delay_margin_exact'))} s") if disk else None
+    return {"head": list(keys), "rows": rows, "note": note}
+
+
 def ofc_version(binary):
     if binary and os.access(binary, os.X_OK):
         r = subprocess.run([binary, "--version"], capture_output=True, text=True)
@@ -379,6 +393,7 @@ def build(results, configs, binary):
         "cases": cases, "runs": runs, "comparison": rep.comparison(), "checks": rep.checks(),
         "sweeps": rep.sweeps(), "tunes": rep.tunes(),
         "regions": rep.extra("region", region_table), "margins": rep.extra("margins", margins_table),
+        "loops": rep.extra("loop", loop_table),
     }
     page["missing"], page["problems"] = rep.missing, rep.problems
     page["provenance"] = rep.provenance

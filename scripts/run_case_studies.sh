@@ -55,6 +55,7 @@ sweep() {
 
 tuning() { bash scripts/tune_study.sh build/ofc; }                    # the presets and the front (about 3 min)
 region() { OFC=build/ofc JOBS="$(nproc)" bash scripts/region_study.sh; }  # region and margins (about 4 min)
+loop_margins() { bash scripts/loop_margins.sh build/ofc; }          # ofc loop of both case studies, the gain stress
 report() { $py scripts/report.py results --out results/report.html --ofc build/ofc; }  # prints its path
 
 stages=(
@@ -63,6 +64,7 @@ stages=(
   "sweep|sweep|results/sweeps/sweep_spacecraft_gains.csv, .summary.csv, results/plots/"
   "tuning|tuning|results/tune/ (tuned scenarios, evaluations, front, plots)"
   "region and margins|region|results/region/ (region, margins, figures)"
+  "loop margins|loop_margins|results/loop/ (ofc loop: margins JSON, Bode/Nyquist CSV; the gain stress)"
   "report|report|results/report.html"
 )
 failed=()

@@ -27,6 +27,8 @@ scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
   if (st.name == "bits") return scenario::Knob::compile("sensor.bits", sc);
   if (st.name == "delay") return scenario::Knob::compile("actuator.delay", sc);
   if (st.name == "limit") return scenario::Knob::compile("actuator.limit", sc);
+  if (st.name.rfind("gain", 0) == 0)
+    return scenario::Knob::compile(st.channel < 0 ? std::string("actuator.gain") : "actuator.gain[" + std::to_string(st.channel) + "]", sc);
   return scenario::Knob::compile("sampling.period", sc);
 }
 
@@ -49,6 +51,14 @@ std::vector<Stress> stresses_for(const scenario::Scenario& sc, const NominalRun&
     s.push_back({"delay", "up", d0, d0 + opt.max_factor * sc.period, false, sc.sensor.present, true});
     if (nominal.metrics.max_command > 0)
       s.push_back({"limit", "down", 1.0, 1.0 / opt.max_factor, false, sc.sensor.present, false, nominal.metrics.max_command});
+    // The plant-input gain (nominal 1: a scenario's own `actuator.gain` is replaced).
+    int channels = 0;
+    if (opt.gain_per_channel) channels = scenario::actuator_channels(sc);
+    for (int c = -1; c < channels; ++c) {
+      const std::string name = c < 0 ? "gain" : "gain_" + std::to_string(c + 1);
+      s.push_back({name, "down", 1.0, 1.0 / opt.max_factor, false, sc.sensor.present, false, 1.0, c});
+      s.push_back({name, "up", 1.0, opt.max_factor, false, sc.sensor.present, false, 1.0, c});
+    }
   }
   return s;
 }

@@ -17,6 +17,10 @@
 ///   limit        down      : an actuator limit on every channel (sampled data), as a fraction f
 ///                            of the nominal run's max |command| (L = f max_k ||c_k||_inf, replacing
 ///                            the scenario's own), from 1 down to 1 / max_factor
+///   gain    down / up      : the actuator's `gain` on every channel (sampled data): the command
+///                            the plant receives times a factor, 1 / max_factor .. max_factor, for
+///                            `ofc loop`'s gain margins; with gain_per_channel also gain_1 .. gain_p,
+///                            one channel at a time (its loop-at-a-time margins)
 /// The bound: every seed's run ends `ok` and its rms_pos and rms_att are at most rms_factor
 /// times the nominal run's (the scenario itself, its own seed). Each limit is found by
 /// bisection on a log scale between the nominal value and the stress's far end (a factor
@@ -41,6 +45,7 @@ struct MarginsOptions {
   std::vector<std::uint64_t> seeds;  ///< for noise-dependent stresses (empty: the scenario's seed only)
   double resolution = 0.05;
   double max_factor = 64.0;          ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
+  bool gain_per_channel = false;     ///< also the gain stress of each channel alone (gain_1 .. gain_p)
   int jobs = 1;
   /// Progress: after each value of a stress ("name/direction") is evaluated for every seed, on a
   /// worker thread (must be thread-safe).
@@ -57,6 +62,7 @@ struct Stress {
   bool noise_dependent = false;
   bool linear = false;    ///< bisect on a linear scale to an absolute resolution (the delay)
   double unit = 1.0;      ///< the knob receives value x unit (limit: the nominal max |command|)
+  int channel = -1;       ///< gain_i: the channel (0-based; -1: every channel)
 };
 
 struct NominalRun;

@@ -104,10 +104,22 @@ struct MarginsOptions {
   std::optional<double> t_final;
   int jobs = 0;
   bool progress = false;  ///< progress lines even when stderr is not a terminal
+  bool gain_per_channel = false;  ///< also gain_1 .. gain_p
 };
 
 void add_margins(CLI::App& app, MarginsOptions& opt);
 int run_margins(const MarginsOptions& opt);
+
+struct LoopOptions {
+  std::string scenario;
+  std::string json;   ///< optional margins JSON (docs/reference/loop.md)
+  std::string csv;    ///< optional frequency responses CSV
+  double skew = 0.0;  ///< sigma of the disk margins, in [-1, 1]
+  int points = 2000;  ///< frequency grid
+};
+
+void add_loop(CLI::App& app, LoopOptions& opt);
+int run_loop(const LoopOptions& opt);
 
 struct ExportOptions {
   std::string scenario;

@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   ofc::cli::add_region(app, region);
   ofc::cli::MarginsOptions margins;
   ofc::cli::add_margins(app, margins);
+  ofc::cli::LoopOptions loop;
+  ofc::cli::add_loop(app, loop);
   ofc::cli::ExportOptions export_options;
   ofc::cli::add_export(app, export_options);
   try {
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("tune")) return ofc::cli::run_tune(tune);
     if (app.got_subcommand("region")) return ofc::cli::run_region(region);
     if (app.got_subcommand("margins")) return ofc::cli::run_margins(margins);
+    if (app.got_subcommand("loop")) return ofc::cli::run_loop(loop);
     if (app.got_subcommand("export")) return ofc::cli::run_export(export_options);
   } catch (const ofc::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";

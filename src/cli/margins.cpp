@@ -33,8 +33,10 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
   sub->add_option("--seeds", opt.seeds, "Sensor seeds for the noise-dependent stresses: the scenario's seed and the next ones (default 3)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--resolution", opt.resolution, "Relative resolution of each limit (default 0.05)")->check(CLI::PositiveNumber);
-  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
+  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale and gain stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
+  sub->add_flag("--gain-per-channel", opt.gain_per_channel,
+                "Also stress the plant-input gain of each channel alone (gain_1 .. gain_p), to confirm `ofc loop`'s loop-at-a-time gain margins");
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
   add_progress_flag(sub, opt.progress);
@@ -91,6 +93,7 @@ int run_margins(const MarginsOptions& opt) {
   mo.rms_factor = opt.rms_factor;
   mo.resolution = opt.resolution;
   mo.max_factor = opt.max_factor;
+  mo.gain_per_channel = opt.gain_per_channel;
   for (int k = 0; k < opt.seeds; ++k) mo.seeds.push_back(sc.sensor.seed + static_cast<std::uint64_t>(k));
   mo.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 

@@ -259,8 +259,8 @@ SensorSpec parse_sensor(const JsonNode& node) {
 /// `actuator` (docs/reference/scenario.md): `limit` and `rate_limit` a positive number (every
 /// channel) or one per channel (counted by the assembly), `delay` a number >= 0.
 ActuatorSpec parse_actuator(const JsonNode& node) {
-  if (!node.is_object()) node.fail("an object with any of `limit`, `rate_limit`, `delay`");
-  node.only_keys({"limit", "rate_limit", "delay"});
+  if (!node.is_object()) node.fail("an object with any of `limit`, `rate_limit`, `delay`, `gain`");
+  node.only_keys({"limit", "rate_limit", "delay", "gain"});
   ActuatorSpec a;
   a.given = true;
   auto values = [](const JsonNode& n) {
@@ -273,6 +273,7 @@ ActuatorSpec parse_actuator(const JsonNode& node) {
   if (const auto v = node.get("limit")) a.limit = values(*v);
   if (const auto v = node.get("rate_limit")) a.rate_limit = values(*v);
   if (const auto v = node.get("delay")) a.delay = v->non_negative();
+  if (const auto v = node.get("gain")) a.gain = values(*v);
   return a;
 }
 

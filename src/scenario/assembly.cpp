@@ -69,8 +69,8 @@ std::vector<sensors::ChannelSpec> sensor_channels(const Scenario& sc, const syst
 simulation::Actuator actuator(const Scenario& sc, const systems::MechanicalSystem& plant) {
   const int na = plant.actuator_count();
   const std::string what = plant.logs_actuator_command() ? " joint torques" : " channels of u (forces, then moments)";
-  auto per_channel = [&](const std::vector<double>& v, const char* key) {
-    std::vector<double> out(static_cast<std::size_t>(na), HUGE_VAL);  // +inf: no such effect
+  auto per_channel = [&](const std::vector<double>& v, const char* key, double none = HUGE_VAL) {
+    std::vector<double> out(static_cast<std::size_t>(na), none);  // +inf (a gain: 1): no such effect
     if (v.empty()) return out;
     if (v.size() != 1 && v.size() != out.size())
       throw InputError(sc.file, std::string("actuator.") + key,
@@ -82,6 +82,7 @@ simulation::Actuator actuator(const Scenario& sc, const systems::MechanicalSyste
   a.limit = per_channel(sc.actuator.limit, "limit");
   a.rate_limit = per_channel(sc.actuator.rate_limit, "rate_limit");
   a.delay = sc.actuator.delay;
+  a.gain = per_channel(sc.actuator.gain, "gain", 1.0);
   return a;
 }
 
@@ -217,6 +218,9 @@ std::string invalid_run_reason(const Problem& p, const Instance& in) {
     for (std::size_t j = 0; j < o.actuator->rate_limit.size(); ++j)
       if (!(o.actuator->rate_limit[j] > 0.0))
         return "actuator rate_limit " + std::to_string(o.actuator->rate_limit[j]) + ", expected a positive number";
+    for (std::size_t j = 0; j < o.actuator->gain.size(); ++j)
+      if (!(std::isfinite(o.actuator->gain[j]) && o.actuator->gain[j] > 0.0))
+        return "actuator gain " + std::to_string(o.actuator->gain[j]) + ", expected a finite positive number";
     if (!(std::isfinite(o.actuator->delay) && o.actuator->delay >= 0.0))
       return "actuator delay " + std::to_string(o.actuator->delay) + ", expected a finite number >= 0";
   }

@@ -326,8 +326,8 @@ int actuator_count(const Scenario& s) {
   return s.system.type == SystemType::rigid_bodies && s.system.translation ? 6 * k : 3 * k;
 }
 
-/// `actuator.limit`, `actuator.rate_limit` (a number for every channel, an array, or `[i]` one
-/// channel) and `actuator.delay`; setting any of them makes an `actuator` block.
+/// `actuator.limit`, `actuator.rate_limit`, `actuator.gain` (a number for every channel, an array,
+/// or `[i]` one channel) and `actuator.delay`; setting any of them makes an `actuator` block.
 Setter actuator_knob(const std::vector<PathPart>& p, const Scenario& base, const std::string& path) {
   const std::string& k = p.size() >= 2 ? p[1].key : std::string();
   const long i = p.size() == 3 && p[2].element() ? p[2].index : -1;
@@ -337,17 +337,17 @@ Setter actuator_knob(const std::vector<PathPart>& p, const Scenario& base, const
       s.actuator.delay = Reader(s, path, v).non_negative();
       s.actuator.given = true;
     };
-  if ((k == "limit" || k == "rate_limit") && (shape_ok || i >= 0)) {
-    const bool limit = k == "limit";
-    return [limit, i, path](Scenario& s, const KnobValue& v) {
+  if ((k == "limit" || k == "rate_limit" || k == "gain") && (shape_ok || i >= 0)) {
+    return [k, i, path](Scenario& s, const KnobValue& v) {
       const Reader r(s, path, v);
-      std::vector<double>& field = limit ? s.actuator.limit : s.actuator.rate_limit;
+      std::vector<double>& field = k == "limit" ? s.actuator.limit : k == "gain" ? s.actuator.gain : s.actuator.rate_limit;
+      if (k == "gain" && i >= 0 && field.empty()) field.assign(1, 1.0);  // the unstressed channels keep 1
       if (i >= 0) set_element(field, i, actuator_count(s), r.positive(), r);
       else field = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or an array of them, one per channel");
       s.actuator.given = true;
     };
   }
-  not_a_knob(base, path, "not an actuator setting (`actuator.limit`, `actuator.rate_limit`, `actuator.delay`)");
+  not_a_knob(base, path, "not an actuator setting (`actuator.limit`, `actuator.rate_limit`, `actuator.gain`, `actuator.delay`)");
 }
 
 Setter simulation_knob(const std::vector<PathPart>& p, const Scenario& base, const std::string& path) {
@@ -677,5 +677,7 @@ Knob Knob::friction_scale(const Scenario& base) {
     s.system.friction.Fs *= f;
   });
 }
+
+int actuator_channels(const Scenario& s) { return actuator_count(s); }
 
 }  // namespace ofc::scenario

@@ -69,4 +69,7 @@ class Knob {
   Setter set_;
 };
 
+/// Channels of the actuator command of a scenario: u (n + 3l) for free bodies, the 6 joint torques.
+int actuator_channels(const Scenario& s);
+
 }  // namespace ofc::scenario

@@ -123,6 +123,7 @@ struct ActuatorSpec {
   std::vector<double> limit;       ///< L_i > 0: c_i clamped to [-L_i, L_i]
   std::vector<double> rate_limit;  ///< r_i > 0 [unit/s]: |c_k,i - c_k-1,i| <= r_i T after the clamp
   double delay = 0.0;              ///< d >= 0 [s]: the command of t_k acts over [t_k + d, t_k+1 + d)
+  std::vector<double> gain;        ///< g_i > 0: the command times g_i before the clamp (empty: 1)
 };
 
 struct Scenario {

@@ -98,7 +98,7 @@ class Runner {
     return inflight_.data() + static_cast<std::size_t>(j % (delay_samples_ + 2)) * na_;
   }
 
-  /// Clamp, then rate limit the command c_ of sample k into the ring of commands in flight;
+  /// Gain, clamp, then rate limit the command c_ of sample k into the ring of commands in flight;
   /// returns whether any channel was changed.
   bool actuate(long k) {
     const Actuator& a = *opt_.actuator;
@@ -106,10 +106,11 @@ class Runner {
     double* out = inflight_.data() + static_cast<std::size_t>(k % (delay_samples_ + 2)) * na_;
     bool clamped = false;
     for (int j = 0; j < na_; ++j) {
-      double x = std::clamp(c_[j], -a.limit[j], a.limit[j]);
+      const double scaled = a.gain.empty() ? c_[j] : a.gain[j] * c_[j];  // the gain, before the clamp
+      double x = std::clamp(scaled, -a.limit[j], a.limit[j]);
       const double step = a.rate_limit[j] * opt_.T;  // +inf: no rate limit
       x = std::clamp(x, prev[j] - step, prev[j] + step);
-      if (x != c_[j]) clamped = true;
+      if (x != scaled) clamped = true;
       out[j] = x;
     }
     return clamped;
@@ -403,7 +404,7 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 }
 
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
-                         double* xc, double* inflight) {
+                         double* xc, double* inflight, const double* applied, double* command, const double* gain) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size(), na = plant.actuator_count();
   long m = 0;
@@ -416,6 +417,10 @@ void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const I
   std::vector<double> seq(static_cast<std::size_t>((nb + 1) * na));  // in flight, then this sample's command
   std::copy(inflight, inflight + nb * na, seq.begin());
   control_sample(loop, t, T, y, s, xc, v, u, xc_next, seq.data() + nb * na);
+  if (command) std::copy(seq.begin() + nb * na, seq.end(), command);
+  if (gain)
+    for (int j = 0; j < na; ++j) seq[static_cast<std::size_t>(nb * na + j)] *= gain[j];
+  if (applied) std::copy(applied, applied + na, seq.begin() + nb * na);
   HeldCommand held{&plant, {}};
   OdeIntegrator integrator(ns, &HeldCommand::rhs, &held, options);
   double t0 = t;

@@ -27,6 +27,7 @@ struct Actuator {
   std::vector<double> limit;       ///< > 0, +inf: none
   std::vector<double> rate_limit;  ///< [unit/s] > 0, +inf: none
   double delay = 0.0;              ///< [s] >= 0
+  std::vector<double> gain;        ///< > 0, 1: none (a factor on the command, before the clamp)
 };
 
 struct LoopOptions {
@@ -135,8 +136,14 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 /// outside a linearisation): `inflight` holds commands_in_flight(T, d) commands of
 /// actuator_count values, oldest first; the plant receives the oldest over [t, t + r), the next
 /// (or this sample's command when none is left) over [t + r, t + T), and the list moves on by one
-/// with this sample's command appended.
+/// with this sample's command appended. With `applied` given, the loop is broken at the plant
+/// input: `applied` takes the place of this sample's command (in the delay line, or acting at once
+/// when nothing is in flight) and the command the controller computed goes to `command` (for the
+/// return ratio at the plant input, stability/input_loop.hpp). `gain` (actuator_count factors, or
+/// nullptr: 1) multiplies this sample's command before it enters the delay line (the actuator's
+/// `gain`, linear, so inside the linearisation), not `applied`.
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
-                         double* xc, double* inflight);
+                         double* xc, double* inflight, const double* applied = nullptr, double* command = nullptr,
+                         const double* gain = nullptr);
 
 }  // namespace ofc::simulation

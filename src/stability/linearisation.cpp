@@ -27,6 +27,57 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, b
   return v;
 }
 
+/// InputSensitivity (linearisation.hpp) about the equilibrium w_eq: the one-sample map with the
+/// plant's input u in place of the controller's command, differentiated as Phi is.
+void fill_input_sensitivity(simulation::ClosedLoop& loop, double t, double T, double d, const double* gain,
+                            const simulation::IntegratorOptions& integ,
+                            const std::vector<double>& w_eq, int ns, const std::vector<int>& quaternions, double h,
+                            InputSensitivity& in) {
+  const systems::MechanicalSystem& plant = *loop.plant;
+  const int na = plant.actuator_count(), nw = static_cast<int>(w_eq.size());
+  const long nb = simulation::commands_in_flight(T, d);
+  std::vector<double> c_eq(na);
+  simulation::sample_command(loop, t, T, w_eq.data(), w_eq.data() + ns, c_eq.data());
+  for (int j = 0; j < na; ++j) c_eq[j] *= gain ? gain[j] : 1.0;  // the plant input: the command after the gain
+  std::vector<double> wa(w_eq);
+  for (long b = 0; b < nb; ++b) wa.insert(wa.end(), c_eq.begin(), c_eq.end());
+  const Chart augmented(static_cast<int>(wa.size()), quaternions);
+  const int nx = augmented.dim();
+  auto F = [&](const std::vector<double>& w, const double* u) {
+    std::vector<double> next = w;
+    double c[kMaxP];
+    simulation::delayed_sample_step(loop, t, T, d, integ, next.data(), next.data() + ns, next.data() + nw, u, c);
+    for (int j = 0; j < na; ++j) c[j] *= gain ? gain[j] : 1.0;
+    Eigen::VectorXd out(nx + na);
+    out << augmented.local(wa.data(), next.data()), Eigen::Map<const Eigen::VectorXd>(c, na);
+    return out;
+  };
+  const Eigen::MatrixXd J_x = jacobian(augmented, wa, h, [&](const std::vector<double>& w) { return F(w, c_eq.data()); });
+  const Eigen::MatrixXd J_u = jacobian(Chart(na, {}), c_eq, h, [&](const std::vector<double>& u) { return F(wa, u.data()); });
+  in.A = J_x.topRows(nx);
+  in.C = J_x.bottomRows(na);
+  in.B = J_u.topRows(nx);
+  in.c_eq = Eigen::Map<const Eigen::VectorXd>(c_eq.data(), na);
+  std::vector<int> plant_q;
+  for (int q : quaternions)
+    if (q < ns) plant_q.push_back(q);
+  const Chart plant_chart(ns, plant_q);
+  in.plant_dim = plant_chart.dim();
+  in.loop_dim = nx - static_cast<int>(nb) * na;
+  in.in_flight = static_cast<int>(nb);
+  in.delay = d;
+  in.period = T;
+  // The plant alone in continuous time, with the command held at c_eq (the chart rate as in `f`).
+  const std::vector<double> s_eq(w_eq.begin(), w_eq.begin() + ns);
+  std::vector<double> s_dot(ns);
+  auto rate = [&](const std::vector<double>& s, const double* c) {
+    plant.rhs(t, s.data(), c, s_dot.data());
+    return plant_chart.rate(s_eq.data(), s_dot.data());
+  };
+  in.Ap = jacobian(plant_chart, s_eq, h, [&](const std::vector<double>& s) { return rate(s, c_eq.data()); });
+  in.Bp = jacobian(Chart(na, {}), c_eq, h, [&](const std::vector<double>& c) { return rate(s_eq, c.data()); });
+}
+
 }  // namespace
 
 Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::OutputFeedback* of, int ns,
@@ -47,7 +98,8 @@ Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const cont
   return e;
 }
 
-Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt, MeasurementSensitivity* sens) {
+Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt, MeasurementSensitivity* sens,
+                        InputSensitivity* input) {
   const systems::MechanicalSystem& plant = *setup.plant;
   const int nc = plant.coordinate_count(), ns = plant.state_size();
   Linearisation lin;
@@ -111,12 +163,17 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
     simulation::IntegratorOptions integ = setup.options.integrator;
     integ.rtol = std::min(integ.rtol, opt.sampled_rtol);
     integ.atol = std::min(integ.atol, opt.sampled_atol);
+    // The actuator's gain (linear) is part of the linearised loop; its limit and rate limit are not.
+    const double* gain = setup.options.actuator && !setup.options.actuator->gain.empty() ? setup.options.actuator->gain.data() : nullptr;
+    if (input) fill_input_sensitivity(loop, lin.t_eq, lin.period, setup.options.actuator ? setup.options.actuator->delay : 0.0,
+                                      gain, integ, w_eq, ns, quaternions, opt.h, *input);
     if (setup.options.actuator) {
       // The state augmented with the commands in flight, each at the equilibrium command c*
       // (the held command in the steady state), Euclidean coordinates in the chart.
       const int na = plant.actuator_count();
       double c_eq[kMaxP];
       simulation::sample_command(loop, lin.t_eq, lin.period, w_eq.data(), w_eq.data() + ns, c_eq);
+      for (int j = 0; j < na; ++j) c_eq[j] *= gain ? gain[j] : 1.0;  // in flight: the commands as applied
       auto multipliers = [&](double d) {
         const long nb = simulation::commands_in_flight(lin.period, d);
         std::vector<double> wa(w_eq);
@@ -124,7 +181,8 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
         const Chart augmented(static_cast<int>(wa.size()), quaternions);
         auto F = [&](const std::vector<double>& w) {
           std::vector<double> next = w;
-          simulation::delayed_sample_step(loop, lin.t_eq, lin.period, d, integ, next.data(), next.data() + ns, next.data() + nw);
+          simulation::delayed_sample_step(loop, lin.t_eq, lin.period, d, integ, next.data(), next.data() + ns, next.data() + nw,
+                                          nullptr, nullptr, gain);
           return augmented.local(wa.data(), next.data());
         };
         return sorted_eigenvalues(jacobian(augmented, wa, opt.h, F), true);

@@ -74,6 +74,24 @@ struct MeasurementSensitivity {
   Eigen::VectorXd e_pos0, e_att0, e_est0;  ///< the same errors at the equilibrium (model error leaves an offset)
 };
 
+/// The sampled loop broken at the plant input (docs/reference/loop.md): the command the plant and
+/// its delay line receive is an input u instead of the controller's command c, so that
+///   x_k+1 = A x_k + B u_k,   c_k = C x_k   (no direct term: c_k is computed before u_k acts),
+/// x the chart coordinates of w = [s; xc] followed by the commands in flight (oldest first), all
+/// about the equilibrium (u = c = c_eq). Closing u = c gives the loop `check` linearises; its return
+/// ratio at the plant input is L(z) = -C (zI - A)^-1 B. For the exact delay margin the plant alone
+/// in continuous time too: s' = Ap s + Bp c in the plant's chart (its first plant_dim coordinates).
+struct InputSensitivity {
+  Eigen::MatrixXd A, B, C;
+  Eigen::MatrixXd Ap, Bp;
+  Eigen::VectorXd c_eq;   ///< the command at the equilibrium
+  int plant_dim = 0;      ///< chart coordinates of the plant state s
+  int loop_dim = 0;       ///< chart coordinates of w = [s; xc]
+  int in_flight = 0;      ///< commands in flight (the delay line), p values each
+  double delay = 0;       ///< [s] the actuator's delay d (0 without an `actuator` block)
+  double period = 0;      ///< [s] T
+};
+
 /// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of
 /// `setup`). Throws std::runtime_error when no equilibrium is found or the integrator fails, and
 /// std::logic_error for a controller without a continuous-time form (the `difference` estimator).
@@ -85,7 +103,8 @@ struct MeasurementSensitivity {
 Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::OutputFeedback* of, int ns,
                               const systems::Configuration& X_d, const double* w);
 
+/// When `input` is given and the scenario is sampled-data, it is filled too.
 Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& options = {},
-                        MeasurementSensitivity* sensitivity = nullptr);
+                        MeasurementSensitivity* sensitivity = nullptr, InputSensitivity* input = nullptr);
 
 }  // namespace ofc::stability

@@ -2,7 +2,7 @@
 // separate `ofc simulate` of a scenario file the test writes itself (the stress applied by editing
 // the JSON: controller_model inertia, sensor.noise_power, sensor.bits, sampling.period, the arm's
 // friction, actuator.delay, actuator.limit = f x the largest |command| read from the nominal run's
-// CSV; the arm's model_scale is left out) must meet the bound at the limit and fail it one step beyond
+// CSV, actuator.gain; the arm's model_scale is left out) must meet the bound at the limit and fail it one step beyond
 // (x or / (1 + resolution), one bit fewer, the delay + resolution x T); the bound (status ok, rms within rms_factor x the nominal run's) is computed
 // here from a separate nominal `simulate`. Also --rms-factor (the curves' meets_bound column
 // against the bound computed here) and --t-final (the same bytes as a scenario file with that
@@ -80,6 +80,8 @@ class MarginsLimitsCli : public test::CliTest {
       sc["actuator"]["delay"] = value;
     } else if (stress == "limit") {
       sc["actuator"]["limit"] = value * command_max;
+    } else if (stress == "gain") {
+      sc["actuator"]["gain"] = value;
     } else {
       ADD_FAILURE() << "unknown stress " << stress;
     }
@@ -101,7 +103,7 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
     return x.ok && x.rms_att <= factor * nominal.rms_att && (!x.has_pos || x.rms_pos <= factor * nominal.rms_pos);
   };
   const auto table = test::read_csv_rows(test::read_text(path("m.csv")));
-  ASSERT_EQ(table.size(), 7u);  // model_scale down and up, noise_power, bits, period, delay, limit
+  ASSERT_EQ(table.size(), 9u);  // model_scale down and up, noise_power, bits, period, delay, limit, gain down and up
   int bound_hits = 0;
   for (const auto& row : table) {
     const std::string stress = row.at("stress"), dir = row.at("direction");
@@ -163,7 +165,7 @@ TEST_F(MarginsLimitsCli, ArmLimitsOfNoiseBitsPeriodAndFrictionHoldInSeparateRuns
       EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond, c_max), stress + "_beyond"))) << "one step beyond still meets the bound";
     }
   }
-  EXPECT_EQ(checked, 6);  // noise_power, bits, period, friction, delay, limit
+  EXPECT_EQ(checked, 8);  // noise_power, bits, period, friction, delay, limit, gain down and up
   EXPECT_GE(hits, 2);     // bits and friction are limited inside the search (period and noise may not be, at x4)
 }
 

@@ -1,0 +1,92 @@
+// The plant-input `gain` of `ofc margins` against `ofc loop`'s gain margins: the spacecraft's
+// loop-at-a-time high gain margin of each channel, confirmed in the nonlinear sampled loop — the
+// command of that channel times 0.95 of the margin settles (the error after the motion shrinks),
+// times 1.05 does not (it grows) — and the margins search on the gain stress stops below the margin.
+// Seen failing on deliberate breaks: the actuator gain ignored by the simulation (both outside
+// cases settle), the gain applied to channel 0 whatever [i] says (channels 2 and 3).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "campaign/margins.hpp"
+#include "scenario/assembly.hpp"
+#include "stability/loop_analysis.hpp"
+#include "support/scenarios.hpp"
+
+namespace ofc::campaign {
+namespace {
+
+nlohmann::json quiet_spacecraft(double t_final) {
+  nlohmann::json j = test::spacecraft_scenario(t_final);
+  j.erase("sensor");  // no noise floor: a stable loop's error decays, an unstable one's grows
+  return j;
+}
+
+/// max |e_d| over [a, b) of a run of `j`.
+struct Window {
+  double early = 0, late = 0;
+  std::string status;
+};
+Window error_growth(const nlohmann::json& j) {
+  const scenario::Scenario sc = test::scenario_from(j);
+  const scenario::Problem p = scenario::build_problem(sc);
+  scenario::Instance in = scenario::build_instance(sc, p);
+  const simulation::RunResult r = scenario::run(p, in);
+  Window w;
+  w.status = r.status;
+  const std::size_t nc = r.columns.size();
+  for (std::size_t row = 0; row * nc < r.data.size(); ++row) {
+    const double t = r.data[row * nc];
+    double e = 0;
+    for (int k = 1; k <= 3; ++k) e = std::max(e, std::abs(r.data[row * nc + static_cast<std::size_t>(k)]));  // ed_1..ed_3
+    if (t >= 2.5 && t < 3.5) w.early = std::max(w.early, e);
+    if (t >= 5.0 && t < 6.0) w.late = std::max(w.late, e);
+  }
+  return w;
+}
+
+TEST(GainStress, EachChannelsGainMarginIsWhereTheSimulatedLoopStopsSettling) {
+  const stability::LoopAnalysis a = stability::analyse_loop(test::scenario_from(quiet_spacecraft(6.0)));
+  ASSERT_EQ(a.per_channel.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(a.per_channel[i].gain_high.value);
+    const double k = *a.per_channel[i].gain_high.value;
+    for (double f : {0.95, 1.05}) {
+      nlohmann::json j = quiet_spacecraft(6.0);
+      j["actuator"] = {{"gain", {1.0, 1.0, 1.0}}};
+      j["actuator"]["gain"][i] = f * k;
+      const Window w = error_growth(j);
+      SCOPED_TRACE("channel " + std::to_string(i + 1) + " at " + std::to_string(f) + " x the margin " + std::to_string(k));
+      if (f < 1) {
+        EXPECT_EQ(w.status, "ok");
+        EXPECT_LT(w.late, w.early);
+      } else {
+        EXPECT_TRUE(w.status != "ok" || w.late > w.early) << w.status << " " << w.early << " " << w.late;
+      }
+    }
+  }
+}
+
+TEST(GainStress, MarginsSearchStopsBelowTheAllChannelGainMargin) {
+  const scenario::Scenario sc = test::scenario_from(quiet_spacecraft(4.0));
+  const stability::LoopAnalysis a = stability::analyse_loop(sc);
+  // Every channel at once: the loop's high gain margin is at most the smallest loop-at-a-time one
+  // (the spacecraft's axes decouple, so it is that one).
+  double k = 1e300;
+  for (const auto& c : a.per_channel) k = std::min(k, *c.gain_high.value);
+  MarginsOptions opt;
+  opt.rms_factor = 4.0;
+  opt.resolution = 0.02;
+  const NominalRun nominal = nominal_run(sc);
+  const auto stresses = stresses_for(sc, nominal, opt);
+  const auto it = std::find_if(stresses.begin(), stresses.end(), [](const Stress& s) { return s.name == "gain" && s.direction == "up"; });
+  ASSERT_NE(it, stresses.end());
+  const MarginRow row = margin_of(sc, *it, nominal, opt);
+  EXPECT_TRUE(row.bound_hit);
+  EXPECT_LE(row.limit, k);          // beyond the margin the loop diverges: the bound fails
+  EXPECT_GT(row.limit, 0.3 * k);    // and the tracking bound holds well up towards it
+}
+
+}  // namespace
+}  // namespace ofc::campaign
