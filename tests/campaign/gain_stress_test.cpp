@@ -1,7 +1,8 @@
 // The plant-input `gain` of `ofc margins` against `ofc loop`'s gain margins: the spacecraft's
 // loop-at-a-time high gain margin of each channel, confirmed in the nonlinear sampled loop — the
 // command of that channel times 0.95 of the margin settles (the error after the motion shrinks),
-// times 1.05 does not (it grows) — and the margins search on the gain stress stops below the margin.
+// times 1.05 does not (it grows) — and the margins search on the gain stress stops within a few
+// percent of the all-channel margin.
 // Seen failing on deliberate breaks: the actuator gain ignored by the simulation (both outside
 // cases settle), the gain applied to channel 0 whatever [i] says (channels 2 and 3).
 #include <gtest/gtest.h>
@@ -84,8 +85,12 @@ TEST(GainStress, MarginsSearchStopsBelowTheAllChannelGainMargin) {
   ASSERT_NE(it, stresses.end());
   const MarginRow row = margin_of(sc, *it, nominal, opt);
   EXPECT_TRUE(row.bound_hit);
-  EXPECT_LE(row.limit, k);          // beyond the margin the loop diverges: the bound fails
-  EXPECT_GT(row.limit, 0.3 * k);    // and the tracking bound holds well up towards it
+  // A finite run's rms bound is not a stability test: just beyond the margin the slowest mode's
+  // modulus exceeds 1 by a fraction of a percent and the error grows too slowly to break the bound
+  // in 4 s (measured: limit 3.728 = 1.012 k with resolution 2%). So the search stops within a few
+  // percent of the margin on either side, which a margin wrong by 10% would miss.
+  EXPECT_LE(row.limit, 1.05 * k);
+  EXPECT_GE(row.limit, 0.9 * k);
 }
 
 }  // namespace
