@@ -9,9 +9,6 @@
 
 #include "controllers/controller.hpp"
 #include "stability/bounds.hpp"
-#include "systems/joint_space_arm.hpp"
-#include "systems/manipulator.hpp"
-#include "systems/rigid_bodies.hpp"
 
 namespace ofc::campaign {
 
@@ -22,22 +19,11 @@ Quaternion from_eps(const Vector3d& eps) { return {std::sqrt(std::max(0.0, 1.0 -
 /// Joint limits and singularity of the arm at coordinates y; empty when fine.
 std::string arm_violation(const systems::MechanicalSystem& plant, const double* y, double min_singular_value) {
   std::ostringstream os;
-  if (const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant)) {
-    const systems::JointLimits& lim = arm->dynamics().model().limits;
-    for (int j = 0; j < systems::kArmJoints; ++j)
-      if (y[j] < lim.lower(j) || y[j] > lim.upper(j)) {
-        os << "joint limit at t=0: q_" << j + 1 << " = " << y[j] << " rad outside [" << lim.lower(j) << ", "
-           << lim.upper(j) << "]";
-        return os.str();
-      }
-  }
-  if (const auto* arm = dynamic_cast<const systems::JointSpaceArm*>(&plant)) {
-    for (int j = 0; j < arm->joints(); ++j) {
-      const auto& jt = arm->chain().joints[j];
-      if (y[j] < jt.lower || y[j] > jt.upper) {
-        os << "joint limit at t=0: q_" << j + 1 << " = " << y[j] << " rad outside [" << jt.lower << ", " << jt.upper << "]";
-        return os.str();
-      }
+  for (int j = 0; j < plant.joint_count(); ++j) {
+    const systems::JointInfo jt = plant.joint(j);
+    if (y[j] < jt.lower || y[j] > jt.upper) {
+      os << "joint limit at t=0: q_" << j + 1 << " = " << y[j] << " rad outside [" << jt.lower << ", " << jt.upper << "]";
+      return os.str();
     }
   }
   const double sv = plant.min_singular_value(y);
@@ -97,15 +83,8 @@ InitialStateError set_initial_zeta(const scenario::Problem& problem, scenario::I
 
   double y[kMaxState];
   for (int j = 0; j < nc; ++j) y[j] = instance.s0(j);
-  if (const auto* bodies = dynamic_cast<const systems::RigidBodies*>(&plant)) {
-    // Free bodies: the coordinates are X itself (no inverse problem, rotations up to pi).
-    for (int i = 0; i < bodies->body_count(); ++i) {
-      if (bodies->translation())
-        for (int k = 0; k < 3; ++k) y[3 * i + k] = X.x(3 * i + k);
-      const Eigen::Vector4d q = X.Q[i].to_vector();
-      for (int k = 0; k < 4; ++k) y[bodies->quaternion_offset(i) + k] = q(k);
-    }
-  } else {
+  // Free bodies: the coordinates are X itself (no inverse problem, rotations up to pi).
+  if (!plant.coordinates_from_configuration(X, y)) {
     try {
       stability::solve_coordinates(plant, X, y, 1e-10);
     } catch (const std::runtime_error& e) {

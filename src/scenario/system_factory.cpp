@@ -7,14 +7,6 @@
 
 namespace ofc::scenario {
 
-namespace {
-
-const systems::RigidBodies* as_free_bodies(const systems::MechanicalSystem& s) {
-  return dynamic_cast<const systems::RigidBodies*>(&s);
-}
-
-}  // namespace
-
 std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc, const SystemSpec& spec,
                                                              const SystemSpec* plant_spec) {
   if (spec.type != SystemType::manipulator) {
@@ -65,15 +57,6 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
 
 namespace {
 
-/// Initial joint angles of the arm: `initial.q`, or the model's rest configuration.
-Vector6d initial_joints(const Scenario& sc, const systems::Manipulator& arm) {
-  if (sc.initial.q) {
-    if (sc.initial.q->size() != 6) throw InputError(sc.file, "initial.q", "expected 6 numbers (one per joint)");
-    return Eigen::Map<const Vector6d>(sc.initial.q->data());
-  }
-  return arm.dynamics().model().q_rest;
-}
-
 /// n numbers (one per joint) from `v`, or InputError at `key`.
 Vec joint_values(const Scenario& sc, const std::vector<double>& v, int n, const std::string& key) {
   if (v.size() != static_cast<std::size_t>(n))
@@ -81,24 +64,24 @@ Vec joint_values(const Scenario& sc, const std::vector<double>& v, int n, const 
   return Vec(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
 }
 
-/// Initial joint angles in joint space: `initial.q`, or the robot's rest configuration.
-Vec initial_joints(const Scenario& sc, const systems::JointSpaceArm& arm) {
-  if (sc.initial.q) return joint_values(sc, *sc.initial.q, arm.joints(), "initial.q");
-  return Vec(arm.chain().q_rest);
+/// Initial joint angles of an arm: `initial.q`, or the robot's rest configuration.
+Vec initial_joints(const Scenario& sc, const systems::MechanicalSystem& arm) {
+  if (sc.initial.q) return joint_values(sc, *sc.initial.q, arm.joint_count(), "initial.q");
+  return arm.rest_joints();
 }
 
 /// The joint-space motion: the quintic from `trajectory.joints.start` (default q(0)) to `goal`
 /// (default: the start, a motion at rest), as a straight line in R^n.
-std::unique_ptr<trajectory::DesiredMotion> joint_motion(const Scenario& sc, const systems::JointSpaceArm& arm) {
+std::unique_ptr<trajectory::DesiredMotion> joint_motion(const Scenario& sc, const systems::MechanicalSystem& arm) {
   const TrajectorySpec& t = sc.trajectory;
-  const int n = arm.joints();
+  const int n = arm.joint_count();
   if (!t.attitude.empty()) throw InputError(sc.file, "trajectory.attitude", "not expected in joint space (`trajectory.joints`)");
   if (t.position_start || !t.displacement.empty())
     throw InputError(sc.file, "trajectory.position", "not expected in joint space (`trajectory.joints`)");
   const Vec start = t.joints_start ? joint_values(sc, *t.joints_start, n, "trajectory.joints.start") : initial_joints(sc, arm);
   const Vec goal = t.joints_goal ? joint_values(sc, *t.joints_goal, n, "trajectory.joints.goal") : start;
   for (int j = 0; j < n; ++j) {
-    const auto& jt = arm.chain().joints[j];
+    const systems::JointInfo jt = arm.joint(j);
     if (goal[j] < jt.lower || goal[j] > jt.upper || start[j] < jt.lower || start[j] > jt.upper)
       throw InputError(sc.file, "trajectory.joints", "start and goal within the joint limits (joint '" + jt.name + "': [" +
                                                          std::to_string(jt.lower) + ", " + std::to_string(jt.upper) + "])");
@@ -109,7 +92,7 @@ std::unique_ptr<trajectory::DesiredMotion> joint_motion(const Scenario& sc, cons
 }  // namespace
 
 std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const systems::MechanicalSystem& plant) {
-  if (const auto* joint_arm = dynamic_cast<const systems::JointSpaceArm*>(&plant)) return joint_motion(sc, *joint_arm);
+  if (plant.joint_space()) return joint_motion(sc, plant);
   const systems::Layout L = plant.layout();
   const TrajectorySpec& t = sc.trajectory;
   if (t.joints_start || t.joints_goal)
@@ -119,8 +102,8 @@ std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const
   // Free bodies start their rotation from [1, 0, 0, 0] by default; the arm from its initial pose.
   systems::Configuration X0;
   X0.Q[0] = Quaternion::identity();
-  const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant);
-  if (arm) arm->forward_kinematics(initial_joints(sc, *arm), X0);
+  const bool arm = plant.joint_count() > 0;
+  if (arm) plant.configuration(initial_joints(sc, plant).data(), X0);  // FK(q(0))
   std::vector<trajectory::AttitudeMotion> att;
   for (const auto& a : t.attitude) att.push_back({a.start.value_or(X0.Q[0]), a.axis.normalized(), a.angle});
   Vec start = Vec::Zero(L.n), dx = Vec::Zero(L.n);
@@ -144,27 +127,18 @@ std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const
 
 StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant,
                        const trajectory::DesiredMotion& motion) {
-  if (const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant)) {
+  if (const int n = plant.joint_count(); n > 0) {  // an arm: s = [q; qdot]
     StateVec s = StateVec::Zero(plant.state_size());
-    s.head<6>() = initial_joints(sc, *arm);
-    if (sc.initial.qdot) {
-      if (sc.initial.qdot->size() != 6) throw InputError(sc.file, "initial.qdot", "expected 6 numbers (one per joint)");
-      s.tail<6>() = Eigen::Map<const Vector6d>(sc.initial.qdot->data());
-    }
-    return s;
-  }
-  if (const auto* arm = dynamic_cast<const systems::JointSpaceArm*>(&plant)) {
-    const int n = arm->joints();
-    StateVec s = StateVec::Zero(plant.state_size());
-    s.head(n) = initial_joints(sc, *arm);
+    s.head(n) = initial_joints(sc, plant);
     if (sc.initial.qdot) s.tail(n) = joint_values(sc, *sc.initial.qdot, n, "initial.qdot");
     return s;
   }
-  const auto* bodies = as_free_bodies(plant);
-  if (!bodies) throw InputError(sc.file, "system.type", "an initial state for this system type");
+  const int k = plant.free_body_count();
+  if (k == 0) throw InputError(sc.file, "system.type", "an initial state for this system type");
+  const bool translation = plant.layout().n > 0;
+  const std::vector<int> quaternion_offset = plant.quaternion_blocks();
   const systems::Layout L = plant.layout();
   const InitialSpec& in = sc.initial;
-  const int k = bodies->body_count();
   auto check_count = [&](std::size_t size, const char* key) {
     if (size != 0 && size != static_cast<std::size_t>(k))
       throw InputError(sc.file, std::string("initial.") + key, "expected " + std::to_string(k) + " entries (one per body)");
@@ -174,9 +148,9 @@ StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plan
   check_count(in.position.size(), "position");
   check_count(in.velocity.size(), "velocity");
   check_count(in.linear_velocity.size(), "linear_velocity");
-  if (!bodies->translation() && !in.position.empty())
+  if (!translation && !in.position.empty())
     throw InputError(sc.file, "initial.position", "not expected without translation");
-  if (!bodies->translation() && !in.linear_velocity.empty())
+  if (!translation && !in.linear_velocity.empty())
     throw InputError(sc.file, "initial.linear_velocity", "not expected without translation");
 
   trajectory::DesiredState d;
@@ -184,7 +158,7 @@ StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plan
   StateVec s = StateVec::Zero(plant.state_size());
   const int nc = plant.coordinate_count();
   for (int i = 0; i < k; ++i) {
-    if (bodies->translation())
+    if (translation)
       s.segment<3>(3 * i) = in.position.empty() ? Vector3d(d.X_d.x.segment<3>(3 * i)) : in.position[i];
     Quaternion Q = d.X_d.Q[i];
     if (!in.attitude.empty()) Q = in.attitude[i];
@@ -194,7 +168,7 @@ StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plan
       const Quaternion Qt(std::sqrt(1.0 - e.squaredNorm()), e);
       Q = d.X_d.Q[i] * Qt.inverse();
     }
-    s.segment<4>(bodies->quaternion_offset(i)) = Q.to_vector();
+    s.segment<4>(quaternion_offset[static_cast<std::size_t>(i)]) = Q.to_vector();
     if (!in.velocity.empty()) s.segment<3>(nc + L.n + 3 * i) = in.velocity[i];
     if (!in.linear_velocity.empty()) s.segment<3>(nc + 3 * i) = in.linear_velocity[i];
   }

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "controllers/lyapunov.hpp"
-#include "controllers/output_feedback.hpp"
+#include "controllers/controller.hpp"
 
 namespace ofc::simulation {
 
@@ -47,7 +47,7 @@ class Runner {
   Runner(ClosedLoop& loop, const LoopOptions& opt)
       : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()),
         ns_(plant_.state_size()), na_(plant_.actuator_count()), nx_(loop.controller->state_size()),
-        of_(dynamic_cast<controllers::OutputFeedback*>(loop.controller)), point_(plant_.make_point()),
+        of_(loop.controller->observer()), point_(plant_.make_point()),
         metrics_(L_.n > 0) {
     result_.columns = csv_columns(plant_, of_ != nullptr, opt.actuator.has_value());
     row_.reserve(result_.columns.size());  // the one allocation of the logger
@@ -295,7 +295,7 @@ class Runner {
       for (int j = 0; j < na_; ++j) row.push_back(c_[j]);
     if (of_) {
       plant_.evaluate_inertia(s, *point_);  // V needs M only, not the terms of C
-      const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->terms().v_e, &point_->M};
+      const controllers::LyapunovInputs in{&L_, &of_->gains(), &d_, &X_, &v_, &X_e_, &of_->estimated_velocity(), &point_->M};
       row.push_back(controllers::lyapunov_V(in));
     }
     if (opt_.actuator)
@@ -310,7 +310,7 @@ class Runner {
   const systems::MechanicalSystem& plant_;
   systems::Layout L_;
   int ns_, na_, nx_;
-  controllers::OutputFeedback* of_;
+  const controllers::Observer* of_;
   std::unique_ptr<systems::ModelPoint> point_;
   MetricsAccumulator metrics_;
   RunResult result_;

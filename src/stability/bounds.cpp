@@ -7,7 +7,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "systems/rigid_bodies.hpp"
 
 namespace ofc::stability {
 
@@ -42,8 +41,6 @@ Eigen::MatrixXd rate_jacobian(const systems::MechanicalSystem& model, const doub
   }
   return J;
 }
-
-double largest_eigenvalue(const Matrix3d& A) { return Eigen::SelfAdjointEigenSolver<Matrix3d>(A).eigenvalues().maxCoeff(); }
 
 }  // namespace
 
@@ -115,12 +112,12 @@ ModelBounds model_bounds(const systems::MechanicalSystem& model, const trajector
   ModelBounds b;
   b.v_dM = motion.max_speed();
   auto point = model.make_point();
-  if (const auto* bodies = dynamic_cast<const systems::RigidBodies*>(&model)) {
+  if (const std::optional<double> C_M = model.uniform_C_bound()) {
     model.evaluate(y0, *point);  // M does not depend on the configuration
     const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(point->M)).eigenvalues();
     b.M_m = eig.minCoeff();
     b.M_M = eig.maxCoeff();
-    for (int i = 0; i < bodies->body_count(); ++i) b.C_M = std::max(b.C_M, largest_eigenvalue(bodies->body(i).inertia));
+    b.C_M = std::max(b.C_M, *C_M);
     b.poses = 1;
     b.method = "exact for free rigid bodies: M constant; ||C(X, a)|| = max_i ||S(M_i a_i)|| <= max_i eig(M_i) ||a||";
     return b;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "controllers/lyapunov.hpp"
-#include "controllers/output_feedback.hpp"
+#include "controllers/controller.hpp"
 
 namespace ofc::stability {
 
@@ -86,7 +86,8 @@ Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, doub
 double initial_norm(scenario::Setup& setup) { return initial_zeta(setup).norm(); }
 
 controllers::Zeta initial_zeta(scenario::Setup& setup) {
-  auto* of = dynamic_cast<controllers::OutputFeedback*>(setup.controller.get());
+  controllers::Controller* c = setup.controller.get();
+  const controllers::Observer* of = c->observer();
   if (!of) throw std::invalid_argument("initial_zeta: the output-feedback controller is required");
   const systems::MechanicalSystem& plant = *setup.plant;
   const systems::Layout L = plant.layout();
@@ -94,10 +95,10 @@ controllers::Zeta initial_zeta(scenario::Setup& setup) {
   for (int j = 0; j < plant.coordinate_count(); ++j) y0[j] = setup.s0(j);
   plant.normalise(y0);
   // The observer's state at t = 0 (docs/model.md §2.1), and v_e(0) from (24).
-  of->init(0.0, y0, xc);
+  c->init(0.0, y0, xc);
   Vec v, u;
   plant.velocity(setup.s0.data(), v);
-  of->derivative(0.0, y0, v, xc, u, xc_dot);
+  c->derivative(0.0, y0, v, xc, u, xc_dot);
   trajectory::DesiredState d;
   setup.motion->evaluate(0.0, d);
   systems::Configuration X, X_e;
@@ -106,7 +107,7 @@ controllers::Zeta initial_zeta(scenario::Setup& setup) {
   of->estimated_configuration(xc, X_e);
   auto point = setup.model->make_point();
   setup.model->evaluate(y0, *point);
-  const controllers::LyapunovInputs in{&L, &setup.gains, &d, &X, &v, &X_e, &of->terms().v_e, &point->M};
+  const controllers::LyapunovInputs in{&L, &setup.gains, &d, &X, &v, &X_e, &of->estimated_velocity(), &point->M};
   return controllers::closed_loop_state(in);  // (33)
 }
 

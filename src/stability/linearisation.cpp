@@ -29,7 +29,7 @@ std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, b
 
 }  // namespace
 
-Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::OutputFeedback* of, int ns,
+Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::Observer* of, int ns,
                               const systems::Configuration& X_d, const double* w) {
   const systems::Layout L = plant.layout();
   systems::Configuration X, X_e;
@@ -63,7 +63,7 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
   std::unique_ptr<controllers::OutputFeedback> exact_observer;
   controllers::Controller* controller = setup.controller.get();
   std::vector<int> quaternions = plant.quaternion_blocks();
-  if (dynamic_cast<controllers::OutputFeedback*>(controller)) {
+  if (controller->has_observer()) {
     exact_observer = std::make_unique<controllers::OutputFeedback>(*setup.model, *setup.motion, setup.gains);
     controller = exact_observer.get();
     for (int i = 0; i < plant.layout().l; ++i) quaternions.push_back(ns + exact_observer->q_e_offset(i));
@@ -192,7 +192,7 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
 
       // The logged errors (simulation's log_row): x~_d and eps~_d against X_d(end), e_e against the estimate.
       const systems::Layout L = plant.layout();
-      const auto* of = dynamic_cast<const controllers::OutputFeedback*>(controller);
+      const controllers::Observer* of = controller->observer();
       trajectory::DesiredState d;
       setup.motion->evaluate(lin.t_eq, d);
       auto errors = [&](const std::vector<double>& w) { return logged_errors(plant, of, ns, d.X_d, w.data()); };

@@ -25,7 +25,7 @@
 #include "scenario/assembly.hpp"
 
 namespace ofc::controllers {
-class OutputFeedback;
+class Observer;
 }
 
 namespace ofc::stability {
@@ -82,7 +82,7 @@ struct MeasurementSensitivity {
 /// controller's): e_d of the plant against X_d (each quaternion taken in X_d's hemisphere), then,
 /// with the output-feedback controller `of`, e_e against its estimate. For the error Jacobians
 /// of the noise prediction.
-Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::OutputFeedback* of, int ns,
+Eigen::VectorXd logged_errors(const systems::MechanicalSystem& plant, const controllers::Observer* of, int ns,
                               const systems::Configuration& X_d, const double* w);
 
 Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& options = {},

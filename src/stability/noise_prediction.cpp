@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "controllers/output_feedback.hpp"
+#include "controllers/controller.hpp"
 #include "stability/bounds.hpp"
 #include "stability/chart.hpp"
 
@@ -93,7 +93,7 @@ PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& 
   const systems::Layout L = plant.layout();
   const int nc = plant.coordinate_count(), ns = plant.state_size(), na = plant.actuator_count();
   controllers::Controller* controller = setup.controller.get();
-  const auto* of = dynamic_cast<const controllers::OutputFeedback*>(controller);
+  const controllers::Observer* of = controller->observer();
   const int nw = ns + controller->state_size();
   std::vector<int> quaternions = plant.quaternion_blocks();
   if (of)
