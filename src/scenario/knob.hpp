@@ -1,10 +1,19 @@
 #pragma once
 /// Knobs: the one way campaigns vary a scenario. A knob is a dotted path (scenario/dotted_path.hpp)
-/// compiled once, against the base scenario, into a typed setter on scenario::Scenario that checks
-/// a value as a scenario file's reader would (sign, range, size) and knows whether it touches the
-/// Problem (plant, controller model, desired motion: reassembled per run) or only the Instance
-/// (gains, sensor, period, options: cheap). A sweep, a tuning, a margins stress and a region run
-/// copy the base spec, apply their knobs and assemble; nothing is parsed per run.
+/// compiled once, against the base scenario and its assembled plant, into a typed setter on
+/// scenario::Scenario that checks a value as a scenario file's reader would (sign, range, size:
+/// io/json_reader.hpp's words) and knows whether it touches the Problem (plant, controller model,
+/// desired motion: reassembled per run) or only the Instance (gains, sensor, period, options:
+/// cheap). A sweep, a tuning, a margins stress and a region run copy the base spec, apply their
+/// knobs and assemble; nothing is parsed per run.
+///
+/// One table (scenario/knob.cpp) maps each path pattern to what it touches and to the maker of
+/// its setter; the makers live by block in knob_controller.cpp (controller, sampling),
+/// knob_signals.cpp (sensor, actuator, simulation), knob_motion.cpp (trajectory, initial state)
+/// and knob_model.cpp (plant and controller model), on the value reader of knob_reader.hpp.
+/// Every index in a path is checked when the knob is compiled against the sizes the assembled
+/// plant reports (coordinate_count, actuator_count, free_body_count, joint_count, layout), so
+/// `actuator.limit[6]` is a knob of the 7-joint Panda and not of a 6-joint arm.
 ///
 /// What a knob may set (docs/reference/sweep.md lists them): every gain (`controller.Kp`,
 /// `controller.Kp.attitude`, `controller.Kp.position[1]`, ...), `controller.filter_tau`,
@@ -14,15 +23,16 @@
 /// `.axis`, `.start`, `position.start`, `position.displacement`), the actuator (`limit`,
 /// `rate_limit`, per channel with `[i]`, `delay`: setting one makes the block), the initial state, and the
 /// plant's and controller model's `inertia` (`[i]`: a diagonal element), `bodies[i].inertia`,
-/// `bodies[i].mass` and `friction.{Fv,Fc,Fs,vs,eps}` (`[j]`: one joint). A gain written as one
-/// number that a knob enters by `position` or `attitude` is split into its blocks first, so the
-/// other block keeps its value. Besides paths, two stresses of `ofc margins` are knobs:
-/// model_scale() and friction_scale().
+/// `bodies[i].mass` and `friction.{Fv,Fc,Fs,vs,eps}` (`[j]`: one joint of a 6-joint arm). A gain
+/// written as one number that a knob enters by `position` or `attitude` is split into its blocks
+/// first, so the other block keeps its value. Besides paths, two stresses of `ofc margins` are
+/// knobs: model_scale() and friction_scale().
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "scenario/spec.hpp"
+#include "systems/mechanical_system.hpp"
 
 namespace ofc::scenario {
 
@@ -44,8 +54,11 @@ struct KnobValue {
 
 class Knob {
  public:
-  /// Compiles `path` for scenarios shaped like `base` (its system type and block structure).
-  /// Throws InputError(base.file, path, ...) when the path names nothing a knob can set.
+  /// Compiles `path` for scenarios shaped like `base`, whose assembled plant is `plant` (its
+  /// sizes bound every index of the path). Throws InputError(base.file, path, ...) when the path
+  /// names nothing a knob can set, or an index the plant does not have.
+  static Knob compile(const std::string& path, const Scenario& base, const systems::MechanicalSystem& plant);
+  /// The same, assembling the plant of `base` first (scenario/system_factory.hpp).
   static Knob compile(const std::string& path, const Scenario& base);
   /// The controller model's inertias and masses (free bodies: every body; the arm: every link's
   /// mass and inertia and the rotor inertias) times the value, on top of the base's own model.
