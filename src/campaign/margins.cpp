@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "campaign/ordered_pool.hpp"
 #include "scenario/assembly.hpp"
@@ -19,36 +20,88 @@ std::string num(double v) {
   return os.str();
 }
 
+constexpr StressKind kKinds[] = {StressKind::model_scale, StressKind::noise_power, StressKind::bits, StressKind::period,
+                                 StressKind::friction,    StressKind::delay,       StressKind::limit};
+
 /// The knob that applies a stress.
 scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
-  if (st.name == "model_scale") return scenario::Knob::model_scale(sc);
-  if (st.name == "friction") return scenario::Knob::friction_scale(sc);
-  if (st.name == "noise_power") return scenario::Knob::compile("sensor.noise_power", sc);
-  if (st.name == "bits") return scenario::Knob::compile("sensor.bits", sc);
-  if (st.name == "delay") return scenario::Knob::compile("actuator.delay", sc);
-  if (st.name == "limit") return scenario::Knob::compile("actuator.limit", sc);
+  switch (st.kind) {
+    case StressKind::model_scale: return scenario::Knob::model_scale(sc);
+    case StressKind::friction: return scenario::Knob::friction_scale(sc);
+    case StressKind::noise_power: return scenario::Knob::compile("sensor.noise_power", sc);
+    case StressKind::bits: return scenario::Knob::compile("sensor.bits", sc);
+    case StressKind::delay: return scenario::Knob::compile("actuator.delay", sc);
+    case StressKind::limit: return scenario::Knob::compile("actuator.limit", sc);
+    case StressKind::period: break;
+  }
   return scenario::Knob::compile("sampling.period", sc);
 }
 
 }  // namespace
 
+const char* name(StressKind kind) {
+  switch (kind) {
+    case StressKind::model_scale: return "model_scale";
+    case StressKind::noise_power: return "noise_power";
+    case StressKind::bits: return "bits";
+    case StressKind::period: return "period";
+    case StressKind::friction: return "friction";
+    case StressKind::delay: return "delay";
+    case StressKind::limit: return "limit";
+  }
+  return "?";
+}
+
+const char* name(Direction direction) { return direction == Direction::up ? "up" : "down"; }
+
+std::string stress_kind_names() {
+  std::string list;
+  for (StressKind k : kKinds) list += (list.empty() ? "" : ", ") + std::string(name(k));
+  return list;
+}
+
+StressChoice parse_stress_choice(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  const std::string kind = text.substr(0, slash);
+  StressChoice c;
+  bool known = false;
+  for (StressKind k : kKinds)
+    if (kind == name(k)) {
+      c.kind = k;
+      known = true;
+    }
+  if (slash != std::string::npos) {
+    const std::string dir = text.substr(slash + 1);
+    if (dir == "up") c.direction = Direction::up;
+    else if (dir == "down") c.direction = Direction::down;
+    else known = false;
+  }
+  if (!known)
+    throw std::invalid_argument("expected a stress among " + stress_kind_names() + " (optionally /up or /down), got \"" + text + "\"");
+  return c;
+}
+
+std::string label(const Stress& st) { return std::string(name(st.kind)) + "/" + name(st.direction); }
+
 std::vector<Stress> stresses_for(const scenario::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt) {
   std::vector<Stress> s;
-  s.push_back({"model_scale", "down", 1.0, 1.0 / opt.max_factor, false, false});
-  s.push_back({"model_scale", "up", 1.0, opt.max_factor, false, false});
+  using K = StressKind;
+  constexpr Direction up = Direction::up, down = Direction::down;
+  s.push_back({K::model_scale, down, 1.0, 1.0 / opt.max_factor, false, false});
+  s.push_back({K::model_scale, up, 1.0, opt.max_factor, false, false});
   const bool noisy = sc.sensor.present && sc.period > 0;
   if (noisy && sc.sensor.noise_power && *sc.sensor.noise_power > 0)
-    s.push_back({"noise_power", "up", *sc.sensor.noise_power, *sc.sensor.noise_power * 1e6, false, true});
+    s.push_back({K::noise_power, up, *sc.sensor.noise_power, *sc.sensor.noise_power * 1e6, false, true});
   if (noisy && sc.sensor.bits.size() == 1 && sc.sensor.bits[0] > 1)
-    s.push_back({"bits", "down", static_cast<double>(sc.sensor.bits[0]), 1.0, true, true});
-  if (sc.period > 0) s.push_back({"period", "up", sc.period, sc.period * opt.max_factor, false, sc.sensor.present});
+    s.push_back({K::bits, down, static_cast<double>(sc.sensor.bits[0]), 1.0, true, true});
+  if (sc.period > 0) s.push_back({K::period, up, sc.period, sc.period * opt.max_factor, false, sc.sensor.present});
   if (sc.manipulator() && sc.system.friction.any())
-    s.push_back({"friction", "up", 1.0, opt.max_factor, false, false});
+    s.push_back({K::friction, up, 1.0, opt.max_factor, false, false});
   if (sc.period > 0) {
     const double d0 = sc.actuator.delay;  // 0 without an `actuator` block
-    s.push_back({"delay", "up", d0, d0 + opt.max_factor * sc.period, false, sc.sensor.present, true});
+    s.push_back({K::delay, up, d0, d0 + opt.max_factor * sc.period, false, sc.sensor.present, true});
     if (nominal.metrics.max_command > 0)
-      s.push_back({"limit", "down", 1.0, 1.0 / opt.max_factor, false, sc.sensor.present, false, nominal.metrics.max_command});
+      s.push_back({K::limit, down, 1.0, 1.0 / opt.max_factor, false, sc.sensor.present, false, nominal.metrics.max_command});
   }
   return s;
 }
@@ -79,7 +132,7 @@ std::vector<MarginPoint> evaluate(const scenario::Scenario& sc, const Stress& st
   for (std::uint64_t seed : seeds) {
     in.seed = seed;
     const simulation::RunResult r = scenario::run(p, in);
-    MarginPoint m{st.name + "/" + st.direction, value, seed, r.status, r.metrics, false, {}};
+    MarginPoint m{label(st), value, seed, r.status, r.metrics, false, {}};
     const double bound_pos = opt.rms_factor * nominal.metrics.rms_pos, bound_att = opt.rms_factor * nominal.metrics.rms_att;
     if (!r.ok()) {
       m.binding = "status";
@@ -106,7 +159,7 @@ MarginRow margin_of(const scenario::Scenario& sc, const Stress& st, const Nomina
   };
   auto at = [&](double v) {
     auto pts = evaluate(sc, st, v, nominal, opt);
-    if (opt.on_step) opt.on_step(st.name + "/" + st.direction, v);
+    if (opt.on_step) opt.on_step(label(st), v);
     row.points.insert(row.points.end(), pts.begin(), pts.end());
     return pts;
   };
@@ -162,9 +215,32 @@ MarginRow margin_of(const scenario::Scenario& sc, const Stress& st, const Nomina
   return row;
 }
 
+std::vector<Stress> selected_stresses(const scenario::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt) {
+  const std::vector<Stress> all = stresses_for(sc, nominal, opt);
+  if (opt.only.empty()) return all;
+  std::vector<Stress> out;
+  for (const StressChoice& c : opt.only) {
+    bool found = false;
+    for (const Stress& st : all) found = found || (st.kind == c.kind && (!c.direction || st.direction == *c.direction));
+    if (!found) {
+      std::string applicable;
+      for (const Stress& st : all) applicable += (applicable.empty() ? "" : ", ") + label(st);
+      throw InputError("--stress", std::string(name(c.kind)) + (c.direction ? std::string("/") + name(*c.direction) : ""),
+                       "not applicable to " + sc.file + " (its stresses: " + applicable + ")");
+    }
+  }
+  for (const Stress& st : all)  // stresses_for's order, each once
+    for (const StressChoice& c : opt.only)
+      if (st.kind == c.kind && (!c.direction || st.direction == *c.direction)) {
+        out.push_back(st);
+        break;
+      }
+  return out;
+}
+
 std::vector<MarginRow> margins(const scenario::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt,
                                const std::atomic<bool>& stop) {
-  const std::vector<Stress> list = stresses_for(sc, nominal, opt);
+  const std::vector<Stress> list = selected_stresses(sc, nominal, opt);
   std::vector<MarginRow> rows;
   ordered_parallel<MarginRow>(
       static_cast<long>(list.size()), std::max(1, opt.jobs), stop,

@@ -36,12 +36,37 @@
 
 namespace ofc::campaign {
 
+/// What a stress varies (the list above, in its order).
+enum class StressKind { model_scale, noise_power, bits, period, friction, delay, limit };
+/// Which way from the nominal value the search goes.
+enum class Direction { up, down };
+
+/// The names in outputs and on the command line.
+const char* name(StressKind kind);
+const char* name(Direction direction);
+/// Every kind's name, for messages: "model_scale, noise_power, ...".
+std::string stress_kind_names();
+
+/// A stress as a user names it: `name` (both directions where there are two) or `name/up`,
+/// `name/down`.
+struct StressChoice {
+  StressKind kind = StressKind::model_scale;
+  std::optional<Direction> direction;  ///< none: every direction of the kind
+};
+/// Parses `text` (e.g. "model_scale/down"). Throws std::invalid_argument naming the allowed
+/// kinds and directions, with `text` as given, for anything else: a misspelt stress is never
+/// taken for another.
+StressChoice parse_stress_choice(const std::string& text);
+
 struct MarginsOptions {
   double rms_factor = 2.0;
   std::vector<std::uint64_t> seeds;  ///< for noise-dependent stresses (empty: the scenario's seed only)
   double resolution = 0.05;
   double max_factor = 64.0;          ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
   int jobs = 1;
+  /// The stresses to evaluate (empty: every applicable one); margins() refuses a choice that does
+  /// not apply to the scenario.
+  std::vector<StressChoice> only;
   /// Progress: after each value of a stress ("name/direction") is evaluated for every seed, on a
   /// worker thread (must be thread-safe).
   std::function<void(const std::string& stress, double value)> on_step;
@@ -49,8 +74,8 @@ struct MarginsOptions {
 
 /// One stress applied to a scenario: a value of the stressed quantity.
 struct Stress {
-  std::string name;       ///< model_scale, noise_power, bits, period, friction, delay, limit
-  std::string direction;  ///< "up" or "down"
+  StressKind kind = StressKind::model_scale;
+  Direction direction = Direction::up;
   double nominal = 0;     ///< the scenario's value (1 for scale factors)
   double far = 0;         ///< the other end of the search
   bool integer = false;
@@ -61,7 +86,11 @@ struct Stress {
 
 struct NominalRun;
 
-/// The stresses that apply to this scenario (the limit's unit comes from the nominal run).
+/// "name/direction", as the curves file and the progress lines show a stress.
+std::string label(const Stress& stress);
+
+/// The stresses that apply to this scenario (the limit's unit comes from the nominal run), all of
+/// them: options.only is not applied (margins() applies it).
 std::vector<Stress> stresses_for(const scenario::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options);
 
 /// The scenario with `stress` set to `value` by its knob (everything else nominal).
@@ -103,7 +132,12 @@ std::vector<MarginPoint> evaluate(const scenario::Scenario& scenario, const Stre
 MarginRow margin_of(const scenario::Scenario& scenario, const Stress& stress, const NominalRun& nominal,
                     const MarginsOptions& options);
 
-/// Every stress's margin, each on its own thread (options.jobs at a time), in stresses_for's order.
+/// The stresses margins() evaluates: stresses_for's, restricted to options.only when it is not
+/// empty. Throws InputError(--stress, ...) for a choice that matches no applicable stress.
+std::vector<Stress> selected_stresses(const scenario::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options);
+
+/// Every selected stress's margin, each on its own thread (options.jobs at a time), in
+/// stresses_for's order.
 std::vector<MarginRow> margins(const scenario::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options,
                                const std::atomic<bool>& stop);
 

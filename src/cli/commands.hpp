@@ -103,6 +103,7 @@ struct MarginsOptions {
   double max_factor = 64.0;  ///< far end of the scale stresses and of T
   std::optional<double> t_final;
   int jobs = 0;
+  std::vector<std::string> stresses;  ///< --stress: only these (campaign::parse_stress_choice); empty: all
   bool progress = false;  ///< progress lines even when stderr is not a terminal
 };
 

@@ -37,6 +37,17 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--stress", opt.stresses,
+                  "Only these stresses (repeatable): model_scale, noise_power, bits, period, friction, delay, limit, "
+                  "each optionally /up or /down (default: every one that applies)")
+      ->check([](const std::string& s) {
+        try {
+          campaign::parse_stress_choice(s);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   add_progress_flag(sub, opt.progress);
 }
 
@@ -52,7 +63,7 @@ std::string curves_path(const std::string& csv) {
 void print_table(const io::MarginsReport& r, double period, const io::MarginsFiles& files) {
   std::cout << "  stress        dir   nominal      limit        bound hit  binding   reason\n";
   for (const auto& m : r.rows)
-    std::cout << "  " << std::left << std::setw(13) << m.stress.name << " " << std::setw(5) << m.stress.direction << " "
+    std::cout << "  " << std::left << std::setw(13) << campaign::name(m.stress.kind) << " " << std::setw(5) << campaign::name(m.stress.direction) << " "
               << std::setw(12) << num(m.stress.nominal) << " " << std::setw(12) << num(m.limit) << " " << std::setw(10)
               << (m.bound_hit ? "yes" : "no") << " " << std::setw(9) << m.binding_metric << " " << m.reason << "\n"
               << std::right;
@@ -92,6 +103,7 @@ int run_margins(const MarginsOptions& opt) {
   mo.resolution = opt.resolution;
   mo.max_factor = opt.max_factor;
   for (int k = 0; k < opt.seeds; ++k) mo.seeds.push_back(sc.sensor.seed + static_cast<std::uint64_t>(k));
+  for (const std::string& s : opt.stresses) mo.only.push_back(campaign::parse_stress_choice(s));
   mo.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   r.nominal = campaign::nominal_run(sc);
@@ -107,11 +119,11 @@ int run_margins(const MarginsOptions& opt) {
   }
   const std::atomic<bool>& stop = install_interrupt_handlers();
   ProgressLine line("margins", false, opt.progress);
-  Counter progress(line, "", 0, "steps over " + std::to_string(campaign::stresses_for(sc, nominal, mo).size()) + " stresses");
+  Counter progress(line, "", 0, "steps over " + std::to_string(campaign::selected_stresses(sc, nominal, mo).size()) + " stresses");
   mo.on_step = [&](const std::string& stress, double v) { progress.run(stress + " at " + num(v)); };
   r.rows = campaign::margins(sc, nominal, mo, stop);
   line.finish();
-  if (r.rows.size() < campaign::stresses_for(sc, nominal, mo).size()) {
+  if (r.rows.size() < campaign::selected_stresses(sc, nominal, mo).size()) {
     std::cout << "interrupted: nothing written\n";
     return interrupt_status();
   }

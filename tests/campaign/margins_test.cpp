@@ -22,8 +22,9 @@ namespace ofc::campaign {
 namespace {
 
 Stress find_stress(const scenario::Scenario& sc, const std::string& name, const std::string& direction) {
+  const StressChoice c = parse_stress_choice(name + "/" + direction);
   for (const Stress& s : stresses_for(sc, nominal_run(sc), {}))
-    if (s.name == name && s.direction == direction) return s;
+    if (s.kind == c.kind && s.direction == *c.direction) return s;
   ADD_FAILURE() << "no stress " << name << "/" << direction;
   return {};
 }
@@ -139,7 +140,7 @@ TEST(Margins, SameTableForAnyNumberOfThreads) {
   ASSERT_EQ(one.size(), stresses_for(sc, nominal, opt).size());
   ASSERT_EQ(two.size(), one.size());
   for (std::size_t k = 0; k < one.size(); ++k) {
-    EXPECT_EQ(one[k].stress.name, two[k].stress.name);
+    EXPECT_EQ(label(one[k].stress), label(two[k].stress));
     EXPECT_EQ(one[k].limit, two[k].limit);
     EXPECT_EQ(one[k].reason, two[k].reason);
     EXPECT_EQ(one[k].points.size(), two[k].points.size());
