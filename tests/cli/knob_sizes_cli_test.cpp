@@ -1,6 +1,6 @@
 // Knob indices as a user meets them: a sweep and a tune over `actuator.limit[6]` of the 7-joint
 // Panda run (issue 29: refused before with "expected an index below 6, got 12"), and an index
-// one past the plant's actuator channels exits 2 naming that index and the count on every
+// 5 past the plant's actuator channels exits 2 naming that index and the count on every
 // system type (counts from the models: spacecraft 3 torques, two translating spacecraft 12
 // forces and torques, the DH and URDF arms 6 joint torques, the Panda 7). Plus `ofc margins
 // --stress` with a misspelt stress: exit 2 naming the option and every allowed stress, never
@@ -83,13 +83,13 @@ TEST_F(KnobSizesCli, AnIndexPastTheActuatorChannelsExitsTwoNamingIt) {
                                                 {config("panda_joint_output_feedback.json"), 7}};
   for (const auto& [base, channels] : bases) {
     write_scenario(base, "base.json");
-    const std::string knob = "actuator.limit[" + std::to_string(channels) + "]";
+    const std::string knob = "actuator.limit[" + std::to_string(channels + 5) + "]";
     test::write_text(path("sw.json"), json{{"base", "base.json"}, {"grid", {{knob, {1.0}}}}}.dump());
     const auto r = test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("sw.csv"));
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find(knob), std::string::npos) << r.output;
     const std::string expected = "expected an index below " + std::to_string(channels) + " (" + std::to_string(channels) +
-                                 " actuator channels), got " + std::to_string(channels);
+                                 " actuator channels), got " + std::to_string(channels + 5);
     EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
   }
 }

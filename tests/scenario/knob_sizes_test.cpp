@@ -3,12 +3,13 @@
 // coordinates (one quaternion) and 3 torques; two translating spacecraft 14 coordinates
 // (2 x (3 + 4)) and 12 commands (2 x (3 + 3)); the DH arm and the UR5e URDF in operational space
 // 6 joint angles and 6 torques; the Panda (configs/robots/panda.urdf) 7 and 7. An index one
-// below each count is a knob and reads back what it set; the count itself is refused when the
-// knob is compiled, naming the index (not the value) and the count.
+// below each count is a knob and reads back what it set; the count itself (and count + 5) is
+// refused when the knob is compiled, naming the index (not the value) and the count.
 //
 // Broken on purpose to see these fail: knob_signals.cpp's actuator_limits with the old
-// `count = 6` for every arm (PandaLimitSevenIsAKnob... failed, `actuator.limit[6]` refused), and
-// index_beyond printing the value instead of the index (the "got 7" checks failed).
+// `count = 6` for every arm (PandaLimitSevenIsAKnob... and the joint_space_arm cases failed,
+// `actuator.limit[6]` refused), and index_beyond printing the count instead of the index (the
+// "got count + 5" checks failed).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -86,10 +87,12 @@ TEST(KnobSizes, AnIndexBelowEachCountIsAKnobAndTheCountIsRefusedNamingTheIndex) 
     for (const Indexed& l : lists) {
       const std::string last = l.list + "[" + std::to_string(l.count - 1) + "]";
       EXPECT_NO_THROW(Knob::compile(last, base)) << last;
-      const std::string beyond = l.list + "[" + std::to_string(l.count) + "]";
-      const std::string what = refusal(beyond, base);
-      EXPECT_NE(what.find("expected an index below " + std::to_string(l.count) + " "), std::string::npos) << what;
-      EXPECT_NE(what.find("got " + std::to_string(l.count)), std::string::npos) << what;
+      for (int past : {l.count, l.count + 5}) {  // the count itself, and an index unlike any count or value
+        const std::string beyond = l.list + "[" + std::to_string(past) + "]";
+        const std::string what = refusal(beyond, base);
+        EXPECT_NE(what.find("expected an index below " + std::to_string(l.count) + " "), std::string::npos) << what;
+        EXPECT_NE(what.find("got " + std::to_string(past)), std::string::npos) << what;
+      }
     }
   }
 }
@@ -145,8 +148,8 @@ TEST(KnobSizes, PandaLimitSevenIsAKnobOfItsSeventhTorque) {
   Knob::compile("actuator.limit[6]", base).apply(s, 12.0);
   ASSERT_EQ(s.actuator.limit.size(), 7u);
   EXPECT_EQ(s.actuator.limit[6], 12.0);
-  const std::string what = refusal("actuator.limit[7]", base);
-  EXPECT_NE(what.find("expected an index below 7 (7 actuator channels), got 7"), std::string::npos) << what;
+  const std::string what = refusal("actuator.limit[12]", base);
+  EXPECT_NE(what.find("expected an index below 7 (7 actuator channels), got 12"), std::string::npos) << what;
 }
 
 TEST(KnobSizes, FrictionOfOneJointIsOfASixJointArmOnly) {
