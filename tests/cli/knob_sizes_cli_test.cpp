@@ -33,12 +33,14 @@ json config(const std::string& name) {
 
 class KnobSizesCli : public test::CliTest {
  protected:
-  /// The Panda preset, 50 samples long, with an actuator limit of 1e6 N m on every joint (one
-  /// per joint: the tuned scenario is the base document with element [6] written).
+  /// The Panda preset, 50 samples long, with an actuator limit of 1e6 N m on joints 1-6 and 20 N m
+  /// on joint 7 (one per joint: the tuned scenario is the base document with element [6] written).
   std::string panda_base() {
     json b = config("panda_joint_output_feedback.json");
     b["simulation"]["t_final"] = 0.05;
-    b["actuator"] = {{"limit", std::vector<double>(7, 1e6)}};
+    std::vector<double> limit(7, 1e6);
+    limit[6] = 20.0;  // a tune starts from the base's value, which must lie in [min, max]
+    b["actuator"] = {{"limit", limit}};
     return write_scenario(b, "base.json");
   }
 };
@@ -48,12 +50,14 @@ TEST_F(KnobSizesCli, APandaSweepOverItsSeventhLimitClampsTheSeventhTorque) {
   test::write_text(path("sw.json"), R"({"base": "base.json", "grid": {"actuator.limit[6]": [1e-9, 1e6]}})");
   const auto r = test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("sw.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto rows = test::read_csv_rows(test::read_text(path("sw.csv")));
+  const auto rows = test::read_csv_rows(test::read_text(path("sw.csv")), 1);  // after the `# ofc ...` line
   ASSERT_EQ(rows.size(), 2u);
-  // `saturated` is the fraction of samples with a channel clamped (docs/reference/outputs.md):
-  // a 1e-9 N m limit clamps the seventh torque at every sample (the observer's noise alone moves
-  // it by more), a 1e6 N m limit no torque of the Panda ever reaches.
-  EXPECT_EQ(std::stod(rows[0].at("saturated")), 1.0) << r.output;
+  // `saturated` is the fraction of the 51 samples (t = 0 .. 0.05 s, T = 1 ms) with a channel
+  // clamped (docs/reference/outputs.md): a 1e-9 N m limit clamps the seventh torque at every
+  // sample after the first (the sensor's noise, ~1e-6 rad through K_p and the observer, moves
+  // it by far more; at t = 0 the exact start may leave it below), a 1e6 N m limit no torque of
+  // the Panda ever reaches.
+  EXPECT_GE(std::stod(rows[0].at("saturated")), 50.0 / 51.0 - 1e-15) << r.output;
   EXPECT_EQ(std::stod(rows[1].at("saturated")), 0.0) << r.output;
   EXPECT_EQ(rows[0].at("status"), "ok");
 }

@@ -52,7 +52,8 @@ std::vector<SystemCase> system_cases() {
   for (auto& s : c) {
     s.doc["actuator"] = {{"limit", 1000.0}, {"rate_limit", 1e6}};
     s.doc["sampling"] = {{"period", 0.001}};
-    s.doc["sensor"] = {{"noise_std", 1e-6}, {"bits", 16}, {"range", json::array({-4, 4})}, {"seed", 1}};
+    // One range per channel: positions have no default full scale.
+    s.doc["sensor"] = {{"noise_std", 1e-6}, {"bits", 16}, {"range", std::vector<std::vector<double>>(s.coordinates, {-4.0, 4.0})}, {"seed", 1}};
   }
   return c;
 }
