@@ -7,6 +7,10 @@
 # tune presets with 6 evaluations, region with 4 directions and margins with 1 seed (minutes);
 # full: the sweeps, tunings, region and margins as command 1 runs them (much longer).
 # Exit 0 when every output is identical, 1 otherwise (the differing files are listed).
+# With OFC_COMPARE_TOLERANT=1 the differing files are then compared number by number by
+# scripts/compare_numbers.py (every logged value within 1e-12 relative, metrics within 1e-9): for
+# a change that moves the last bits by evaluating the same exact quantities in another order; exit
+# 0 when all are within. OFC_COMPARE_KEEP=DIR keeps both output trees in DIR.
 set -uo pipefail
 old=$(realpath "$1")
 new=$(realpath "$2")
@@ -14,7 +18,11 @@ mode=${3:-quick}
 cd "$(dirname "$0")/.."
 root=$(pwd)
 work=$(mktemp -d "${TMPDIR:-/tmp}/ofc_compare.XXXXXX")
-trap 'rm -rf "$work"' EXIT
+if [ -n "${OFC_COMPARE_KEEP:-}" ]; then
+  mkdir -p "$OFC_COMPARE_KEEP" && rm -rf "$work" && work=$(realpath "$OFC_COMPARE_KEEP") && rm -rf "$work/old" "$work/new" "$work/bin_old" "$work/bin_new"
+else
+  trap 'rm -rf "$work"' EXIT
+fi
 # Copies under one name: a rebuild during the run cannot change them, and messages that name
 # the program read alike.
 mkdir -p "$work/bin_old" "$work/bin_new"
@@ -41,13 +49,31 @@ for name in ("tune_spacecraft", "tune_manipulator"):
     json.dump(j, open(p, "w"), indent=1)
 EOF
   fi
+  # Every arm route: the DH arm's config with the same arm as a URDF, and the DH arm in joint space.
+  python3 - "$dir" <<'EOF'
+import json, sys, os
+d = sys.argv[1]
+j = json.load(open(os.path.join(d, "manipulator_output_feedback.json")))
+j["name"] = "manipulator_urdf"
+j["system"]["model"] = "robots/comau_smart3s_proxy.urdf"
+json.dump(j, open(os.path.join(d, "manipulator_urdf.json"), "w"), indent=1)
+p = json.load(open(os.path.join(d, "panda_joint_output_feedback.json")))
+p["name"] = "manipulator_dh_joint"
+p["system"]["model"] = "robots/comau_smart3s_proxy.json"
+rest = json.load(open(os.path.join(d, "robots/comau_smart3s_proxy.json")))["rest_configuration"]["q_dh_rad"]
+p["trajectory"]["joints"] = {"start": rest, "goal": [q + 0.2 for q in rest]}
+for k in ("Kp", "Kv", "Lp", "Lv"):
+    p["controller"][k]["position"] = [p["controller"][k]["position"][i] * 20 for i in range(6)]
+json.dump(p, open(os.path.join(d, "manipulator_dh_joint.json"), "w"), indent=1)
+EOF
 }
 
 run_all() {  # run_all OFC OUT
   local ofc=$1 out=$2 cfg=$2/configs
   variants "$cfg"
   for sc in spacecraft_output_feedback spacecraft_passivity_filter manipulator_output_feedback \
-            manipulator_passivity_difference formation_two_spacecraft formation_two_spacecraft_passivity_filter; do
+            manipulator_passivity_difference formation_two_spacecraft formation_two_spacecraft_passivity_filter \
+            panda_joint_output_feedback panda_joint_passivity_difference manipulator_urdf manipulator_dh_joint; do
     "$ofc" simulate "$cfg/$sc.json" --csv "$out/$sc.csv" --metrics "$out/$sc.metrics.json" -q > /dev/null 2>&1
     echo "simulate $sc: $?" >> "$out/status.txt"
     "$ofc" check "$cfg/$sc.json" --json "$out/$sc.check.json" > "$out/$sc.check.txt" 2>&1
@@ -110,4 +136,9 @@ while IFS= read -r f; do
 done < <(cd "$work/old" && find . -type f | sort)
 extra=$(comm -13 <(cd "$work/old" && find . -type f | sort) <(cd "$work/new" && find . -type f | sort) | wc -l)
 echo "compare_outputs: $files files compared, $differ differ, $extra only in the new run"
+if [ "${OFC_COMPARE_TOLERANT:-0}" = 1 ] && [ "$differ" -gt 0 ] && [ "$extra" -eq 0 ]; then
+  mapfile -t moved < <(cd "$work/old" && find . -type f | sort | while IFS= read -r f; do cmp -s "$f" "$work/new/$f" || echo "$f"; done)
+  python3 "$root/scripts/compare_numbers.py" "$work/old" "$work/new" "${moved[@]}"
+  exit $?
+fi
 [ "$differ" -eq 0 ] && [ "$extra" -eq 0 ]

@@ -23,7 +23,7 @@ Quaternion from_eps(const Vector3d& eps) { return {std::sqrt(std::max(0.0, 1.0 -
 std::string arm_violation(const systems::MechanicalSystem& plant, const double* y, double min_singular_value) {
   std::ostringstream os;
   if (const auto* arm = dynamic_cast<const systems::Manipulator*>(&plant)) {
-    const systems::JointLimits& lim = arm->dynamics().model().limits;
+    const systems::JointLimits& lim = arm->model().limits;
     for (int j = 0; j < systems::kArmJoints; ++j)
       if (y[j] < lim.lower(j) || y[j] > lim.upper(j)) {
         os << "joint limit at t=0: q_" << j + 1 << " = " << y[j] << " rad outside [" << lim.lower(j) << ", "

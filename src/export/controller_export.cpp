@@ -1105,7 +1105,7 @@ ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Pro
   std::vector<double> fv, fc, fs, fvs, feps;
   bool friction = false;
   if (arm) {
-    const systems::RobotModel& rm = arm->dynamics().model();
+    const systems::RobotModel& rm = arm->model();
     for (int i = 0; i < systems::kArmJoints; ++i) {
       dh_a.push_back(rm.dh[i].a);
       dh_d.push_back(rm.dh[i].d);

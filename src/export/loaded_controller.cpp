@@ -82,7 +82,7 @@ void LoadedController::sample(double t, double /*T*/, const double* y, const Vec
   if (rc != 0) {
     u.setConstant(std::numeric_limits<double>::quiet_NaN());
   } else if (arm_) {  // tau -> u = J^-T tau, which the loop maps back by tau = J^T u (41)
-    const Matrix6d J = arm_->dynamics().kinematics().J(Eigen::Map<const Vector6d>(y));
+    const Matrix6d J = arm_->J(Eigen::Map<const Vector6d>(y));
     u = J.transpose().partialPivLu().solve(Vector6d(u));
   }
 }

@@ -10,6 +10,7 @@
 
 #include "io/input_error.hpp"
 #include "io/json_reader.hpp"
+#include "systems/robot_chain.hpp"
 
 namespace ofc::io {
 
@@ -261,6 +262,8 @@ RobotModel parse_robot_model(const json& j, const std::string& file) {
                                           number_text(model.q_rest[i]));
     }
   }
+  // The DH table is a file format: the arm every algorithm reads is its joint list.
+  model.chain = std::make_shared<const systems::RobotChain>(systems::chain_from_dh(model));
   return model;
 }
 

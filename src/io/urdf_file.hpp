@@ -1,6 +1,6 @@
 #pragma once
 /// Reader of URDF robot descriptions (docs/reference/robot.md). urdfdom parses the file; ofc's own
-/// kinematics and dynamics (systems/chain_dynamics.hpp) use what is read:
+/// kinematics and dynamics (systems/kinematics.hpp, crba.hpp, rnea.hpp) use what is read:
 ///  - the serial chain of joints from the root link to `tip_link` (the side file's key, default:
 ///    the only leaf link); revolute and continuous joints move, fixed joints are merged (their
 ///    transforms into the next joint's origin or the tip, their links' inertials into the moving

@@ -37,11 +37,12 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
   // (plant) or compensates (controller model); nothing here reads a file.
   if (!spec.robot) throw InputError(sc.file, spec.key + ".model", "a robot model file");
   const systems::RobotModel& robot = *spec.robot;
-  const int joints = robot.chain ? robot.chain->n() : systems::kArmJoints;
+  // io converts every robot file (DH or URDF) to its joint list at load time.
+  const int joints = robot.chain->n();
   // A controller model tracks in the plant's space (docs/reference/scenario.md `system.space`).
   const bool joint_space = plant_spec ? plant_spec->joint_space : spec.joint_space;
   if (joint_space) {
-    systems::RobotChain chain = robot.chain ? *robot.chain : systems::chain_from_dh(robot);
+    systems::RobotChain chain = *robot.chain;
     systems::ChainFriction friction = systems::chain_friction(spec.friction);
     if (joints != systems::kArmJoints) {
       // The friction override reads 6 numbers (io/robot_file.hpp); a chain of another length has
@@ -71,7 +72,7 @@ Vector6d initial_joints(const Scenario& sc, const systems::Manipulator& arm) {
     if (sc.initial.q->size() != 6) throw InputError(sc.file, "initial.q", "expected 6 numbers (one per joint)");
     return Eigen::Map<const Vector6d>(sc.initial.q->data());
   }
-  return arm.dynamics().model().q_rest;
+  return Vector6d(arm.chain().q_rest);
 }
 
 /// n numbers (one per joint) from `v`, or InputError at `key`.

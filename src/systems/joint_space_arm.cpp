@@ -3,6 +3,10 @@
 #include <cassert>
 #include <utility>
 
+#include "systems/crba.hpp"
+#include "systems/forward_dynamics.hpp"
+#include "systems/rnea.hpp"
+
 namespace ofc::systems {
 
 namespace {
@@ -14,7 +18,7 @@ struct JointPoint final : ModelPoint {
 }  // namespace
 
 JointSpaceArm::JointSpaceArm(RobotChain chain, ChainFriction friction)
-    : dynamics_(std::move(chain)), friction_(std::move(friction)), n_(dynamics_.n()), has_friction_(friction_.any()) {
+    : chain_(std::move(chain)), friction_(std::move(friction)), n_(chain_.n()), has_friction_(friction_.any()) {
   assert(2 * n_ <= kMaxState && n_ <= kMaxP);
 }
 
@@ -36,7 +40,8 @@ void JointSpaceArm::evaluate_inertia(const double* y, ModelPoint& point) const {
 
 void JointSpaceArm::evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const {
   auto& pt = static_cast<JointPoint&>(point);
-  dynamics_.evaluate(JointVec(Eigen::Map<const JointVec>(y, n_)), pt.terms, level);
+  crba(chain_, JointVec(Eigen::Map<const JointVec>(y, n_)), pt.terms, level);
+  pt.terms.g_q = gravity_torque(chain_, pt.terms);
   pt.M = pt.terms.M_q;
   pt.g = pt.terms.g_q;
 }
@@ -44,7 +49,7 @@ void JointSpaceArm::evaluate_at(const double* y, ModelPoint& point, DynamicsLeve
 void JointSpaceArm::C(const ModelPoint& point, const Vec& a, Mat& C_out) const {
   const auto& pt = static_cast<const JointPoint&>(point);
   assert(pt.terms.level == DynamicsLevel::derivatives && "C after evaluate_inertia");
-  C_out = ChainDynamics::C_q(pt.terms, JointVec(a));
+  C_out = christoffel(pt.terms, JointVec(a));
 }
 
 void JointSpaceArm::compensation(const ModelPoint&, const Vec& v, Vec& f) const {
@@ -60,7 +65,7 @@ void JointSpaceArm::rhs(double, const double* s, const double* c, double* s_dot)
   JointVec tau = Eigen::Map<const JointVec>(c, n_);
   if (has_friction_) tau -= chain_friction_torque(qdot, friction_);
   Eigen::Map<JointVec>(s_dot, n_) = qdot;
-  Eigen::Map<JointVec>(s_dot + n_, n_) = dynamics_.forward_dynamics(q, qdot, tau);
+  Eigen::Map<JointVec>(s_dot + n_, n_) = forward_dynamics(chain_, q, qdot, tau);
 }
 
 void JointSpaceArm::velocity(const double* s, Vec& v) const { v = Eigen::Map<const Vec>(s + n_, n_); }

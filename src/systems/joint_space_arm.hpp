@@ -3,7 +3,7 @@
 /// v = qdot, any number of joints. The model (5) is the joint-space model itself:
 ///   M = M_q(q), C(X, a) = C_q(q, a) (Christoffel), g = g_q(q), and the command is tau = u.
 /// Plant: M_q qddot + C_q qdot + g_q + tau_f(qdot) = tau, s = [q; qdot].
-#include "systems/chain_dynamics.hpp"
+#include "systems/chain_terms.hpp"
 #include "systems/mechanical_system.hpp"
 
 namespace ofc::systems {
@@ -13,8 +13,8 @@ class JointSpaceArm final : public MechanicalSystem {
   /// `friction` is what this instance applies (the plant) or compensates (a controller model).
   JointSpaceArm(RobotChain chain, ChainFriction friction);
 
-  const ChainDynamics& dynamics() const { return dynamics_; }
-  const RobotChain& chain() const { return dynamics_.chain(); }
+  /// The arm: its joint list, evaluated by crba.hpp and rnea.hpp.
+  const RobotChain& chain() const { return chain_; }
   int joints() const { return n_; }
 
   Layout layout() const override { return {n_, 0}; }
@@ -41,7 +41,7 @@ class JointSpaceArm final : public MechanicalSystem {
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;
 
-  ChainDynamics dynamics_;
+  RobotChain chain_;
   ChainFriction friction_;
   int n_;
   bool has_friction_;

@@ -7,26 +7,31 @@
 ///   M = J^-T M_q J^-1,  C(X, a) b = J^-T (C_q(q, J^-1 a) - M_q J^-1 Jdot(q, J^-1 a)) J^-1 b,
 ///   g = J^-T g_q,  and the actuators receive tau = J^T u (41).
 /// C_q is the Christoffel factorisation, so Properties 2-3 carry over to C. n = 3, l = 1.
-/// A robot read from a URDF (RobotModel::chain, 6 joints) uses ChainDynamics for the same terms;
-/// a DH robot uses RobotDynamics, unchanged.
+/// The arm is its joint list (RobotModel::chain, 6 joints, from a URDF or converted from a DH
+/// file at load time), evaluated by kinematics.hpp, crba.hpp and rnea.hpp; one code path for all.
 #include <memory>
 
-#include "systems/chain_dynamics.hpp"
+#include "systems/chain_terms.hpp"
 #include "systems/mechanical_system.hpp"
-#include "systems/robot_dynamics.hpp"
+#include "systems/robot_model.hpp"
 
 namespace ofc::systems {
 
 class Manipulator final : public MechanicalSystem {
  public:
-  /// `friction` is what this instance applies (the plant) or compensates (a controller model).
+  /// `model.chain` must be set (io sets it for every robot file) and have 6 joints; `friction`
+  /// is what this instance applies (the plant) or compensates (a controller model).
   Manipulator(RobotModel model, Friction friction);
 
-  /// The DH model's dynamics; for a URDF robot only its RobotModel (rest pose, limits) is meaningful.
-  const RobotDynamics& dynamics() const { return dynamics_; }
+  /// The robot file as read (for a DH file also its table, which the C exporter still reads).
+  const RobotModel& model() const { return model_; }
+  /// The arm: its joint list, the one model every term below is computed from.
+  const RobotChain& chain() const { return *chain_; }
   const Friction& friction() const { return friction_; }
-  /// Flange pose {p, Q} at joint angles q.
+  /// End-effector pose {p, Q} at joint angles q.
   void forward_kinematics(const Vector6d& q, Configuration& X) const;
+  /// Operational-space Jacobian J(q) = blockdiag(I, R_ee^T) J_geometric (kinematics.hpp).
+  Matrix6d J(const Vector6d& q) const;
 
   Layout layout() const override { return {3, 1}; }
   int coordinate_count() const override { return kArmJoints; }
@@ -53,11 +58,11 @@ class Manipulator final : public MechanicalSystem {
 
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;
-  Matrix6d J_of(const Vector6d& q) const;  ///< operational-space J at q, either model
 
-  RobotDynamics dynamics_;
-  std::shared_ptr<const ChainDynamics> chain_;  ///< set for a URDF robot
+  RobotModel model_;
+  std::shared_ptr<const RobotChain> chain_;
   Friction friction_;
+  ChainFriction chain_friction_;  ///< friction_ as the chain's per-joint law
   bool has_friction_;
 };
 

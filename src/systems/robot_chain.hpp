@@ -2,7 +2,9 @@
 /// A serial arm of any number of revolute joints as a joint list (docs/reference/robot.md): per
 /// joint the fixed transform from the previous joint's frame (its `<origin>`), the unit axis in
 /// its own frame and the inertial data of the link it moves, in that frame. This is the form a
-/// URDF gives; a DH table is one way to fill it (chain_from_dh). Plain values.
+/// URDF gives, and the ONLY model of an arm in ofc: a DH robot file is a format that io converts
+/// to a chain at load time (chain_from_dh); kinematics.hpp, crba.hpp, rnea.hpp and aba.hpp are
+/// the algorithms over (RobotChain, ChainTerms). Plain values, read by the C exporter too.
 ///
 /// Frames: F_0 = base; F_j = F_{j-1} * [R_j, p_j] * Rot(axis_j, q_j) (joint j's frame, rigid with
 /// link j); end effector F_ee = F_n * [R_tip, p_tip].
@@ -59,5 +61,9 @@ RobotChain chain_from_dh(const RobotModel& model);
 
 /// Per-joint friction of a DH model as a chain's.
 ChainFriction chain_friction(const Friction& f);
+
+/// Friction torque of the plant, joint by joint [N m]:
+/// tau_f,j = Fv qd + (Fc + (Fs - Fc) exp(-(qd / vs)^2)) tanh(qd / eps).
+JointVec chain_friction_torque(const JointVec& qdot, const ChainFriction& friction);
 
 }  // namespace ofc::systems

@@ -1,7 +1,8 @@
 #pragma once
-/// The data of a 6R serial arm (docs/model.md §1.1), as read from a robot file under `configs/robots/`.
-/// Plain values: no behaviour beyond what the numbers mean. RobotKinematics and RobotDynamics
-/// turn them into frames, Jacobians and the joint-space model; io::load_robot_model reads them.
+/// A robot file as read from `configs/robots/` (docs/reference/robot.md): a DH table of a 6R arm or
+/// a URDF, and what both give the simulator. Plain values. The arm itself is always the joint list
+/// `chain` (systems/robot_chain.hpp): io converts a DH table to it at load time (chain_from_dh),
+/// and every algorithm (kinematics.hpp, crba.hpp, rnea.hpp, aba.hpp) reads only the chain.
 #include <array>
 #include <memory>
 #include <string>
@@ -61,9 +62,10 @@ struct RobotModel {
   Friction friction;                                 ///< plant friction (the controller does not know it by default)
   Vector6d q_rest = Vector6d::Zero();                ///< rest (default initial) configuration [rad]
   JointLimits limits;                                ///< joint limits [rad]
-  /// Set when the robot was read from a URDF (io/urdf_file.hpp): the arm is this joint list of any
-  /// length, and `dh` and `links` are unused. With 6 joints the fields above (rotors, friction,
-  /// rest pose, limits) hold the chain's values too, so that 6-joint overrides work alike.
+  /// The arm as a joint list, set by io for every robot file: from a URDF (io/urdf_file.hpp, any
+  /// length; `dh` and `links` then stay zero) or converted from the DH table (chain_from_dh, 6
+  /// joints). With 6 joints the fields above (rotors, friction, rest pose, limits) hold the
+  /// chain's values too, so that 6-joint overrides work alike.
   std::shared_ptr<const RobotChain> chain;
   std::vector<std::string> notes;                    ///< the reader's warnings (ignored tags), for the user
 };

@@ -1,7 +1,7 @@
 #pragma once
 /// Spatial (Plücker) vectors in base-frame coordinates about the base origin, Featherstone's
-/// notation: motion [w; v], force [n; f]. Shared by the DH arm's dynamics (robot_dynamics.cpp) and
-/// the general joint chain's (chain_dynamics.cpp). Hand-written rather than taken from a library:
+/// notation: motion [w; v], force [n; f]. Shared by the chain algorithms (crba.cpp, rnea.cpp,
+/// aba.cpp). Hand-written rather than taken from a library:
 /// these five lines of algebra are all ofc needs, and Pinocchio or RBDL would be a dependency for
 /// them (KDL, which Debian has, is the tests' independent oracle and must stay independent).
 #include "math/types.hpp"

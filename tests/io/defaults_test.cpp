@@ -12,7 +12,6 @@
 #include "scenario/assembly.hpp"
 #include "support/comau_proxy.hpp"
 #include "support/scenarios.hpp"
-#include "systems/robot_kinematics.hpp"
 
 namespace ofc::io {
 namespace {
@@ -197,7 +196,7 @@ TEST(Defaults, MaxStepIsUnlimited) {
 
 /// The wrist angle q5 near the singularity q5 = 0 at which sigma_min(J) equals `sigma` (rest
 /// pose otherwise), by bisection on the exact SVD (sigma_min grows monotonically with |q5| there).
-Vector6d pose_with_sigma(const systems::RobotKinematics& kin, Vector6d q, double sigma) {
+Vector6d pose_with_sigma(const test::DhKinematics& kin, Vector6d q, double sigma) {
   double lo = 0.0, hi = 0.05;
   for (int k = 0; k < 60; ++k) {
     q(4) = 0.5 * (lo + hi);
@@ -216,7 +215,7 @@ TEST(Defaults, MinSingularValueIsOneEMinusThree) {
   const auto st = scenario::build_setup(sc);
   EXPECT_EQ(st.options.min_singular_value, 1e-3);
   const test::ComauProxy comau = test::comau_proxy();
-  const systems::RobotKinematics& kin = comau.kinematics;
+  const test::DhKinematics& kin = comau.kinematics;
   const Vector6d q_rest = comau.q_rest;
   for (const double sigma : {0.9e-3, 1.1e-3}) {
     const Vector6d q = pose_with_sigma(kin, q_rest, sigma);

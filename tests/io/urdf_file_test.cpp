@@ -9,59 +9,53 @@
 #include "io/input_error.hpp"
 #include "io/robot_file.hpp"
 #include "io/urdf_file.hpp"
-#include "systems/chain_dynamics.hpp"
-#include "systems/robot_dynamics.hpp"
+#include "support/chain_eval.hpp"
 #include "support/source_tree.hpp"
 #include "support/max_abs.hpp"
 
 namespace ofc {
 namespace {
 
-using systems::ChainDynamics;
 using systems::ChainTerms;
 using systems::JointVec;
 
 
-/// The DH implementation (systems/robot_dynamics, tested against KDL built from DH rows in
-/// robot_dynamics_test) against a chain, at 50 random poses: FK, J, M_q with rotors, g_q,
-/// C_q(q, a) as a matrix, C_q qdot and Jdot. Tolerance 1e-12 relative: the two compute the same
-/// exact quantities by different frame recursions (DH products against origin-then-axis
-/// rotations, a Rodrigues rotation, urdfdom's rpy quaternion), so they differ by round-off,
-/// ~1e-15; any difference in the model (a frame, an inertia rotation) is >= 1e-4.
-void expect_same_arm(const systems::RobotDynamics& dh, const ChainDynamics& chain, const char* what) {
+/// Two joint lists of the same arm at 50 random poses: FK, J, M_q with rotors, g_q, C_q(q, a) as a
+/// matrix, C_q qdot and Jdot. Tolerance 1e-12 relative: the two chains are the same arm written
+/// differently (the DH table converted at load time by chain_from_dh, whose algorithms are checked
+/// against KDL built from the DH rows in tests/systems; urdfdom's rpy quaternions and origins), so
+/// the terms differ by round-off, ~1e-15; any difference in the model (a frame, an inertia
+/// rotation) is >= 1e-4.
+void expect_same_arm(const systems::RobotChain& dh, const systems::RobotChain& chain, const char* what) {
   ASSERT_EQ(chain.n(), 6);
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 50; ++k) {
-    Vector6d q, qd, a;
+    JointVec q(6), qd(6), a(6);
     for (int j = 0; j < 6; ++j) {
       q[j] = 2.5 * u(rng);
       qd[j] = u(rng);
       a[j] = u(rng);
     }
-    systems::DynamicTerms d;
-    dh.evaluate(q, d);
-    ChainTerms t;
-    chain.evaluate(JointVec(q), t);
-    EXPECT_LE((t.p_ee - d.kin.p()).norm(), 1e-12) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(t.R_ee - d.kin.R_ee()), 1e-12) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J) - d.kin.J), 1e-12 * test::max_abs(d.kin.J)) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - d.M_q), 1e-12 * test::max_abs(d.M_q)) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - d.g_q), 1e-12 * test::max_abs(d.g_q)) << what << " pose " << k;
-    const Matrix6d C = systems::RobotDynamics::C_q(d, a);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::C_q(t, JointVec(a))) - C), 1e-12 * test::max_abs(C)) << what << " pose " << k;
-    const Vector6d cqd = dh.C_q_qdot(d, qd);
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(chain.C_q_qdot(t, JointVec(qd))) - cqd), 1e-12 * test::max_abs(cqd)) << what << " pose " << k;
-    const Matrix6d Jd = systems::RobotDynamics::Jdot(d, qd);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, JointVec(qd))) - Jd), 1e-12 * test::max_abs(Jd)) << what << " pose " << k;
+    const ChainTerms d = test::chain_terms(dh, q), t = test::chain_terms(chain, q);
+    EXPECT_LE((t.p_ee - d.p_ee).norm(), 1e-12) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(t.R_ee - d.R_ee), 1e-12) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J) - Eigen::MatrixXd(d.J)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.J))) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - Eigen::MatrixXd(d.M_q)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.M_q))) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - Eigen::VectorXd(d.g_q)), 1e-12 * test::max_abs(Eigen::VectorXd(d.g_q))) << what << " pose " << k;
+    const Eigen::MatrixXd C = systems::christoffel(d, a);
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::christoffel(t, a)) - C), 1e-12 * test::max_abs(C)) << what << " pose " << k;
+    const Eigen::VectorXd cqd = systems::coriolis_torque(d, qd);
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(systems::coriolis_torque(t, qd)) - cqd), 1e-12 * test::max_abs(cqd)) << what << " pose " << k;
+    const Eigen::MatrixXd Jd = systems::jacobian_dot(d, qd);
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot(t, qd)) - Jd), 1e-12 * test::max_abs(Jd)) << what << " pose " << k;
   }
 }
 
 TEST(UrdfFile, ComauUrdfIsTheDhFilesArm) {
   const systems::RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
   const io::UrdfRobot urdf = io::load_urdf(test::source_file("configs/robots/comau_smart3s_proxy.urdf"));
-  const systems::RobotDynamics dh(model);
-  expect_same_arm(dh, ChainDynamics(urdf.chain), "URDF");
+  expect_same_arm(*model.chain, urdf.chain, "URDF");
   // The rest of the model: limits, friction (URDF <dynamics> + the side file), rotors, rest pose,
   // gravity are the same numbers, written as decimal text twice: equal exactly.
   const auto& c = urdf.chain;
@@ -79,9 +73,18 @@ TEST(UrdfFile, ComauUrdfIsTheDhFilesArm) {
   EXPECT_EQ(c.gravity, model.gravity);
 }
 
-TEST(UrdfFile, JointListFromDhRowsIsTheSameArm) {
+// The DH file is a format: the loader converts its table to the joint list every algorithm reads
+// (what the table means is checked against KDL built from the same rows in tests/systems).
+TEST(UrdfFile, DhRobotFileLoadsAsItsJointList) {
   const systems::RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
-  expect_same_arm(systems::RobotDynamics(model), ChainDynamics(systems::chain_from_dh(model)), "chain_from_dh");
+  ASSERT_TRUE(model.chain);
+  ASSERT_EQ(model.chain->n(), 6);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_EQ(model.chain->joints[j].inertial.m, model.links[j].m);
+    EXPECT_EQ(model.chain->joints[j].lower, model.limits.lower[j]);
+    EXPECT_EQ(model.chain->rotor_inertia[j], model.rotor_inertia[j]);
+    EXPECT_EQ(model.chain->q_rest[j], model.q_rest[j]);
+  }
 }
 
 // A link's inertial given in a rotated inertial frame is rotated into the link frame: a one-joint
@@ -95,8 +98,7 @@ TEST(UrdfFile, InertialFrameIsRotatedIntoTheLinkFrame) {
     <link name="l"><inertial><origin xyz="0 0 0.3" rpy="1.5707963267948966 0 0"/><mass value="2"/>
       <inertia ixx="0.5" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.5"/></inertial></link></robot>)";
   const io::UrdfRobot r = io::parse_urdf(xml, "rod.urdf");
-  ChainTerms t;
-  ChainDynamics(r.chain).evaluate(JointVec::Zero(1), t);
+  const ChainTerms t = test::chain_terms(r.chain, JointVec::Zero(1));
   EXPECT_NEAR(t.M_q(0, 0), 0.01, 1e-15);
   EXPECT_NEAR(t.g_q[0], 0.0, 1e-15);  // COM on the axis
 }
@@ -115,8 +117,7 @@ TEST(UrdfFile, FixedLinksMergeIntoTheMovingLink) {
   // Two leaves (weight, tip): the chain goes to `tip`, `weight` hangs off it by a fixed joint.
   const io::UrdfRobot r = io::parse_urdf(xml, "m.urdf", R"({"tip_link": "tip"})", "m.robot.json");
   ASSERT_EQ(r.chain.n(), 1);
-  ChainTerms t;
-  ChainDynamics(r.chain).evaluate(JointVec::Zero(1), t);
+  const ChainTerms t = test::chain_terms(r.chain, JointVec::Zero(1));
   EXPECT_NEAR(t.M_q(0, 0), 0.1 + 2 * 0.25 + 3 * 0.09, 1e-14);
   EXPECT_GE(r.chain.joints[0].upper, 1e9);  // continuous: no limits
   EXPECT_NEAR((t.p_ee - Vector3d(0, 0.3, 0)).norm(), 0.0, 1e-15);

@@ -16,7 +16,6 @@
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "systems/rigid_bodies.hpp"
-#include "systems/robot_kinematics.hpp"
 #include "tuning/objective.hpp"
 
 namespace ofc::simulation {
@@ -149,7 +148,7 @@ TEST(NumericalFaults, AMotionThroughTheWristSingularityEndsWithASingularityStatu
   const std::string arm_file = std::string(OFC_SOURCE_DIR) + "/configs/manipulator_output_feedback.json";
   json j = json::parse(std::ifstream(arm_file));
   const test::ComauProxy arm = test::comau_proxy();
-  const systems::RobotKinematics& kin = arm.kinematics;
+  const test::DhKinematics& kin = arm.kinematics;
   Vector6d qa = arm.q_rest;
   qa(4) = 0.4;
   Vector6d qb = qa;

@@ -1,14 +1,17 @@
-// The general joint chain (systems/chain_dynamics) read from URDF (io/urdf_file) against Orocos
+// The chain algorithms (systems/kinematics, crba, rnea, aba) on arms read from URDF (io/urdf_file) against Orocos
 // KDL reading the SAME file through kdl_parser: an independent parser (kdl_parser's own
 // URDF-to-KDL conversion of origins, axes and inertial frames) and independent algorithms (KDL's
 // recursive FK, its Jacobian solver, its composite-inertia mass matrix and RNE Coriolis and
-// gravity in segment frames). 50 random poses per robot: FK, J, M_q, C_q qdot (both our RNEA and
-// our Christoffel matrix times qdot) and g_q to 1e-10 relative. KDL is linked into the tests only.
+// gravity in segment frames, its JacDot, RNE inverse and forward dynamics solvers). 50 random poses
+// per robot: FK, J, Jdot, M_q, C_q qdot (both our RNEA and our Christoffel matrix times qdot), g_q,
+// the full RNEA and the ABA to 1e-10 relative. KDL is linked into the tests only.
 //
 // Tolerance: both sides are exact to round-off; the quantities are sums of products of O(10)
 // terms of magnitude up to the largest entry, so their round-off is ~1e-15 relative; 1e-10 leaves
 // five orders of margin while any modelling slip (an inertia not rotated, an axis sign, a fixed
-// joint dropped) is a relative error of 1e-3 or more.
+// joint dropped) is a relative error of 1e-3 or more. The forward dynamics are the exception that
+// proves it: qddot carries cond(M_q) (~1e4 for the Panda's light wrist without rotors) times the
+// round-off, ~1e-12, still two orders inside 1e-10.
 #include <gtest/gtest.h>
 #include <cctype>
 #include <filesystem>
@@ -18,20 +21,24 @@
 
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
 #include "io/urdf_file.hpp"
-#include "systems/chain_dynamics.hpp"
-#include "support/source_tree.hpp"
+#include "support/chain_eval.hpp"
 #include "support/max_abs.hpp"
+#include "support/source_tree.hpp"
+#include "systems/aba.hpp"
+#include "systems/forward_dynamics.hpp"
 
 namespace ofc {
 namespace {
 
-using systems::ChainDynamics;
 using systems::ChainTerms;
 using systems::JointMat;
 using systems::JointVec;
@@ -51,8 +58,8 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
   io::UrdfRobot robot = io::load_urdf(path);
   // KDL's ChainDynParam has no rotor inertias (armature): compare without them.
   robot.chain.rotor_inertia.setZero();
-  const ChainDynamics dyn(robot.chain);
-  const int n = dyn.n();
+  const systems::RobotChain& model = robot.chain;
+  const int n = model.n();
 
   KDL::Tree tree;
   ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << path;
@@ -63,6 +70,12 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
   KDL::ChainDynParam param(chain, KDL::Vector(g.x(), g.y(), g.z()));
+  KDL::ChainJntToJacDotSolver jacdot(chain);
+  jacdot.setRepresentation(KDL::ChainJntToJacDotSolver::HYBRID);  // base frame, about the tip
+  KDL::ChainIdSolver_RNE id(chain, KDL::Vector(g.x(), g.y(), g.z()));
+  KDL::ChainFdSolver_RNE fd(chain, KDL::Vector(g.x(), g.y(), g.z()));
+  const KDL::Wrenches no_wrench(chain.getNrOfSegments(), KDL::Wrench::Zero());
+  ChainTerms work;
 
   std::mt19937_64 rng(20);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -77,8 +90,7 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
       kq(j) = q[j];
       kqd(j) = qd[j];
     }
-    ChainTerms t;
-    dyn.evaluate(q, t);
+    const ChainTerms t = test::chain_terms(model, q);
 
     KDL::Frame F;
     ASSERT_GE(fk.JntToCart(kq, F), 0);
@@ -102,10 +114,30 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
     ASSERT_GE(param.JntToGravity(kq, grav), 0);
     const Eigen::VectorXd cor_kdl = cor.data, grav_kdl = grav.data;
     const double cs = std::max(cor_kdl.cwiseAbs().maxCoeff(), 1e-300);
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(dyn.C_q_qdot(t, qd)) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
-    const JointVec Cqd = ChainDynamics::C_q(t, qd) * qd;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(systems::coriolis_torque(t, qd)) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
+    const JointVec Cqd = systems::christoffel(t, qd) * qd;
     EXPECT_LE(test::max_abs(Eigen::VectorXd(Cqd) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
     EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - grav_kdl), 1e-10 * grav_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
+
+    // Jdot (hybrid: d/dt of the base-frame Jacobian about the moving tip).
+    KDL::Jacobian Jd(n);
+    ASSERT_GE(jacdot.JntToJacDot(KDL::JntArrayVel(kq, kqd), Jd), 0);
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot_geometric(t, qd)) - Jd.data),
+              1e-10 * std::max(1.0, test::max_abs(Jd.data))) << c.file << " pose " << k;
+
+    // Inverse dynamics at qddot up to 3 rad/s^2 (no rotors on either side), and forward dynamics
+    // at that tau: ABA against KDL's forward solver.
+    JointVec qdd(n);
+    KDL::JntArray kqdd(n), ktau(n), kqdd_back(n);
+    for (int j = 0; j < n; ++j) kqdd(j) = qdd[j] = 3.0 * u(rng);
+    ASSERT_GE(id.CartToJnt(kq, kqd, kqdd, no_wrench, ktau), 0);
+    const Eigen::VectorXd tau_kdl = ktau.data;
+    const JointVec tau = systems::rnea(model, t, qd, qdd);
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(tau) - tau_kdl), 1e-10 * tau_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
+    ASSERT_GE(fd.CartToJnt(kq, kqd, ktau, no_wrench, kqdd_back), 0);
+    const Eigen::VectorXd qdd_kdl = kqdd_back.data;
+    const JointVec qdd_aba = systems::aba(model, q, qd, JointVec(tau_kdl), work);
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(qdd_aba) - qdd_kdl), 1e-10 * qdd_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
   }
 }
 
@@ -128,10 +160,10 @@ INSTANTIATE_TEST_SUITE_P(Robots, ChainKdl,
 // M_q qddot + C_q qdot + g_q = tau for qddot from forward_dynamics (round-off only: 1e-10).
 // The Christoffel C_q: C_q(a) b = C_q(b) a and Mdot_q - 2 C_q skew (docs/model.md §1.1), to 1e-12
 // relative (exact identities of the formula, round-off only).
-TEST(ChainDynamics, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) {
+TEST(ChainAlgorithms, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) {
   const io::UrdfRobot robot = io::load_urdf(test::source_file("tests/data/urdf/twisted_arm.urdf"));
-  const ChainDynamics dyn(robot.chain);
-  const int n = dyn.n();
+  const systems::RobotChain& model = robot.chain;
+  const int n = model.n();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 10; ++k) {
@@ -143,29 +175,29 @@ TEST(ChainDynamics, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm) 
       b[j] = u(rng);
       tau[j] = 5.0 * u(rng);
     }
-    ChainTerms t, tp, tm;
-    dyn.evaluate(q, t);
+    ChainTerms tp, tm;
+    const ChainTerms t = test::chain_terms(model, q);
     const double h = 1e-6;
-    dyn.kinematics(q + h * qd, tp);
-    dyn.kinematics(q - h * qd, tm);
+    systems::kinematics(model, q + h * qd, tp);
+    systems::kinematics(model, q - h * qd, tm);
     const Eigen::MatrixXd fd = (Eigen::MatrixXd(tp.J) - Eigen::MatrixXd(tm.J)) / (2 * h);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot(t, qd)) - fd), 1e-7 * std::max(1.0, test::max_abs(fd)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot(t, qd)) - fd), 1e-7 * std::max(1.0, test::max_abs(fd)));
     const Eigen::MatrixXd fdg = (Eigen::MatrixXd(tp.J_geometric) - Eigen::MatrixXd(tm.J_geometric)) / (2 * h);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Jdot_geometric(t, qd)) - fdg), 1e-7 * std::max(1.0, test::max_abs(fdg)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot_geometric(t, qd)) - fdg), 1e-7 * std::max(1.0, test::max_abs(fdg)));
 
-    const JointVec qdd = dyn.forward_dynamics(q, qd, tau);
-    const JointVec resid = t.M_q * qdd + dyn.C_q_qdot(t, qd) + t.g_q - tau;
+    const JointVec qdd = systems::forward_dynamics(model, q, qd, tau);
+    const JointVec resid = t.M_q * qdd + systems::coriolis_torque(t, qd) + t.g_q - tau;
     EXPECT_LE(resid.cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, tau.cwiseAbs().maxCoeff()));
 
-    const JointVec ab = ChainDynamics::C_q(t, a) * b, ba = ChainDynamics::C_q(t, b) * a;
+    const JointVec ab = systems::christoffel(t, a) * b, ba = systems::christoffel(t, b) * a;
     EXPECT_LE((ab - ba).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, ab.cwiseAbs().maxCoeff()));
-    const JointMat N = ChainDynamics::Mdot_q(t, qd) - 2.0 * ChainDynamics::C_q(t, qd);
+    const JointMat N = systems::mass_matrix_dot(t, qd) - 2.0 * systems::christoffel(t, qd);
     EXPECT_LE(test::max_abs(Eigen::MatrixXd(N + N.transpose())), 1e-12 * std::max(1.0, test::max_abs(Eigen::MatrixXd(N))));
     // dM_q/dq_i against a central difference of M_q (same truncation argument as for Jdot).
-    dyn.evaluate(q + h * qd, tp, systems::DynamicsLevel::mass_gravity);
-    dyn.evaluate(q - h * qd, tm, systems::DynamicsLevel::mass_gravity);
+    tp = test::chain_terms(model, q + h * qd, systems::DynamicsLevel::mass_gravity);
+    tm = test::chain_terms(model, q - h * qd, systems::DynamicsLevel::mass_gravity);
     const Eigen::MatrixXd fdM = (Eigen::MatrixXd(tp.M_q) - Eigen::MatrixXd(tm.M_q)) / (2 * h);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(ChainDynamics::Mdot_q(t, qd)) - fdM), 1e-7 * std::max(1.0, test::max_abs(fdM)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::mass_matrix_dot(t, qd)) - fdM), 1e-7 * std::max(1.0, test::max_abs(fdM)));
   }
 }
 

@@ -7,7 +7,11 @@
 
 #include <random>
 
+#include <kdl/chaindynparam.hpp>
+
 #include "io/robot_file.hpp"
+#include "support/chain_eval.hpp"
+#include "support/dh_kdl.hpp"
 #include "scenario/assembly.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
@@ -21,18 +25,20 @@ namespace {
 using nlohmann::json;
 
 
-// The DH arm as a joint list in joint space against RobotDynamics (tested against KDL in
-// robot_dynamics_test): M = M_q, C(X, a) = C_q(q, a), g = g_q to 1e-12 relative (the same exact
-// quantities by two frame recursions: round-off only), and the plant's qddot (Cholesky of M_q)
-// against the operational-space Manipulator's (articulated-body algorithm) for the same state and
-// torques, to 1e-9 relative (M_q's condition number ~1e3 times round-off).
-TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBody) {
-  const RobotModel model = io::load_robot_model(test::source_file("configs/robots/comau_smart3s_proxy.json"));
-  const RobotDynamics dh(model);
-  const JointSpaceArm arm(chain_from_dh(model), chain_friction(model.friction));
+// The DH arm in joint space against KDL built straight from its DH rows (tests/support/dh_kdl.hpp):
+// M = M_q (KDL's H plus the rotor inertias), g = g_q, C(X, a) a = KDL's Coriolis torque at
+// qdot = a, to 1e-10 relative (both exact to round-off ~1e-14; any modelling slip >= 1e-3). The
+// plant's qddot satisfies the inverse dynamics of rnea.hpp with the friction torque,
+// tau - tau_f = RNEA(q, qdot, qddot), to 1e-10 of the largest torque (qddot carries cond(M_q)
+// ~1e3 times round-off), and the operational-space Manipulator's plant gives the same qddot.
+TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantInvertsTheInverseDynamics) {
+  const RobotModel& model = test::dh_proxy();
+  const JointSpaceArm arm(*model.chain, chain_friction(model.friction));
   const Manipulator op(model, model.friction);
   ASSERT_EQ(arm.layout().n, 6);
   ASSERT_EQ(arm.layout().l, 0);
+  const KDL::Chain kdl = test::kdl_chain_from_dh(model);
+  KDL::ChainDynParam param(kdl, KDL::Vector(model.gravity.x(), model.gravity.y(), model.gravity.z()));
   auto pt = arm.make_point();
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -45,14 +51,17 @@ TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBod
       tau[j] = 100.0 * u(rng);
     }
     arm.evaluate(q.data(), *pt);
-    DynamicTerms d;
-    dh.evaluate(q, d);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(pt->M) - d.M_q), 1e-12 * test::max_abs(d.M_q));
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(pt->g) - d.g_q), 1e-12 * test::max_abs(d.g_q));
+    KDL::JntSpaceInertiaMatrix H(6);
+    KDL::JntArray cor(6), grav(6);
+    ASSERT_GE(param.JntToMass(test::kdl_joints(q), H), 0);
+    ASSERT_GE(param.JntToCoriolis(test::kdl_joints(q), test::kdl_joints(a), cor), 0);
+    ASSERT_GE(param.JntToGravity(test::kdl_joints(q), grav), 0);
+    const Matrix6d M_kdl = H.data + Matrix6d(model.rotor_inertia.asDiagonal());
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(pt->M) - M_kdl), 1e-10 * test::max_abs(M_kdl));
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(pt->g) - grav.data), 1e-10 * test::max_abs(grav.data));
     Mat C;
     arm.C(*pt, Vec(a), C);
-    const Matrix6d Cq = RobotDynamics::C_q(d, a);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(C) - Cq), 1e-12 * test::max_abs(Cq));
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(C * Vec(a)) - cor.data), 1e-10 * test::max_abs(cor.data));
     // Plant: friction included on both sides.
     double s[12], sd_joint[12], sd_op[12];
     for (int j = 0; j < 6; ++j) {
@@ -61,8 +70,12 @@ TEST(JointSpaceArm, ModelIsTheJointSpaceModelAndThePlantMatchesTheArticulatedBod
     }
     arm.rhs(0.0, s, tau.data(), sd_joint);
     op.rhs(0.0, s, tau.data(), sd_op);
-    const Eigen::Map<const Eigen::VectorXd> a1(sd_joint + 6, 6), a2(sd_op + 6, 6);
-    EXPECT_LE((a1 - a2).cwiseAbs().maxCoeff(), 1e-9 * a2.cwiseAbs().maxCoeff());
+    const Eigen::Map<const Vector6d> a1(sd_joint + 6), a2(sd_op + 6);
+    const ChainTerms d = test::chain_terms(*model.chain, JointVec(q));
+    const Vector6d tau_net = tau - Vector6d(chain_friction_torque(JointVec(qd), chain_friction(model.friction)));
+    const Vector6d back = rnea(*model.chain, d, JointVec(qd), JointVec(Vector6d(a1)));
+    EXPECT_LE((back - tau_net).cwiseAbs().maxCoeff(), 1e-10 * tau_net.cwiseAbs().maxCoeff());
+    EXPECT_LE((a1 - a2).cwiseAbs().maxCoeff(), 1e-12 * a2.cwiseAbs().maxCoeff());
     // tau = u and v = qdot in joint space.
     double c[6];
     arm.actuator_command(q.data(), Vec(tau), c);

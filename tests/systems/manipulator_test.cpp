@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 
 #include "io/robot_file.hpp"
+#include "support/chain_eval.hpp"
 #include "simulation/ode_integrator.hpp"
 #include "support/random.hpp"
 
@@ -20,6 +21,18 @@ Manipulator proxy_arm(bool with_friction) {
   RobotModel m = io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json");
   Friction f = with_friction ? m.friction : Friction{};
   return Manipulator(std::move(m), f);
+}
+
+Matrix6d manip_M_q(const Manipulator& arm, const Vector6d& q) { return Matrix6d(test::chain_M(arm.chain(), JointVec(q))); }
+
+Matrix6d manip_Jdot(const Manipulator& arm, const Vector6d& q, const Vector6d& qdot) {
+  ChainTerms t;
+  kinematics(arm.chain(), JointVec(q), t);
+  return Matrix6d(jacobian_dot(t, JointVec(qdot)));
+}
+
+Vector6d manip_friction(const Manipulator& arm, const Vector6d& qdot) {
+  return Vector6d(chain_friction_torque(JointVec(qdot), chain_friction(arm.friction())));
 }
 
 /// Random joint angles around the rest pose, away from the wrist singularity (|sin q5| large).
@@ -52,7 +65,7 @@ TEST(Manipulator, OperationalSpacePropertiesOneToThree) {
     arm.evaluate(qp.data(), *pp);
     arm.evaluate(qm.data(), *pm);
     const Matrix6d M_dot = (pp->M - pm->M) / (2 * h);
-    Vec v = arm.dynamics().kinematics().J(q) * qdot;
+    Vec v = arm.J(q) * qdot;
     Mat C;
     arm.C(*pt, v, C);
     const Matrix6d N = M_dot - 2.0 * Matrix6d(C);
@@ -80,7 +93,7 @@ TEST(Manipulator, OperationalModelDrivesTheJointSpacePlant) {
     Vector6d qdot, vdot;
     for (int j = 0; j < 6; ++j) qdot(j) = rnd.uniform(), vdot(j) = rnd.uniform(-2, 2);
     arm.evaluate(q.data(), *pt);
-    const Matrix6d J = arm.dynamics().kinematics().J(q);
+    const Matrix6d J = arm.J(q);
     const Vec v = J * qdot;
     Mat C;
     arm.C(*pt, v, C);
@@ -91,7 +104,7 @@ TEST(Manipulator, OperationalModelDrivesTheJointSpacePlant) {
     for (int j = 0; j < 6; ++j) s[j] = q(j), s[6 + j] = qdot(j);
     arm.rhs(0.0, s, tau, s_dot);
     const Vector6d qddot = Eigen::Map<Vector6d>(s_dot + 6);
-    const Vector6d v_dot = J * qddot + arm.dynamics().kinematics().Jdot(q, qdot) * qdot;
+    const Vector6d v_dot = J * qddot + manip_Jdot(arm, q, qdot) * qdot;
     EXPECT_LT((v_dot - vdot).norm(), 1e-9 * (1 + vdot.norm())) << "sample " << k;
     Vec v2;
     arm.velocity(s, v2);
@@ -101,7 +114,7 @@ TEST(Manipulator, OperationalModelDrivesTheJointSpacePlant) {
 
 TEST(Manipulator, PlantFrictionOpposesMotionAndControllerCompensatesIt) {
   const Manipulator plant = proxy_arm(true), bare = proxy_arm(false);
-  const Vector6d q = plant.dynamics().model().q_rest;
+  const Vector6d q = plant.model().q_rest;
   Vector6d qdot;
   qdot << 0.3, -0.2, 0.1, 0.5, -0.4, 0.2;
   double s[12], with[12], without[12], tau[6] = {0, 0, 0, 0, 0, 0};
@@ -109,17 +122,17 @@ TEST(Manipulator, PlantFrictionOpposesMotionAndControllerCompensatesIt) {
   plant.rhs(0.0, s, tau, with);
   bare.rhs(0.0, s, tau, without);
   // The friction torque does negative work: qdot' M_q (qddot_f - qddot_0) = -qdot' tau_f < 0.
-  const Matrix6d Mq = plant.dynamics().M_q(q);
+  const Matrix6d Mq = manip_M_q(plant, q);
   const double power = qdot.dot(Mq * (Eigen::Map<Vector6d>(with + 6) - Eigen::Map<Vector6d>(without + 6)));
-  EXPECT_NEAR(power, -qdot.dot(friction_torque(qdot, plant.friction())), 1e-9 * std::abs(power));
+  EXPECT_NEAR(power, -qdot.dot(manip_friction(plant, qdot)), 1e-9 * std::abs(power));
   EXPECT_LT(power, 0.0);
   // A controller model with friction adds J^-T tau_f(J^-1 v) at its velocity estimate.
   const auto pt = plant.make_point();
   plant.evaluate(q.data(), *pt);
-  const Matrix6d J = plant.dynamics().kinematics().J(q);
+  const Matrix6d J = plant.J(q);
   Vec f;
   plant.compensation(*pt, Vec(J * qdot), f);
-  EXPECT_LT((J.transpose() * Vector6d(f) - friction_torque(qdot, plant.friction())).norm(), 1e-9);
+  EXPECT_LT((J.transpose() * Vector6d(f) - manip_friction(plant, qdot)).norm(), 1e-9);
   bare.compensation(*pt, Vec(J * qdot), f);
   EXPECT_EQ(f.norm(), 0.0);
 }
@@ -137,7 +150,9 @@ TEST(Manipulator, FreeMotionWithoutFrictionAndGravityConservesEnergy) {
   // joint space: Mdot_q - 2 C_q skew). CVODE at rtol 1e-11 over 2 s (~2e4 steps of local error
   // below rtol |s|) keeps the drift below 1e-7 of T.
   RobotModel m = io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json");
-  m.gravity.setZero();
+  RobotChain chain = *m.chain;  // the arm is its joint list (converted from the DH table at load)
+  chain.gravity.setZero();
+  m.chain = std::make_shared<const RobotChain>(std::move(chain));
   const Manipulator arm(std::move(m), Friction{});
   FreeArm fa{&arm};
   simulation::IntegratorOptions opt;
@@ -147,7 +162,7 @@ TEST(Manipulator, FreeMotionWithoutFrictionAndGravityConservesEnergy) {
   double s[12] = {0.1, -0.3, 0.2, 0.4, 1.4, -0.5, 0.8, -0.5, 0.6, 1.5, -1.2, 2.0};
   auto energy = [&](const double* x) {
     const Vector6d q = Eigen::Map<const Vector6d>(x), qd = Eigen::Map<const Vector6d>(x + 6);
-    return 0.5 * qd.dot(arm.dynamics().M_q(q) * qd);
+    return 0.5 * qd.dot(manip_M_q(arm, q) * qd);
   };
   const double T0 = energy(s);
   integ.reset(0.0, s);
@@ -159,7 +174,7 @@ TEST(Manipulator, FreeMotionWithoutFrictionAndGravityConservesEnergy) {
 TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
   // q5 = 0 aligns joints 4 and 6: J loses rank, its smallest singular value is ~0.
   const Manipulator arm = proxy_arm(false);
-  Vector6d q = arm.dynamics().model().q_rest;
+  Vector6d q = arm.model().q_rest;
   EXPECT_GT(arm.min_singular_value(q.data()), 0.1);
   q(4) = 0.0;
   EXPECT_LT(arm.min_singular_value(q.data()), 1e-12);
@@ -172,7 +187,7 @@ TEST(Manipulator, SingularityMeasureAtTheStretchedWrist) {
   for (int k = 0; k < 60; ++k) {
     q = random_q(rnd);
     q(4) = k % 2 ? rnd.uniform(-0.06, 0.06) : rnd.uniform(-0.3, 0.3);
-    const double exact = Eigen::JacobiSVD<Matrix6d>(arm.dynamics().kinematics().J(q)).singularValues()(5);
+    const double exact = Eigen::JacobiSVD<Matrix6d>(arm.J(q)).singularValues()(5);
     const double m = arm.min_singular_value(q.data());
     EXPECT_LE(m, exact * (1 + 1e-12));
     EXPECT_GE(m, exact / std::sqrt(6.0) * (1 - 1e-12));

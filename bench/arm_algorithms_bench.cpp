@@ -1,8 +1,8 @@
-// Cost per call of the arm model: the plant RHS terms (M_q, C_q(q, qd) qd, g_q), the controller
-// terms (dM/dq, Christoffel C_q(q, a), J, Jdot) and kinematics alone. Times are ns per call.
+// Cost per call of the arm's algorithms (systems/kinematics, crba, rnea, aba, forward_dynamics)
+// on the DH arm's joint list: the plant RHS terms (M_q, C_q(q, qd) qd, g_q), the two forward
+// dynamics routes, the controller terms (dM/dq, Christoffel C_q(q, a), J, Jdot) and kinematics
+// alone. Times are ns per call.
 #include <benchmark/benchmark.h>
-
-#include <Eigen/Cholesky>
 
 #include <array>
 #include <cstdint>
@@ -10,7 +10,11 @@
 #include <string>
 
 #include "io/robot_file.hpp"
-#include "systems/robot_dynamics.hpp"
+#include "systems/aba.hpp"
+#include "systems/crba.hpp"
+#include "systems/forward_dynamics.hpp"
+#include "systems/kinematics.hpp"
+#include "systems/rnea.hpp"
 
 #ifndef OFC_SOURCE_DIR
 #error "OFC_SOURCE_DIR is set by CMake (paths come from the build, never from a literal)"
@@ -18,17 +22,24 @@
 
 namespace {
 
-using ofc::Matrix6d;
 using ofc::Vector6d;
+using ofc::systems::ChainTerms;
 using ofc::systems::DynamicsLevel;
-using ofc::systems::DynamicTerms;
-using ofc::systems::KinematicTerms;
-using ofc::systems::RobotDynamics;
+using ofc::systems::JointVec;
+using ofc::systems::RobotChain;
+namespace sys = ofc::systems;
 
-const RobotDynamics& arm() {
-  static const RobotDynamics dynamics(
-      ofc::io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
-  return dynamics;
+/// The DH arm as the simulation holds it: its joint list, converted from the table at load time.
+const RobotChain& arm() {
+  static const RobotChain chain =
+      *ofc::io::load_robot_model(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json").chain;
+  return chain;
+}
+
+/// crba at `level`, then g_q: what the systems' evaluate does.
+void evaluate(const Vector6d& q, ChainTerms& t, DynamicsLevel level = DynamicsLevel::derivatives) {
+  sys::crba(arm(), JointVec(q), t, level);
+  t.g_q = sys::gravity_torque(arm(), t);
 }
 
 /// A fixed pool of configurations and rates, cycled so that no call sees a constant input.
@@ -64,33 +75,32 @@ void cycle(benchmark::State& state, Body&& body) {
 
 // Plant RHS: M_q, g_q and C_q(q, qd) qd by RNEA (no dM/dq).
 void BM_PlantTerms(benchmark::State& state) {
-  DynamicTerms terms;
+  ChainTerms terms;
   cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
-    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
-    Vector6d h = arm().C_q_qdot(terms, qd) + terms.g_q;
+    evaluate(q, terms, DynamicsLevel::mass_gravity);
+    JointVec h = sys::coriolis_torque(terms, JointVec(qd)) + terms.g_q;
     benchmark::DoNotOptimize(h);
     benchmark::DoNotOptimize(terms.M_q);
   });
 }
 BENCHMARK(BM_PlantTerms);
 
-// Plant forward dynamics, the two routes: M_q formed and solved by Cholesky (the RHS before the
-// articulated-body algorithm) against the ABA that the plant RHS now uses. Same torques.
+// Plant forward dynamics, the two routes: M_q by CRBA solved by Cholesky (forward_dynamics.hpp,
+// what the plant RHS uses) against the articulated-body algorithm (aba.hpp). Same torques.
 void BM_ForwardDynamicsMassMatrixSolve(benchmark::State& state) {
-  DynamicTerms terms;
-  const Vector6d tau = Vector6d::Constant(10.0);
+  const JointVec tau = JointVec::Constant(6, 10.0);
   cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
-    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
-    Vector6d qdd = terms.M_q.llt().solve(tau - arm().C_q_qdot(terms, qd) - terms.g_q);
+    JointVec qdd = sys::forward_dynamics(arm(), JointVec(q), JointVec(qd), tau);
     benchmark::DoNotOptimize(qdd);
   });
 }
 BENCHMARK(BM_ForwardDynamicsMassMatrixSolve);
 
 void BM_ForwardDynamicsAba(benchmark::State& state) {
-  const Vector6d tau = Vector6d::Constant(10.0);
+  ChainTerms work;
+  const JointVec tau = JointVec::Constant(6, 10.0);
   cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
-    Vector6d qdd = arm().forward_dynamics(q, qd, tau - arm().tau_f(qd));
+    JointVec qdd = sys::aba(arm(), JointVec(q), JointVec(qd), tau, work);
     benchmark::DoNotOptimize(qdd);
   });
 }
@@ -98,10 +108,10 @@ BENCHMARK(BM_ForwardDynamicsAba);
 
 // The same through the exact Christoffel matrix: evaluate with dM/dq, then C_q(q, qd) qd + g_q.
 void BM_EvaluateChristoffelCqd(benchmark::State& state) {
-  DynamicTerms terms;
+  ChainTerms terms;
   cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
-    arm().evaluate(q, terms);
-    Vector6d h = RobotDynamics::C_q(terms, qd) * qd + terms.g_q;
+    evaluate(q, terms);
+    JointVec h = sys::christoffel(terms, JointVec(qd)) * JointVec(qd) + terms.g_q;
     benchmark::DoNotOptimize(h);
     benchmark::DoNotOptimize(terms.M_q);
   });
@@ -110,11 +120,11 @@ BENCHMARK(BM_EvaluateChristoffelCqd);
 
 // Controller: everything at q (M_q, dM/dq, g_q, J) plus C_q(q, a) and Jdot(q, a).
 void BM_ControllerTerms(benchmark::State& state) {
-  DynamicTerms terms;
+  ChainTerms terms;
   cycle(state, [&](const Vector6d& q, const Vector6d& qd) {
-    arm().evaluate(q, terms);
-    Matrix6d C = RobotDynamics::C_q(terms, qd);
-    Matrix6d Jd = RobotDynamics::Jdot(terms, qd);
+    evaluate(q, terms);
+    sys::JointMat C = sys::christoffel(terms, JointVec(qd));
+    sys::ChainJacobian Jd = sys::jacobian_dot(terms, JointVec(qd));
     benchmark::DoNotOptimize(C);
     benchmark::DoNotOptimize(Jd);
   });
@@ -122,18 +132,18 @@ void BM_ControllerTerms(benchmark::State& state) {
 BENCHMARK(BM_ControllerTerms);
 
 void BM_EvaluateFull(benchmark::State& state) {
-  DynamicTerms terms;
+  ChainTerms terms;
   cycle(state, [&](const Vector6d& q, const Vector6d&) {
-    arm().evaluate(q, terms);
+    evaluate(q, terms);
     benchmark::DoNotOptimize(terms.dM_q);
   });
 }
 BENCHMARK(BM_EvaluateFull);
 
 void BM_EvaluateMassGravity(benchmark::State& state) {
-  DynamicTerms terms;
+  ChainTerms terms;
   cycle(state, [&](const Vector6d& q, const Vector6d&) {
-    arm().evaluate(q, terms, DynamicsLevel::mass_gravity);
+    evaluate(q, terms, DynamicsLevel::mass_gravity);
     benchmark::DoNotOptimize(terms.M_q);
   });
 }
@@ -141,20 +151,20 @@ BENCHMARK(BM_EvaluateMassGravity);
 
 // Follow-ups at one fixed configuration: the velocity-dependent parts alone.
 void BM_RneaCqd(benchmark::State& state) {
-  DynamicTerms terms;
-  arm().evaluate(inputs().q[0], terms, DynamicsLevel::mass_gravity);
+  ChainTerms terms;
+  evaluate(inputs().q[0], terms, DynamicsLevel::mass_gravity);
   cycle(state, [&](const Vector6d&, const Vector6d& qd) {
-    Vector6d h = arm().C_q_qdot(terms, qd);
+    JointVec h = sys::coriolis_torque(terms, JointVec(qd));
     benchmark::DoNotOptimize(h);
   });
 }
 BENCHMARK(BM_RneaCqd);
 
 void BM_ChristoffelMatrix(benchmark::State& state) {
-  DynamicTerms terms;
-  arm().evaluate(inputs().q[0], terms);
+  ChainTerms terms;
+  evaluate(inputs().q[0], terms);
   cycle(state, [&](const Vector6d&, const Vector6d& qd) {
-    Matrix6d C = RobotDynamics::C_q(terms, qd);
+    sys::JointMat C = sys::christoffel(terms, JointVec(qd));
     benchmark::DoNotOptimize(C);
   });
 }
@@ -162,19 +172,19 @@ BENCHMARK(BM_ChristoffelMatrix);
 
 // Forward kinematics and both Jacobians.
 void BM_KinematicsFkJ(benchmark::State& state) {
-  KinematicTerms kin;
+  ChainTerms kin;
   cycle(state, [&](const Vector6d& q, const Vector6d&) {
-    arm().kinematics().evaluate(q, kin);
+    sys::kinematics(arm(), JointVec(q), kin);
     benchmark::DoNotOptimize(kin.J);
   });
 }
 BENCHMARK(BM_KinematicsFkJ);
 
 void BM_Jdot(benchmark::State& state) {
-  KinematicTerms kin;
-  arm().kinematics().evaluate(inputs().q[0], kin);
+  ChainTerms kin;
+  sys::kinematics(arm(), JointVec(inputs().q[0]), kin);
   cycle(state, [&](const Vector6d&, const Vector6d& qd) {
-    Matrix6d Jd = ofc::systems::RobotKinematics::Jdot(kin, qd);
+    sys::ChainJacobian Jd = sys::jacobian_dot(kin, JointVec(qd));
     benchmark::DoNotOptimize(Jd);
   });
 }
@@ -182,7 +192,7 @@ BENCHMARK(BM_Jdot);
 
 void BM_FrictionTorque(benchmark::State& state) {
   cycle(state, [&](const Vector6d&, const Vector6d& qd) {
-    Vector6d tau = arm().tau_f(qd);
+    JointVec tau = sys::chain_friction_torque(JointVec(qd), arm().friction);
     benchmark::DoNotOptimize(tau);
   });
 }
