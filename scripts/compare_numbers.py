@@ -30,11 +30,11 @@ def as_number(tok):
 
 
 def compare_csv(old_path, new_path, rel):
-    a = list(csv.reader(open(old_path)))
-    b = list(csv.reader(open(new_path)))
+    a = [r for r in csv.reader(open(old_path)) if r and not r[0].startswith("#")]
+    b = [r for r in csv.reader(open(new_path)) if r and not r[0].startswith("#")]
     if len(a) != len(b) or any(len(r) != len(s) for r, s in zip(a, b)):
         return False, float("inf"), "row or column counts differ"
-    head = a[0]
+    head = a[0] + [str(i) for i in range(len(a[0]), max(len(r) for r in a))]
     scale = [0.0] * len(head)
     for r in a[1:]:
         for i, x in enumerate(r):

@@ -125,12 +125,12 @@ void Manipulator::actuator_command(const double* y, const Vec& u, double* c) con
 }
 
 void Manipulator::input_from_command(const double* y, const double* c, Vec& u) const {
-  u = J_of(joints(y)).transpose().partialPivLu().solve(Eigen::Map<const Vector6d>(c));  // (41) inverted
+  u = J(Eigen::Map<const Vector6d>(y)).transpose().partialPivLu().solve(Eigen::Map<const Vector6d>(c));  // (41) inverted
 }
 
 JointInfo Manipulator::joint(int j) const {
-  const JointLimits& lim = dynamics_.model().limits;  // a URDF robot's limits are copied here too
-  return {"joint " + std::to_string(j + 1), lim.lower(j), lim.upper(j)};
+  const ChainJoint& jt = chain_->joints[static_cast<std::size_t>(j)];
+  return {"joint " + std::to_string(j + 1), jt.lower, jt.upper};
 }
 
 }  // namespace ofc::systems

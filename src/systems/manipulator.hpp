@@ -58,7 +58,7 @@ class Manipulator final : public MechanicalSystem {
   void input_from_command(const double* y, const double* c, Vec& u) const override;
   int joint_count() const override { return kArmJoints; }
   JointInfo joint(int j) const override;
-  Vec rest_joints() const override { return Vec(dynamics_.model().q_rest); }
+  Vec rest_joints() const override { return Vec(chain_->q_rest); }
 
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;

@@ -5,6 +5,7 @@
 /// conversion), and reproducible random cases.
 #include <cstdint>
 #include <kdl/chain.hpp>
+#include <kdl/jntarray.hpp>
 #include <random>
 #include <string>
 #include <vector>
