@@ -14,11 +14,13 @@ namespace {
 
 /// The command's input file, for a message about a JSON value that escaped io/'s checks.
 std::string input_file(const CLI::App& app, const ofc::cli::SimulateOptions& simulate, const ofc::cli::CheckOptions& check,
-                       const ofc::cli::SweepOptions& sweep, const ofc::cli::TuneOptions& tune) {
+                       const ofc::cli::SweepOptions& sweep, const ofc::cli::TuneOptions& tune,
+                       const ofc::cli::DesignOptions& design) {
   if (app.got_subcommand("simulate")) return simulate.scenario;
   if (app.got_subcommand("check")) return check.scenario;
   if (app.got_subcommand("sweep")) return sweep.sweep;
   if (app.got_subcommand("tune")) return tune.tune;
+  if (app.got_subcommand("design")) return design.design;
   return "(input)";
 }
 
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
   } catch (const ofc::io::JsonError& e) {
     // Every file is parsed and read through io/ (InputError); a JSON exception here means a value
     // of an input document was used without its check: still the input's fault, said in ofc's words.
-    std::cerr << "ofc: error: " << input_file(app, simulate, check, sweep, tune)
+    std::cerr << "ofc: error: " << input_file(app, simulate, check, sweep, tune, design)
               << ": a value of an unexpected type or range (" << without_prefix(e.what()) << ")\n";
     return 2;
   } catch (const std::filesystem::filesystem_error& e) {  // a path that cannot be read or created
