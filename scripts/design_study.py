@@ -23,7 +23,8 @@ def recheck(ofc, design_dir, design_file, work):
     """Each outcome requirement's worst value over 8 fresh seeds at 10x tighter tolerances."""
     scenario = json.load(open(os.path.join(design_dir, "design.json")))
     reqs = json.load(open(design_file))["requirements"]
-    os.makedirs(work, exist_ok=True)
+    # The fresh-seed variants are written beside design.json, so that its robot paths still resolve.
+    work = design_dir
     worst = {}
     for seed in range(201, 209):
         sc = json.loads(json.dumps(scenario))
@@ -31,10 +32,12 @@ def recheck(ofc, design_dir, design_file, work):
         sim = sc.setdefault("simulation", {})
         sim["rtol"] = sim.get("rtol", 1e-8) / 100  # the verification's x0.1, then 10x tighter
         sim["atol"] = sim.get("atol", 1e-10) / 100
-        path = os.path.join(work, f"seed{seed}.json")
+        path = os.path.join(work, f"recheck_seed{seed}.json")
         json.dump(sc, open(path, "w"))
         out = subprocess.run([ofc, "simulate", path, "--csv", path[:-5] + ".csv", "--metrics", path[:-5] + ".metrics.json", "-q"],
                              capture_output=True, text=True)
+        if out.returncode == 2:
+            sys.exit(f"{path}: {out.stderr}")
         metrics = json.load(open(path[:-5] + ".metrics.json"))
         if metrics["status"] != "ok":
             worst["failed"] = worst.get("failed", 0) + 1
@@ -82,10 +85,11 @@ def main():
             print(r.stderr)
             continue
         rows = list(csv.DictReader(open(os.path.join(d, "requirements.csv"))))
-        reqs, worst = recheck(ofc, d, preset, os.path.join(out, name + "_recheck"))
+        reqs, worst = recheck(ofc, d, preset, d)
         print("| requirement | design's verification | verdict | re-check: 8 fresh seeds, tolerances x0.01 | still |")
         print("|---|---|---|---|---|")
         for k, row in enumerate(rows):
+            row["requirement"] = row["requirement"].replace("|", "\\|")  # a Markdown cell
             if k in worst:
                 bound = float(row["bound"]) if row["bound"] else float("nan")
                 still = "PASS" if worst[k] <= bound else "FAIL"

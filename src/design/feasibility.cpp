@@ -30,6 +30,7 @@ scenario::Scenario on_desired_motion(const DesignSpec& spec) {
   const std::optional<std::vector<double>> q = sc.initial.q;
   sc.initial = scenario::InitialSpec{};
   if (sc.manipulator() && !sc.system.joint_space) sc.initial.q = q;  // the arm's pose needs its joint angles
+  if (sc.manipulator() && sc.system.joint_space) sc.initial.q = sc.trajectory.joints_start;  // q(0) = q_d(0)
   sc.simulation.t_final = sc.trajectory.duration;
   return sc;
 }

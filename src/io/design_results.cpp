@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "io/output_file.hpp"
+#include "io/scenario_edit.hpp"
 #include "io/tune_file.hpp"
 #include "simulation/metric_table.hpp"
 
@@ -69,7 +70,11 @@ json designed_document(const DesignFile& file, const std::vector<double>& p, con
 }
 
 void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description) {
-  const json doc = designed_document(file, p, description);
+  json doc = designed_document(file, p, description);
+  // Robot files are named relative to the scenario file: re-anchor them at DIR (knobs vary no
+  // model path, so the base's resolved paths are the design's).
+  const scenario::Scenario& sc = file.spec.base;
+  rebase_model_paths(doc, path, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
   write_atomically(path, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
 }
 

@@ -219,5 +219,37 @@ TEST(DesignCli, DesignsVerifiesAndWritesAScenarioThatMeetsTheBound) {
     EXPECT_EQ(bytes(f.dir / "out" / name), bytes(f.dir / "out1" / name)) << name;
 }
 
+// The joint-space Panda (its robot file named relative to the base scenario): a design's
+// design.json in another folder still finds the robot (the path is re-anchored), and the
+// requirement kinds run on an arm (7 torque limits, the linearised delay margin). Broken on
+// purpose (design.json written with the base's paths unchanged): `ofc simulate out/design.json`
+// exits 2, "robots/panda.urdf: cannot open".
+TEST(DesignCli, AnArmsDesignKeepsItsRobotFile) {
+  const DesignFolder f("panda");
+  fs::create_directories(f.dir / "robots");
+  fs::copy_file(fs::path(OFC_SOURCE_DIR) / "configs/robots/panda.urdf", f.dir / "robots/panda.urdf");
+  std::ifstream in(fs::path(OFC_SOURCE_DIR) / "configs/panda_joint_output_feedback.json");
+  json base = json::parse(in);
+  base["trajectory"]["duration"] = 0.2;
+  base["simulation"]["t_final"] = 0.3;
+  std::ofstream(f.dir / "base.json") << base.dump(2);
+  json d = minimal_design();
+  d["parameters"] = {{"controller.Lambda_d", json::array({2, 50})}};
+  d["requirements"] = json::parse(R"([ { "kind": "tracking", "metric": "max_pos", "max": 5.0 },
+                                       { "kind": "torque_limit", "limit": [87, 87, 87, 87, 12, 12, 12] },
+                                       { "kind": "delay_margin", "min": 1e-4 } ])");
+  d["budget"]["evaluations"] = 1;
+  f.write(d);
+  const test::Process p = test::run_ofc_in(f.dir.string(), "design design.json --out out/deeper -q -j 2");
+  ASSERT_EQ(p.status, 0) << p.output;
+  const test::Process s = test::run_ofc_in(f.dir.string(), "simulate out/deeper/design.json --csv sim.csv -q");
+  EXPECT_EQ(s.status, 0) << s.output;
+  std::ifstream designed(f.dir / "out/deeper/design.json");
+  const json doc = json::parse(designed);
+  EXPECT_EQ(doc["actuator"]["limit"].size(), 7u);
+  // On its motion (q(0) = the quintic's start) the Panda's own command is known: checked, feasible.
+  EXPECT_NE(p.output.find("the desired motion itself needs |tau| up to"), std::string::npos) << p.output;
+}
+
 }  // namespace
 }  // namespace ofc
