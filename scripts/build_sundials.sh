@@ -43,11 +43,13 @@ SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 # component ("500 URI SUITE/COMPONENT ARCH Packages"). The entry: the machine's own deb entry for
 # that URI and suite, its options (Signed-By, ...) kept, with type deb-src. No host name is
 # written here: everything is read from the machine's configuration.
-has_source() { apt-cache showsrc sundials 2>/dev/null | grep -qx "Version: $version"; }
+# grep reads all of it (not -q): an early exit would SIGPIPE apt-cache, which pipefail reports as failure.
+has_source() { apt-cache showsrc sundials 2>/dev/null | grep -x "Version: $version" > /dev/null; }
 if ! has_source; then
+  uri="" suite_comp=""
   read -r uri suite_comp < <(apt-cache policy libsundials-dev |
     awk -v v="$version" '($1 == "***" && $2 == v) || ($1 == v && NF == 2) {f = 1; next}
-                         f && NF == 2 {f = 0} f && $2 ~ /:\/\// {print $2, $3; exit}')
+                         f && NF == 2 {f = 0} f && $2 ~ /:\/\// {print $2, $3; exit}') || true  # no line: caught below
   if [ -z "${uri:-}" ]; then
     echo "build_sundials: apt-cache policy names no archive for libsundials-dev $version" >&2
     exit 1
