@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages ofc builds, tests and plots with. Idempotent: packages already
-# present are not fetched again, so the test command can call it on every run.
+# Installs the Debian 12 packages ofc builds, tests and plots with, then builds SUNDIALS' CVODE and
+# ARKODE with optimisation from Debian's own source package into .deps/sundials
+# (scripts/build_sundials.sh). Idempotent: packages already present are not fetched again and the
+# SUNDIALS build is skipped when done for this version, so the test command calls it on every run.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev          # Eigen 3.4
-  libsundials-dev        # SUNDIALS 6.4: CVODE, ARKODE
+  libsundials-dev        # SUNDIALS 6.4: CVODE, ARKODE (the fallback; the build uses the optimised one built below)
+  dpkg-dev               # apt-get source unpacks Debian's SUNDIALS source with it (scripts/build_sundials.sh)
   libnlopt-cxx-dev       # NLopt (gain search)
   libcli11-dev           # CLI11 (command line)
   nlohmann-json3-dev     # JSON scenarios
@@ -26,6 +29,7 @@ packages=(
   libc6-dev-armhf-cross  # its C library headers (bits/libc-header-start.h): only a recommendation of the compiler, which --no-install-recommends skips
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
   valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
+  linux-perf             # perf stat: the start-up's task-clock and page faults (scripts/startup_cost.sh)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
 )
 missing=()
@@ -37,4 +41,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# Debian's SUNDIALS is compiled at -O0: the same version from its source package, optimised (about
+# 25 CPU s on 2 cores; docs/build_and_ci.md). CMakeLists.txt uses it when present.
+# Without it (no network for the source, no deb-src entry to derive) the build falls back to the
+# system package, and CMake's "ofc: SUNDIALS ..." line says so.
+if ! bash "$(dirname "$0")/build_sundials.sh"; then
+  echo "install_deps: WARNING: the optimised SUNDIALS was not built (see above); the build will use the unoptimised system package" >&2
 fi

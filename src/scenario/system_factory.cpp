@@ -29,11 +29,12 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
   // (plant) or compensates (controller model); nothing here reads a file.
   if (!spec.robot) throw InputError(sc.file, spec.key + ".model", "a robot model file");
   const systems::RobotModel& robot = *spec.robot;
-  const int joints = robot.chain ? robot.chain->n() : systems::kArmJoints;
+  // io converts every robot file (DH or URDF) to its joint list at load time.
+  const int joints = robot.chain->n();
   // A controller model tracks in the plant's space (docs/reference/scenario.md `system.space`).
   const bool joint_space = plant_spec ? plant_spec->joint_space : spec.joint_space;
   if (joint_space) {
-    systems::RobotChain chain = robot.chain ? *robot.chain : systems::chain_from_dh(robot);
+    systems::RobotChain chain = *robot.chain;
     systems::ChainFriction friction = systems::chain_friction(spec.friction);
     if (joints != systems::kArmJoints) {
       // The friction override reads 6 numbers (io/robot_file.hpp); a chain of another length has
