@@ -103,8 +103,8 @@ struct MarginsOptions {
   double max_factor = 64.0;  ///< far end of the scale stresses and of T
   std::optional<double> t_final;
   int jobs = 0;
+  std::vector<std::string> stresses;  ///< --stress: only these (campaign::parse_stress_choice); empty: all
   bool progress = false;  ///< progress lines even when stderr is not a terminal
-  bool gain_per_channel = false;  ///< also gain_1 .. gain_p
 };
 
 void add_margins(CLI::App& app, MarginsOptions& opt);
@@ -131,5 +131,16 @@ struct ExportOptions {
 
 void add_export(CLI::App& app, ExportOptions& opt);
 int run_export(const ExportOptions& opt);
+
+struct DesignOptions {
+  std::string design;
+  std::string out;        ///< folder of the design's files (default results/<name>/)
+  int jobs = 0;           ///< threads per candidate; 0: all cores
+  bool quiet = false;
+  bool progress = false;  ///< progress lines even when stderr is not a terminal
+};
+
+void add_design(CLI::App& app, DesignOptions& opt);
+int run_design(const DesignOptions& opt);
 
 }  // namespace ofc::cli

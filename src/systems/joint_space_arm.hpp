@@ -3,7 +3,7 @@
 /// v = qdot, any number of joints. The model (5) is the joint-space model itself:
 ///   M = M_q(q), C(X, a) = C_q(q, a) (Christoffel), g = g_q(q), and the command is tau = u.
 /// Plant: M_q qddot + C_q qdot + g_q + tau_f(qdot) = tau, s = [q; qdot].
-#include "systems/chain_dynamics.hpp"
+#include "systems/chain_terms.hpp"
 #include "systems/mechanical_system.hpp"
 
 namespace ofc::systems {
@@ -13,8 +13,8 @@ class JointSpaceArm final : public MechanicalSystem {
   /// `friction` is what this instance applies (the plant) or compensates (a controller model).
   JointSpaceArm(RobotChain chain, ChainFriction friction);
 
-  const ChainDynamics& dynamics() const { return dynamics_; }
-  const RobotChain& chain() const { return dynamics_.chain(); }
+  /// The arm: its joint list, evaluated by crba.hpp and rnea.hpp.
+  const RobotChain& chain() const { return chain_; }
   int joints() const { return n_; }
 
   Layout layout() const override { return {n_, 0}; }
@@ -37,11 +37,18 @@ class JointSpaceArm final : public MechanicalSystem {
   void normalise(double*) const override {}
   void actuator_command(const double* y, const Vec& u, double* c) const override;
   bool logs_actuator_command() const override { return true; }
+  int joint_count() const override { return n_; }
+  JointInfo joint(int j) const override {
+    const auto& jt = chain().joints[static_cast<std::size_t>(j)];
+    return {jt.name, jt.lower, jt.upper};
+  }
+  Vec rest_joints() const override { return Vec(chain().q_rest); }
+  bool joint_space() const override { return true; }
 
  private:
   void evaluate_at(const double* y, ModelPoint& point, DynamicsLevel level) const;
 
-  ChainDynamics dynamics_;
+  RobotChain chain_;
   ChainFriction friction_;
   int n_;
   bool has_friction_;

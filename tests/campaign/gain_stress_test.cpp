@@ -81,7 +81,7 @@ TEST(GainStress, MarginsSearchStopsBelowTheAllChannelGainMargin) {
   opt.resolution = 0.02;
   const NominalRun nominal = nominal_run(sc);
   const auto stresses = stresses_for(sc, nominal, opt);
-  const auto it = std::find_if(stresses.begin(), stresses.end(), [](const Stress& s) { return s.name == "gain" && s.direction == "up"; });
+  const auto it = std::find_if(stresses.begin(), stresses.end(), [](const Stress& s) { return s.kind == StressKind::gain && s.direction == Direction::up; });
   ASSERT_NE(it, stresses.end());
   const MarginRow row = margin_of(sc, *it, nominal, opt);
   EXPECT_TRUE(row.bound_hit);
