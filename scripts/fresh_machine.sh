@@ -13,7 +13,9 @@
 #    mounted: command (2) `bash scripts/test.sh`, then command (1) `bash scripts/run_case_studies.sh`
 #    (which finds the packages installed: its own install step then takes a second), each timed;
 #    then the opt-in Slurm test `bash scripts/test_slurm.sh` (munged and a one-node Slurm).
-# Prints and writes DIR/summary.txt: wall seconds of each command, its exit status, and ctest's
+# Prints and writes DIR/summary.txt: wall seconds and CPU seconds (user and sys of every process
+# the command ran, from bash's `times`: the figure to compare on a loaded machine) of each
+# command, its exit status, and ctest's
 # passed / skipped / failed counts with the skip reasons. Logs in DIR/*.log. The chroot is left in
 # place (unmounted) for inspection; remove it with `rm -rf DIR` once nothing is mounted under it.
 # Services are not started by package installation in the chroot (policy-rc.d), so no daemon
@@ -100,8 +102,9 @@ in_chroot() {  # NAME COMMAND...: runs COMMAND in the clone inside the chroot, t
   local name=$1; shift
   local t0=$SECONDS rc=0
   chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    LANG=C.UTF-8 TERM=dumb bash -c "cd /root/ofc && $*" > "$dir/$name.log" 2>&1 || rc=$?
-  log "$name: '$*' exit $rc, $((SECONDS - t0)) s wall (log $dir/$name.log)"
+    LANG=C.UTF-8 TERM=dumb bash -c "cd /root/ofc && { $*; }; rc=\$?; echo \"cpu seconds (user sys of the command's processes): \$(times | tail -n 1)\"; exit \$rc" \
+    > "$dir/$name.log" 2>&1 || rc=$?
+  log "$name: '$*' exit $rc, $((SECONDS - t0)) s wall, $(grep '^cpu seconds' "$dir/$name.log" | tail -n 1) (log $dir/$name.log)"
   return 0
 }
 in_chroot test 'bash scripts/test.sh'
