@@ -148,7 +148,9 @@ class Runner {
         const bool clamped = actuate(k);
         after = applied_of(k - delay_samples_);
         ua_ = delay_rest_ > 0.0 ? applied_of(k - delay_samples_ - 1) : after;
-        metrics_.add_applied(ua_, na_, clamped);
+        // chatter_applied runs over c_0, c_1, .. in the order they act, not over what acts at t_k
+        // (the zeros before t_0 + d are no command): a pure delay leaves it equal to `chatter`.
+        metrics_.add_applied(applied_of(k), na_, clamped);
       }
       if (k % opt_.log_every == 0) log_row(t, s, xc, u);
       if (k == K) break;

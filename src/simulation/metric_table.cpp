@@ -25,7 +25,7 @@ const std::vector<MetricInfo>& metric_table(bool with_actuator) {
     t.push_back({"saturated", "1", MetricPart::actuator,
                  "fraction of control samples whose command the actuator clamped (limit or rate limit) in any channel",
                  [](const Metrics& m) { return m.saturated; }});
-    t.push_back({"chatter_applied", "N m (N)", MetricPart::actuator, "`chatter` of the applied command at the sampling instants",
+    t.push_back({"chatter_applied", "N m (N)", MetricPart::actuator, "`chatter` of the applied commands c_0, c_1, .. in the order they act",
                  [](const Metrics& m) { return m.chatter_applied; }});
     return t;
   }();

@@ -19,7 +19,8 @@ struct Metrics {
   double max_command = 0.0;  ///< max over control samples of ||c_k||_inf (tune's max_command constraint)
   bool has_actuator = false;  ///< an `actuator` block: the two below are defined
   double saturated = 0.0;        ///< fraction of control samples with any channel clamped (limit or rate limit)
-  double chatter_applied = 0.0;  ///< `chatter` of the applied command at the sampling instants
+  double chatter_applied = 0.0;  ///< `chatter` of the applied commands c_0, c_1, .. (clamped, rate limited) in
+                                 ///< the order they act; the zero before t_0 + d is not one of them
 };
 
 /// Accumulates the metrics sample by sample (no storage).
@@ -30,8 +31,8 @@ class MetricsAccumulator {
   void add_tracking(double pos_error_norm, double att_error_norm);
   /// One control sample's actuator command.
   void add_command(const double* c, int size);
-  /// One control sample's applied command (acting at t_k) and whether the actuator clamped any
-  /// channel of this sample's command.
+  /// One control sample's applied command c_k (the sample's command after the clamp and the rate
+  /// limit, whenever it acts) and whether the actuator changed any channel of it.
   void add_applied(const double* a, int size, bool clamped);
   Metrics result() const;
 

@@ -6,12 +6,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iostream>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "scenario/assembly.hpp"
 #include "scenario/knob.hpp"
 #include "support/scenarios.hpp"
 #include "support/run_columns.hpp"
+#include "support/source_tree.hpp"
 
 namespace {
 
@@ -156,9 +162,119 @@ TEST(Actuator, DelayOfOneSampleEqualsTheControllerOutputShiftedByOneSample) {
     const std::size_t a = ofc::test::column(delayed, "ua_" + std::to_string(jcol)), b = ofc::test::column(shifted, "u_" + std::to_string(jcol));
     for (std::size_t k = 0; k < delayed.row_count(); ++k) ASSERT_EQ(at(delayed, k, a), at(shifted, k, b)) << "row " << k;
   }
-  // `chatter` stays the commanded one; chatter_applied is taken over the applied sequence
-  // 0, u_0, .., u_K-1, which is the shifted run's command sequence.
-  EXPECT_EQ(shifted.metrics.chatter, delayed.metrics.chatter_applied);
+  // `chatter` stays the commanded one; chatter_applied runs over the applied commands c_0 .. c_K
+  // in the order they act, which for a pure delay are the commands themselves (the zero the plant
+  // receives before t_0 + d is no command): equal to `chatter`, to the bit (the same sums of the
+  // same numbers). The shifted run's command sequence 0, u_0, .. starts with that zero and so has
+  // a larger chatter (the 0 -> u_0 step, about 2 N m here).
+  EXPECT_EQ(delayed.metrics.chatter_applied, delayed.metrics.chatter);
+  EXPECT_GT(shifted.metrics.chatter, delayed.metrics.chatter_applied);
+}
+
+TEST(Actuator, ChatterAppliedOfARateLimitedRampIsTheRampsStepsWithOrWithoutADelay) {
+  // The ramp of RateLimitRampsTheForce...: c_k = min((k + 1) r T, L) = 0.05, 0.10, .., 0.5, 0.5, ..
+  // on the one moving channel. Its steps from c_0 on: 9 of r T = 0.05 (k = 1..9), then 91 zeros,
+  // over the K = 100 successive pairs of c_0 .. c_100: chatter_applied = sqrt(9 0.05^2 / 100)
+  // = 0.015, by hand. A delay moves when they act, not what they are: the same with d = 2.5 T.
+  // (Broken on purpose, counting what acts at t_k, the zeros before d included, as before this
+  // test: 10 steps with d = 2.5 T, 0.0158, failed here.) 1e-12: the ramp's sums round at 1e-17.
+  const double L = 0.5, rate = 5.0, expected = std::sqrt(9.0 * 0.05 * 0.05 / 100.0);
+  for (const double d : {0.0, 2.5 * kT}) {
+    const auto r = simulate(free_axis({{"limit", L}, {"rate_limit", rate}, {"delay", d}}));
+    ASSERT_TRUE(r.ok()) << r.status;
+    EXPECT_NEAR(r.metrics.chatter_applied, expected, 1e-12) << "delay " << d;
+    EXPECT_EQ(r.metrics.saturated, 1.0) << "delay " << d;
+  }
+}
+
+/// The scenario's JSON from a config file of this checkout, the robot path made absolute.
+json actuator_config(const std::string& name) {
+  std::ifstream in(ofc::test::source_file("configs/" + name));
+  json j = json::parse(in);
+  if (j["system"].contains("model")) j["system"]["model"] = ofc::test::source_file("configs/" + j["system"]["model"].get<std::string>());
+  return j;
+}
+
+/// chatter_applied and saturated recomputed from a run's commanded columns (PREFIX_1..PREFIX_p,
+/// one row per sample): c_k = clamp(clamp(u_k, -L, L), c_k-1 - r T, c_k-1 + r T), c_-1 = 0,
+/// as SPEC section 8 / docs/reference/scenario.md say, with no delay anywhere.
+std::pair<double, double> actuator_hand_applied(const ofc::simulation::RunResult& r, const std::string& prefix, int p, double L,
+                                                double rate, double T) {
+  std::vector<std::size_t> cols;
+  for (int i = 1; i <= p; ++i) cols.push_back(ofc::test::column(r, prefix + std::to_string(i)));
+  std::vector<double> prev(static_cast<std::size_t>(p), 0.0), c(static_cast<std::size_t>(p));
+  double sum = 0.0;
+  long clamped = 0;
+  for (std::size_t k = 0; k < r.row_count(); ++k) {
+    bool changed = false;
+    for (int i = 0; i < p; ++i) {
+      const double u = at(r, k, cols[static_cast<std::size_t>(i)]);
+      const double x = std::clamp(std::clamp(u, -L, L), prev[static_cast<std::size_t>(i)] - rate * T, prev[static_cast<std::size_t>(i)] + rate * T);
+      changed = changed || x != u;
+      c[static_cast<std::size_t>(i)] = x;
+    }
+    if (k > 0)
+      for (int i = 0; i < p; ++i) sum += (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]) * (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]);
+    if (changed) ++clamped;
+    prev = c;
+  }
+  const double n = static_cast<double>(r.row_count());
+  return {std::sqrt(sum / (n - 1.0)), static_cast<double>(clamped) / n};
+}
+
+TEST(Actuator, ChatterAppliedIsTheLimitedRateLimitedCommandsChatterOnEverySystem) {
+  // A limit and a rate limit that both act (a fraction of the samples clamped, not all), and a
+  // fractional delay, on the spacecraft (rigid_body, 3 torques; the paper's noisy 12-bit sensor),
+  // the DH arm (manipulator, operational space, 6 joint torques) and the Panda URDF arm in joint space (7): chatter_applied
+  // and saturated recomputed from the commanded columns by actuator_hand_applied. The rows hold
+  // every sample (log_every 1) with the commands at full double precision, and both sides sum
+  // the same squares in the same order: 1e-12 relative is rounding, where a step lost or a
+  // delayed zero counted moves the result by 1e-3 or more. (Broken on purpose, counting what
+  // acts at t_k, the zeros before d included, as before this test: failed all three.)
+  struct Case {
+    const char* config;
+    const char* prefix;
+    int p;
+    double L, rate, T, delay, t_final;
+  };
+  for (const Case& cs : {Case{"spacecraft_output_feedback.json", "u_", 3, 2.0, 300.0, 0.005, 0.002, 3.0},
+                         Case{"manipulator_output_feedback.json", "tau_", 6, 120.0, 2.0e4, 0.001, 0.0025, 0.4},
+                         Case{"panda_joint_output_feedback.json", "tau_", 0, 20.0, 5.0e3, 0.0, 0.0015, 0.4}}) {
+    json j = actuator_config(cs.config);
+    const double T = cs.T > 0 ? cs.T : j["sampling"]["period"].get<double>();
+    j["actuator"] = {{"limit", cs.L}, {"rate_limit", cs.rate}, {"delay", cs.delay}};
+    j["simulation"]["t_final"] = cs.t_final;
+    j["simulation"]["log_every"] = 1;
+    const auto r = simulate(j);
+    ASSERT_TRUE(r.ok()) << cs.config << ": " << r.status;
+    int p = cs.p;
+    if (p == 0)
+      while (std::find(r.columns.begin(), r.columns.end(), std::string(cs.prefix) + std::to_string(p + 1)) != r.columns.end()) ++p;
+    ASSERT_GT(p, 0) << cs.config;
+    ASSERT_EQ(r.row_count(), static_cast<std::size_t>(std::floor(cs.t_final / T * (1 + 1e-9))) + 1) << cs.config;
+    const auto [chatter, saturated] = actuator_hand_applied(r, cs.prefix, p, cs.L, cs.rate, T);
+    EXPECT_GT(saturated, 0.0) << cs.config << ": the limits must act";
+    EXPECT_LT(saturated, 1.0) << cs.config << ": and not on every sample";
+    std::cout << "[ measured ] " << cs.config << ": saturated " << saturated << ", chatter " << r.metrics.chatter << ", chatter_applied "
+              << r.metrics.chatter_applied << "\n";
+    EXPECT_NEAR(r.metrics.chatter_applied, chatter, 1e-12 * chatter) << cs.config;
+    EXPECT_NEAR(r.metrics.saturated, saturated, 1e-15) << cs.config;
+  }
+}
+
+TEST(Actuator, PureDelayLeavesChatterAppliedEqualToChatterOnTheArms) {
+  // No limit, no rate limit: c_k = u_k, so the two metrics sum the same squares (the spacecraft's
+  // case is in DelayOfOneSampleEquals...). Broken on purpose as above, the zero before d counted:
+  // the 0 -> tau_0 step (the gravity load) made chatter_applied 4.58 against chatter 2.10 for the
+  // DH arm, 1.09 against 0.083 for the Panda, and this failed.
+  for (const char* config : {"manipulator_output_feedback.json", "panda_joint_output_feedback.json"}) {
+    json j = actuator_config(config);
+    j["actuator"] = {{"delay", 0.0025}};
+    j["simulation"]["t_final"] = 0.3;
+    const auto r = simulate(j);
+    ASSERT_TRUE(r.ok()) << config << ": " << r.status;
+    EXPECT_EQ(r.metrics.chatter_applied, r.metrics.chatter) << config;
+  }
 }
 
 TEST(Actuator, AbsentBlockAddsNoColumnAndNoMetric) {
