@@ -3,7 +3,8 @@
 # runs each for SECONDS (default 60), PARALLEL (default 2) harnesses at a time, at nice 19.
 #   bash scripts/fuzz.sh [SECONDS] [HARNESS...]      e.g.  bash scripts/fuzz.sh 1800
 #   PARALLEL=1 NO_BUILD=1 bash scripts/fuzz.sh 1800 scenario_fuzz   # one harness, no rebuild
-# Corpora grow in fuzz/corpus/<harness>/ (git-ignored) from seeds: configs/, configs/robots/,
+# Corpora grow in fuzz/corpus/<harness>/ (git-ignored) from seeds: configs/, configs/robots/
+# (the URDFs, alone and with their side files after a NUL byte, for urdf_fuzz), tests/data/urdf/
 # and tests/io/bad_inputs/.
 # Logs: fuzz/logs/<harness>.log; crash artefacts: fuzz/artifacts/. Exit 1 when any harness found one.
 set -euo pipefail
@@ -12,7 +13,7 @@ root=$(pwd)
 seconds=${1:-60}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzz robot_fuzz sweep_fuzz tune_fuzz)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzz robot_fuzz sweep_fuzz tune_fuzz urdf_fuzz)
 parallel_runs=${PARALLEL:-2}
 
 if [ -z "${NO_BUILD:-}" ]; then  # NO_BUILD=1: run the harnesses already in build-fuzz
@@ -36,6 +37,11 @@ seed scenario_fuzz "${scenarios[@]}" tests/io/bad_inputs/scenario/*
 seed robot_fuzz configs/robots/*.json tests/io/bad_inputs/robot/*
 seed sweep_fuzz configs/sweep_*.json tests/io/bad_inputs/sweep/*
 seed tune_fuzz configs/tune_*.json tests/io/bad_inputs/tune/*
+seed urdf_fuzz configs/robots/*.urdf tests/data/urdf/*.urdf
+for u in configs/robots/*.urdf; do  # a URDF, a NUL byte, its side file: urdf_fuzz's two-file input
+  side=${u%.urdf}.robot.json
+  if [ -f "$side" ]; then { cat "$u"; printf '\0'; cat "$side"; } > "build-fuzz/seeds/urdf_fuzz/$(basename "$u").with_side"; fi
+done
 
 mkdir -p fuzz/logs fuzz/artifacts
 run_one() {
