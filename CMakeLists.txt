@@ -71,7 +71,16 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom tinyxml2)
 file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
   src/math/*.cpp src/systems/*.cpp src/trajectory/*.cpp src/controllers/*.cpp
   src/sensors/*.cpp src/simulation/*.cpp src/scenario/*.cpp src/stability/*.cpp src/campaign/*.cpp src/tuning/*.cpp src/io/*.cpp src/export/*.cpp)
-add_library(ofc_core STATIC ${OFC_LIB_SOURCES})
+# The exported controller's C (src/export/templates/*.c.in, *.h.in), embedded as string literals
+# into one generated translation unit at build time (cmake/embed_templates.cmake).
+file(GLOB OFC_EXPORT_TEMPLATES CONFIGURE_DEPENDS src/export/templates/*.in)
+set(OFC_EXPORT_TEMPLATES_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/export_templates.cpp)
+add_custom_command(OUTPUT ${OFC_EXPORT_TEMPLATES_CPP}
+  COMMAND ${CMAKE_COMMAND} "-DTEMPLATES=${OFC_EXPORT_TEMPLATES}" -DOUT=${OFC_EXPORT_TEMPLATES_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
+  DEPENDS ${OFC_EXPORT_TEMPLATES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_templates.cmake
+  COMMENT "Embedding the export templates" VERBATIM)
+add_library(ofc_core STATIC ${OFC_LIB_SOURCES} ${OFC_EXPORT_TEMPLATES_CPP})
 target_include_directories(ofc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 ofc_warnings(ofc_core -Wpedantic)
 ofc_pch(ofc_core <Eigen/Dense> <nlohmann/json.hpp>)

@@ -36,13 +36,25 @@ for precision in float double; do
   echo "== $precision stack use per function (bytes, armhf)"
   sed 's/^.*://' "$out/ofc_controller.su"
 done
-# The arm's controller: code size and stack only (its replay runs on the host, tests/export).
-for precision in float double; do
+# An arm: the UR5e (URDF) in operational space, its joint-list model, replayed under qemu-arm too
+# (double at the double tolerance; float printed: no bound is derived for the arm), with code size,
+# stack and the time per step under qemu (emulation on the host, not an ARM processor's time).
+arm_sc=$src/configs/ur5e_operational_output_feedback.json
+"$ofc" simulate "$arm_sc" -q --csv "$work/arm_run.csv" --trace "$work/arm_trace.csv"
+for precision in double float; do
   out=$work/arm_$precision
-  "$ofc" export "$src/configs/manipulator_output_feedback.json" --out "$out" --precision "$precision" -q
+  "$ofc" export "$arm_sc" --out "$out" --precision "$precision" -q
   arm-linux-gnueabihf-gcc $strict -fstack-usage -c "$out/ofc_controller.c" -o "$out/ofc_controller.o"
-  echo "== manipulator $precision code size (armhf object: text data bss)"
+  arm-linux-gnueabihf-gcc $strict -I "$out" "$src/tests/export/replay.c" "$out/ofc_controller.o" -lm -o "$out/replay_arm"
+  if [ "$precision" = double ]; then
+    echo "== arm (UR5e, operational space) double on armhf (qemu-arm), tolerance rel abs = 1e-12 1e-12, 5 passes"
+    qemu-arm -L "$sysroot" "$out/replay_arm" "$work/arm_trace.csv" 1e-12 1e-12 5
+  else
+    echo "== arm (UR5e, operational space) float on armhf (qemu-arm), differences from the double trace, 5 passes"
+    qemu-arm -L "$sysroot" "$out/replay_arm" "$work/arm_trace.csv" 1 1e9 5
+  fi
+  echo "== arm $precision code size (armhf object: text data bss)"
   arm-linux-gnueabihf-size "$out/ofc_controller.o"
-  echo "== manipulator $precision largest stack frames (bytes, armhf)"
-  sed 's/^.*://' "$out/ofc_controller.su" | sort -t$'\t' -k2 -n -r | head -4
+  echo "== arm $precision stack use per function (bytes, armhf)"
+  sed 's/^.*://' "$out/ofc_controller.su"
 done

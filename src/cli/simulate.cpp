@@ -45,7 +45,7 @@ int run_simulate(const SimulateOptions& opt) {
     try {
       lib = std::make_unique<exporter::LoadedController>(opt.controller_lib, opt.controller_prefix,
                                                          problem.plant->coordinate_count(), problem.plant->actuator_count(),
-                                                         dynamic_cast<const systems::Manipulator*>(problem.plant.get()));
+                                                         problem.plant.get());
     } catch (const exporter::LoadError& e) {
       throw CLI::ValidationError("--controller-lib", e.what());
     }

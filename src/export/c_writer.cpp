@@ -28,13 +28,11 @@ std::string c_array(const std::vector<double>& values, Precision precision) {
   return s + "}";
 }
 
-std::string substitute(std::string text, const std::vector<std::pair<std::string, std::string>>& values) {
-  for (const auto& [key, value] : values) {
-    const std::string tag = "@" + key + "@";
-    for (std::size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + value.size()))
-      text.replace(at, tag.size(), value);
-  }
-  return text;
+std::string c_rows(const std::vector<std::vector<double>>& rows, std::size_t width, Precision pr) {
+  if (rows.empty()) return "{" + c_array(std::vector<double>(width, 0.0), pr) + "}";
+  std::string s = "{";
+  for (std::size_t i = 0; i < rows.size(); ++i) s += (i ? ", " : "") + c_array(rows[i], pr);
+  return s + "}";
 }
 
 }  // namespace ofc::exporter

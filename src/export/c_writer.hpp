@@ -19,7 +19,7 @@ std::string c_number(double v, Precision precision);
 /// `{a, b, c}` (a single `0` for an empty list: C99 has no empty initialiser or zero-length array).
 std::string c_array(const std::vector<double>& values, Precision precision);
 
-/// Replace every `@KEY@` of `text` by its value (keys as given, without the @).
-std::string substitute(std::string text, const std::vector<std::pair<std::string, std::string>>& values);
+/// `{{a, b}, {c, d}}` for rows of equal length (one zero row of `width` when there are none).
+std::string c_rows(const std::vector<std::vector<double>>& rows, std::size_t width, Precision precision);
 
 }  // namespace ofc::exporter

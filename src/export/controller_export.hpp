@@ -6,7 +6,8 @@
 /// (37)/(42) with its velocity estimate) computes, with the scenario's gains, the controller's
 /// model and the desired motion baked in as constants, performing the same floating-point
 /// operations in the same order wherever ofc's own order is known (docs/reference/export.md says
-/// where it is not). Pure text: the caller writes the files.
+/// where it is not). The C lives in src/export/templates/ (embedded at build time, templates.hpp);
+/// the model part comes from model_tables.hpp. Pure text: the caller writes the files.
 #include <string>
 
 #include "export/c_writer.hpp"
@@ -29,7 +30,9 @@ bool valid_prefix(const std::string& prefix);
 
 /// The C text of the scenario's controller. Throws InputError (file, key path, why) for what
 /// cannot be exported: a continuous-time scenario, the `true` velocity of the baseline (no target
-/// measures it), a system whose export is not implemented yet (the manipulator).
+/// measures it), an initial estimate other than the first measurement, a model the C does not
+/// implement (an arm in operational space with other than 6 joints, a system whose C(X, a) is not
+/// the free bodies' one).
 ExportedCode export_controller(const scenario::Scenario& scenario, const scenario::Problem& problem,
                                const scenario::Instance& instance, const ExportOptions& options);
 

@@ -20,8 +20,8 @@ void* symbol(void* handle, const std::string& path, const std::string& name) {
 }  // namespace
 
 LoadedController::LoadedController(const std::string& path, const std::string& prefix, int ny, int nu,
-                                   const systems::Manipulator* arm)
-    : ny_(ny), nu_(nu), arm_(arm) {
+                                   const systems::MechanicalSystem* plant)
+    : ny_(ny), nu_(nu), plant_(plant && plant->logs_actuator_command() ? plant : nullptr) {
   // A path without a slash would be searched for on the library path: make it relative to here.
   const std::string where = path.find('/') == std::string::npos ? "./" + path : path;
   handle_ = dlopen(where.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -81,9 +81,17 @@ void LoadedController::sample(double t, double /*T*/, const double* y, const Vec
   }
   if (rc != 0) {
     u.setConstant(std::numeric_limits<double>::quiet_NaN());
-  } else if (arm_) {  // tau -> u = J^-T tau, which the loop maps back by tau = J^T u (41)
-    const Matrix6d J = arm_->dynamics().kinematics().J(Eigen::Map<const Vector6d>(y));
-    u = J.transpose().partialPivLu().solve(Vector6d(u));
+  } else if (plant_) {  // c -> u = A^-1 c, which the loop maps back by c = A u (tau = J^T u (41))
+    Mat A(nu_, nu_);
+    Vec e = Vec::Zero(nu_);
+    std::vector<double> column(static_cast<std::size_t>(nu_));
+    for (int j = 0; j < nu_; ++j) {
+      e(j) = 1.0;
+      plant_->actuator_command(y, e, column.data());
+      for (int i = 0; i < nu_; ++i) A(i, j) = column[static_cast<std::size_t>(i)];
+      e(j) = 0.0;
+    }
+    u = A.partialPivLu().solve(Vec(u));
   }
 }
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "controllers/controller.hpp"
-#include "systems/manipulator.hpp"
+#include "systems/mechanical_system.hpp"
 
 namespace ofc::exporter {
 
@@ -26,10 +26,12 @@ class LoadedController final : public controllers::Controller {
  public:
   /// Loads `path` (dlopen) and resolves <prefix>init, <prefix>step and <prefix>sizes; checks that
   /// its measurement and command sizes are `ny` and `nu`. Throws LoadError naming the file.
-  /// `arm`: the plant when it is the manipulator, whose exported step returns the joint torques
-  /// tau while the loop expects u (it applies tau = J^T u itself): u = J^-T tau, J at y.
+  /// `plant`: when its actuator command is not u itself (logs_actuator_command: the arm in
+  /// operational space, tau = J^T u (41)), the exported step returns that command c while the loop
+  /// expects u and applies c = A(y) u itself; then u = A(y)^-1 c, with A(y) formed column by column
+  /// from plant.actuator_command (linear in u). nullptr: the command is u.
   LoadedController(const std::string& path, const std::string& prefix, int ny, int nu,
-                   const systems::Manipulator* arm = nullptr);
+                   const systems::MechanicalSystem* plant = nullptr);
   ~LoadedController() override;
   LoadedController(const LoadedController&) = delete;
   LoadedController& operator=(const LoadedController&) = delete;
@@ -50,7 +52,7 @@ class LoadedController final : public controllers::Controller {
   InitFn init_ = nullptr;
   StepFn step_ = nullptr;
   int ny_, nu_;
-  const systems::Manipulator* arm_ = nullptr;
+  const systems::MechanicalSystem* plant_ = nullptr;  ///< set when the command must be mapped back to u
   unsigned long real_bytes_ = 0;
   std::vector<double> state_;  // the C state (double-aligned storage)
   std::vector<double> y_d_, u_d_;

@@ -24,7 +24,9 @@ Vector6d joints(const double* y) { return Eigen::Map<const Vector6d>(y); }
 
 Manipulator::Manipulator(RobotModel model, Friction friction)
     : dynamics_(std::move(model)), friction_(std::move(friction)),
-      has_friction_(friction_.Fv.any() || friction_.Fc.any() || friction_.Fs.any()) {
+      has_friction_(friction_.Fv.any() || friction_.Fc.any() || friction_.Fs.any()),
+      joint_list_(dynamics_.model().chain ? *dynamics_.model().chain : chain_from_dh(dynamics_.model())),
+      joint_list_friction_(chain_friction(friction_)) {
   if (const auto& c = dynamics_.model().chain) {
     assert(c->n() == kArmJoints);
     chain_ = std::make_shared<const ChainDynamics>(*c);

@@ -35,6 +35,8 @@ class Manipulator final : public MechanicalSystem {
   void align_coordinates(double*, const Configuration&) const override {}
   void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const override;
   double min_singular_value(const double* y) const override;
+  const RobotChain* joint_chain() const override { return &joint_list_; }
+  const ChainFriction* joint_friction() const override { return &joint_list_friction_; }
 
   std::unique_ptr<ModelPoint> make_point() const override;
   void evaluate(const double* y, ModelPoint& point) const override;
@@ -59,6 +61,8 @@ class Manipulator final : public MechanicalSystem {
   std::shared_ptr<const ChainDynamics> chain_;  ///< set for a URDF robot
   Friction friction_;
   bool has_friction_;
+  RobotChain joint_list_;               ///< the model as a joint list (a DH file converted by chain_from_dh)
+  ChainFriction joint_list_friction_;   ///< friction_ per joint
 };
 
 }  // namespace ofc::systems

@@ -21,6 +21,9 @@
 
 namespace ofc::systems {
 
+struct RobotChain;     // systems/robot_chain.hpp
+struct ChainFriction;  // systems/robot_chain.hpp
+
 /// Block structure of R^n x SO(3)^l: p = m = n + 3l.
 struct Layout {
   int n = 0;  ///< generalised coordinates in R^n
@@ -68,6 +71,13 @@ class MechanicalSystem {
   /// none. Far from a singularity a system may return a lower bound instead (cheaper); within
   /// 0.05 of one it returns the exact value.
   virtual double min_singular_value(const double* /*y*/) const { return 1e300; }
+  /// An arm's joint list, base to tip (its kinematics and inertias, rotor inertias and gravity),
+  /// for code that generates the model elsewhere (`ofc export`); nullptr for a system that is not
+  /// an arm. The list is the model this instance evaluates, whatever file it came from.
+  virtual const RobotChain* joint_chain() const { return nullptr; }
+  /// The per-joint friction this instance applies (a plant) or compensates (a controller model);
+  /// nullptr when joint_chain() is.
+  virtual const ChainFriction* joint_friction() const { return nullptr; }
 
   // -- model terms (5), as the controller evaluates them ---------------------------------------
   virtual std::unique_ptr<ModelPoint> make_point() const = 0;

@@ -6,6 +6,7 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -55,51 +56,80 @@ class ExportC : public test::CliTest {
 };
 
 // Software in the loop, double: every command of the run, noise and quantisation included, from
-// the measurements the run's controller received. Free bodies: 1e-12 relative + 1e-12 absolute
-// (the export's promise): the C code repeats the C++ operations in order except inside Eigen's
-// vectorised reductions (a few ulp of |u| ~ 1, i.e. ~1e-15) and the LDL' solve of M (exact for
-// the diagonal models of these scenarios); 1e-12 leaves three orders of magnitude and still
-// catches any wrong term (a gain's contribution is >= 1e-6 here). The arm: 1e-12 relative +
-// 1e-10 N m absolute. Its operational-space model goes through J^-1 (ofc: Eigen's PartialPivLU
-// and triangular solves; here Gauss-Jordan with the same pivot rule), whose rounding differs by
-// ~kappa(J) eps relative, and tau = J^T (.. + J^-T g_q) carries that at the size of g_q (~60 N m),
-// ~1e-13 per sample, which the observer state carries on; measured 1.8e-11 over 22001 samples
-// (docs/reference/export.md). 1e-10 still catches any wrong term (a gain's contribution >= 1e-4).
+// the measurements the run's controller received, within 1e-12 relative + 1e-12 absolute (the
+// export's promise) for every system type: free bodies, the Comau proxy arm from its DH file and
+// from its URDF and the UR5e (URDF) in operational space, the 7-joint Panda in joint space. The C
+// repeats the C++ operations in order, Eigen's SSE2 reductions and its PartialPivLU solve
+// included (docs/reference/export.md); what is left is the LDLT of M, which ofc pivots and the C
+// does not (a few ulp of |u|, ~1e-15 relative), and the libm of the host, the same for both.
+// 1e-12 leaves three orders of magnitude and still catches any wrong term: a gain's or a link
+// inertia's contribution to u is >= 1e-6 here. Break tried: one link inertia of the generated C
+// perturbed by 1e-9 relative (LINK_I[2][0] of the Comau) fails the arm cases (ExportC.
+// PerturbedLinkInertiaIsCaught below does it on every run).
 struct ReplayCase {
   const char* config;
   const char* rows;   // the replay's row count: K + 1 samples
-  const char* abs_tol;
+  const char* model;  // "" or a system.model to put in place of the config's (a URDF of the same arm)
 };
 
 class ExportReplay : public ExportC, public ::testing::WithParamInterface<ReplayCase> {};
 
 TEST_P(ExportReplay, ReproducesEveryCommandOfTheTrace) {
-  const std::string sc = config(GetParam().config);
+  std::string sc = config(GetParam().config);
+  if (*GetParam().model) {
+    auto j = nlohmann::json::parse(test::read_text(sc));
+    j["system"]["model"] = config(GetParam().model);
+    sc = write_scenario(j, "scenario.json");
+  }
   trace(sc, "run");
   export_to(sc, "gen");
   const std::string exe = build_replay(OFC_C_COMPILER, "gen");
-  const std::string tol = std::string(" 1e-12 ") + GetParam().abs_tol;
-  const auto r = test::shell(exe + " " + path("run.trace.csv") + tol);
+  const auto r = test::shell(exe + " " + path("run.trace.csv") + " 1e-12 1e-12");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(std::string("rows ") + GetParam().rows + " "), std::string::npos) << r.output;
   const std::string clang = OFC_CLANG;
   if (clang.empty()) GTEST_SKIP() << "clang-14 not found: the gcc build was checked only";
-  const auto c = test::shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + tol);
+  const auto c = test::shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + " 1e-12 1e-12");
   EXPECT_EQ(c.status, 0) << c.output;
 }
 
 INSTANTIATE_TEST_SUITE_P(CaseStudies, ExportReplay,
-                         ::testing::Values(ReplayCase{"spacecraft_output_feedback.json", "601", "1e-12"},
-                                           ReplayCase{"spacecraft_passivity_filter.json", "601", "1e-12"},
-                                           ReplayCase{"formation_two_spacecraft.json", "601", "1e-12"},
-                                           ReplayCase{"formation_two_spacecraft_passivity_filter.json", "601", "1e-12"},
-                                           ReplayCase{"spacecraft_actuated.json", "601", "1e-12"},  // commands before the actuator
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", "1e-10"},
-                                           ReplayCase{"manipulator_passivity_difference.json", "22001", "1e-10"}),
+                         ::testing::Values(ReplayCase{"spacecraft_output_feedback.json", "601", ""},
+                                           ReplayCase{"spacecraft_passivity_filter.json", "601", ""},
+                                           ReplayCase{"formation_two_spacecraft.json", "601", ""},
+                                           ReplayCase{"formation_two_spacecraft_passivity_filter.json", "601", ""},
+                                           ReplayCase{"spacecraft_actuated.json", "601", ""},  // commands before the actuator
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", ""},
+                                           ReplayCase{"manipulator_passivity_difference.json", "22001", ""},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf"},
+                                           ReplayCase{"ur5e_operational_output_feedback.json", "5001", ""},
+                                           ReplayCase{"panda_joint_output_feedback.json", "6001", ""},
+                                           ReplayCase{"panda_joint_passivity_difference.json", "6001", ""}),
                          [](const auto& info) {
                            const std::string s = info.param.config;
-                           return s.substr(0, s.find('.'));
+                           return s.substr(0, s.find('.')) + (*info.param.model ? "_urdf" : "");
                          });
+
+// The replay can fail: one link inertia of the generated arm model perturbed by 1e-9 relative
+// (far below any modelling error, far above the replay's round-off) must break the 1e-12 match.
+TEST_F(ExportC, PerturbedLinkInertiaIsCaught) {
+  const std::string sc = config("ur5e_operational_output_feedback.json");
+  trace(sc, "run");
+  export_to(sc, "gen");
+  std::string c = test::read_text(path("gen/ofc_controller.c"));
+  const std::size_t at = c.find("static const real_t LINK_I[NJ][9] = {{");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t first = at + std::string("static const real_t LINK_I[NJ][9] = {{").size();
+  const std::size_t end = c.find(',', first);
+  const double value = std::stod(c.substr(first, end - first));
+  ASSERT_GT(value, 0.0);
+  char perturbed[64];
+  std::snprintf(perturbed, sizeof perturbed, "%.17g", value * (1.0 + 1e-9));
+  c.replace(first, end - first, perturbed);
+  test::write_text(path("gen/ofc_controller.c"), c);
+  const auto r = test::shell(build_replay(OFC_C_COMPILER, "gen") + " " + path("run.trace.csv") + " 1e-12 1e-12");
+  EXPECT_EQ(r.status, 1) << r.output;
+}
 
 TEST_F(ExportC, TraceDoesNotChangeTheRun) {
   const std::string sc = config("spacecraft_output_feedback.json");
