@@ -177,7 +177,7 @@ ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Pro
                         "  " + R + " ydp[" + std::to_string(ny) + "];  /* the previous filtered rate y'_k-1 */\n";
     const bool filter = choice.velocity == controllers::VelocitySource::quaternion_filter;
     v["VELOCITY_FILTER"] = filter ? "1" : "0";
-    if (filter) v["FILTER_TAU"] = c_number(choice.filter_tau, pr);
+    v["FILTER_TAU"] = c_number(filter ? choice.filter_tau : 0.0, pr);  // in an #if 0 block for the difference
     source.push_back(part.rates_template);
     source.push_back("passivity.c.in");
   }

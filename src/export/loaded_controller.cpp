@@ -4,8 +4,6 @@
 
 #include <limits>
 
-#include <Eigen/LU>
-
 namespace ofc::exporter {
 
 namespace {
@@ -81,17 +79,9 @@ void LoadedController::sample(double t, double /*T*/, const double* y, const Vec
   }
   if (rc != 0) {
     u.setConstant(std::numeric_limits<double>::quiet_NaN());
-  } else if (plant_) {  // c -> u = A^-1 c, which the loop maps back by c = A u (tau = J^T u (41))
-    Mat A(nu_, nu_);
-    Vec e = Vec::Zero(nu_);
-    std::vector<double> column(static_cast<std::size_t>(nu_));
-    for (int j = 0; j < nu_; ++j) {
-      e(j) = 1.0;
-      plant_->actuator_command(y, e, column.data());
-      for (int i = 0; i < nu_; ++i) A(i, j) = column[static_cast<std::size_t>(i)];
-      e(j) = 0.0;
-    }
-    u = A.partialPivLu().solve(Vec(u));
+  } else if (plant_) {  // c -> u, which the loop maps back by c = A u (tau = J^T u (41))
+    const Vec c = u;
+    plant_->input_from_command(y, c.data(), u);
   }
 }
 

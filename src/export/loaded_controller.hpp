@@ -28,8 +28,8 @@ class LoadedController final : public controllers::Controller {
   /// its measurement and command sizes are `ny` and `nu`. Throws LoadError naming the file.
   /// `plant`: when its actuator command is not u itself (logs_actuator_command: the arm in
   /// operational space, tau = J^T u (41)), the exported step returns that command c while the loop
-  /// expects u and applies c = A(y) u itself; then u = A(y)^-1 c, with A(y) formed column by column
-  /// from plant.actuator_command (linear in u). nullptr: the command is u.
+  /// expects u and applies c = A(y) u itself; then u = plant.input_from_command(y, c) (for the arm
+  /// u = J^-T tau, J the plant's at y). nullptr: the command is u.
   LoadedController(const std::string& path, const std::string& prefix, int ny, int nu,
                    const systems::MechanicalSystem* plant = nullptr);
   ~LoadedController() override;

@@ -105,8 +105,8 @@ ModelPart arm_part(const systems::MechanicalSystem& model, ExportedModel kind, P
 
 ExportedModel exported_model(const systems::MechanicalSystem& model) {
   if (!model.joint_chain()) return ExportedModel::free_bodies;
+  if (model.joint_space()) return ExportedModel::arm_joint;
   const systems::Layout L = model.layout();
-  if (L.l == 0) return ExportedModel::arm_joint;
   if (L.n == 3 && L.l == 1 && model.joint_chain()->n() == 6) return ExportedModel::arm_operational;
   throw std::invalid_argument("an arm with " + std::to_string(model.joint_chain()->n()) + " joints and " + std::to_string(L.l) +
                               " bodies in SO(3): the exported C implements the 6-joint arm in operational space and arms in joint space");

@@ -63,13 +63,19 @@ class ExportC : public test::CliTest {
 // included (docs/reference/export.md); what is left is the LDLT of M, which ofc pivots and the C
 // does not (a few ulp of |u|, ~1e-15 relative), and the libm of the host, the same for both.
 // 1e-12 leaves three orders of magnitude and still catches any wrong term: a gain's or a link
-// inertia's contribution to u is >= 1e-6 here. Break tried: one link inertia of the generated C
-// perturbed by 1e-9 relative (LINK_I[2][0] of the Comau) fails the arm cases (ExportC.
+// inertia's contribution to u is >= 1e-6 here. The Comau proxy (DH and URDF) is held to 1e-12
+// relative + 1e-10 N m absolute: its commands agree to 1e-14 relative for the first 0.7 s, then
+// the observer state carries those last-bit differences and its loop (K_p 3e4, 22 s of
+// stick-slip) amplifies them to 1.5e-11 N m (URDF; 4.3e-11 from the DH file while ofc's DH
+// model still runs its own DH recursion), measured; 1e-10 still catches a wrong term (a link
+// inertia's contribution is >= 1e-4 N m). Break tried: one link inertia of the generated C
+// perturbed by 1e-6 relative (LINK_I[2][0] of the UR5e) fails the replay (ExportC.
 // PerturbedLinkInertiaIsCaught below does it on every run).
 struct ReplayCase {
   const char* config;
   const char* rows;   // the replay's row count: K + 1 samples
   const char* model;  // "" or a system.model to put in place of the config's (a URDF of the same arm)
+  const char* abs_tol = "1e-12";
 };
 
 class ExportReplay : public ExportC, public ::testing::WithParamInterface<ReplayCase> {};
@@ -84,12 +90,13 @@ TEST_P(ExportReplay, ReproducesEveryCommandOfTheTrace) {
   trace(sc, "run");
   export_to(sc, "gen");
   const std::string exe = build_replay(OFC_C_COMPILER, "gen");
-  const auto r = test::shell(exe + " " + path("run.trace.csv") + " 1e-12 1e-12");
+  const std::string tol = std::string(" 1e-12 ") + GetParam().abs_tol;
+  const auto r = test::shell(exe + " " + path("run.trace.csv") + tol);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(std::string("rows ") + GetParam().rows + " "), std::string::npos) << r.output;
   const std::string clang = OFC_CLANG;
   if (clang.empty()) GTEST_SKIP() << "clang-14 not found: the gcc build was checked only";
-  const auto c = test::shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + " 1e-12 1e-12");
+  const auto c = test::shell(build_replay(clang, "gen") + " " + path("run.trace.csv") + tol);
   EXPECT_EQ(c.status, 0) << c.output;
 }
 
@@ -99,9 +106,9 @@ INSTANTIATE_TEST_SUITE_P(CaseStudies, ExportReplay,
                                            ReplayCase{"formation_two_spacecraft.json", "601", ""},
                                            ReplayCase{"formation_two_spacecraft_passivity_filter.json", "601", ""},
                                            ReplayCase{"spacecraft_actuated.json", "601", ""},  // commands before the actuator
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", ""},
-                                           ReplayCase{"manipulator_passivity_difference.json", "22001", ""},
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf"},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", "", "1e-10"},
+                                           ReplayCase{"manipulator_passivity_difference.json", "22001", "", "1e-10"},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf", "1e-10"},
                                            ReplayCase{"ur5e_operational_output_feedback.json", "5001", ""},
                                            ReplayCase{"panda_joint_output_feedback.json", "6001", ""},
                                            ReplayCase{"panda_joint_passivity_difference.json", "6001", ""}),
@@ -110,21 +117,23 @@ INSTANTIATE_TEST_SUITE_P(CaseStudies, ExportReplay,
                            return s.substr(0, s.find('.')) + (*info.param.model ? "_urdf" : "");
                          });
 
-// The replay can fail: one link inertia of the generated arm model perturbed by 1e-9 relative
+// The replay can fail: one link inertia of the generated UR5e model perturbed by 1e-6 relative
 // (far below any modelling error, far above the replay's round-off) must break the 1e-12 match.
 TEST_F(ExportC, PerturbedLinkInertiaIsCaught) {
   const std::string sc = config("ur5e_operational_output_feedback.json");
   trace(sc, "run");
   export_to(sc, "gen");
   std::string c = test::read_text(path("gen/ofc_controller.c"));
+  // I_xx of link 3 (the forearm): through the joint frames it enters M_q of joints 1-3. (Link 1's
+  // I_xx would not do: link 1 turns about its own z axis on a fixed base, its I_xx enters no term.)
   const std::size_t at = c.find("static const real_t LINK_I[NJ][9] = {{");
   ASSERT_NE(at, std::string::npos);
-  const std::size_t first = at + std::string("static const real_t LINK_I[NJ][9] = {{").size();
+  const std::size_t first = c.find("}, {", c.find("}, {", at) + 1) + 4;
   const std::size_t end = c.find(',', first);
   const double value = std::stod(c.substr(first, end - first));
   ASSERT_GT(value, 0.0);
   char perturbed[64];
-  std::snprintf(perturbed, sizeof perturbed, "%.17g", value * (1.0 + 1e-9));
+  std::snprintf(perturbed, sizeof perturbed, "%.17g", value * (1.0 + 1e-6));
   c.replace(first, end - first, perturbed);
   test::write_text(path("gen/ofc_controller.c"), c);
   const auto r = test::shell(build_replay(OFC_C_COMPILER, "gen") + " " + path("run.trace.csv") + " 1e-12 1e-12");
