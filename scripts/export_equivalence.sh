@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The equivalence evidence of docs/reference/export.md for the six case studies of configs/:
+# The equivalence evidence of docs/reference/export.md for the case studies of configs/ (free bodies,
+# the Comau proxy arm and the UR5e in operational space, the Panda in joint space):
 # (1) software in the loop: the double export replays `ofc simulate --trace` (largest command
 #     differences), also the float export (its differences);
 # (2) closed loop: `ofc simulate --controller-lib` with the double and the float export compiled
@@ -12,7 +13,7 @@ work=${2:-$(mktemp -d)}
 mkdir -p "$work"
 cc=${CC:-cc}
 strict="-std=c99 -pedantic -Wall -Wextra -Werror -Wconversion -O2"
-for name in spacecraft_output_feedback spacecraft_passivity_filter formation_two_spacecraft formation_two_spacecraft_passivity_filter manipulator_output_feedback manipulator_passivity_difference; do
+for name in spacecraft_output_feedback spacecraft_passivity_filter formation_two_spacecraft formation_two_spacecraft_passivity_filter manipulator_output_feedback manipulator_passivity_difference ur5e_operational_output_feedback panda_joint_output_feedback panda_joint_passivity_difference; do
   sc=$src/configs/$name.json
   w=$work/$name
   mkdir -p "$w"

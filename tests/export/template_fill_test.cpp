@@ -15,14 +15,14 @@
 namespace ofc::exporter {
 namespace {
 
-std::string file_text(const std::filesystem::path& p) {
+std::string template_file_on_disk(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-std::string thrown_by(const std::function<void()>& f) {
+std::string template_error_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const std::logic_error& e) {
@@ -35,11 +35,11 @@ TEST(ExportTemplates, EveryFileIsEmbeddedAsItIsOnDisk) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::string(OFC_SOURCE_DIR) + "/src/export/templates")) {
     if (e.path().extension() != ".in") continue;
-    EXPECT_EQ(std::string(template_text(e.path().filename().string())), file_text(e.path())) << e.path();
+    EXPECT_EQ(std::string(template_text(e.path().filename().string())), template_file_on_disk(e.path())) << e.path();
     ++files;
   }
   EXPECT_GE(files, 10);
-  EXPECT_FALSE(thrown_by([] { (void)template_text("no_such.c.in"); }).empty());
+  EXPECT_FALSE(template_error_of([] { (void)template_text("no_such.c.in"); }).empty());
 }
 
 TEST(ExportTemplates, FillsEveryPlaceholderOnce) {
@@ -51,13 +51,13 @@ TEST(ExportTemplates, FillsEveryPlaceholderOnce) {
 }
 
 TEST(ExportTemplates, MissingValueIsRefusedByName) {
-  const std::string why = thrown_by([] { (void)fill_texts({{"a.c.in", "int @NAME@ = @SIZE@;"}}, {{"NAME", "x"}}); });
+  const std::string why = template_error_of([] { (void)fill_texts({{"a.c.in", "int @NAME@ = @SIZE@;"}}, {{"NAME", "x"}}); });
   EXPECT_NE(why.find("@SIZE@"), std::string::npos) << why;
   EXPECT_NE(why.find("a.c.in"), std::string::npos) << why;
 }
 
 TEST(ExportTemplates, UnusedValueIsRefusedByName) {
-  const std::string why = thrown_by([] { (void)fill_texts({{"a.c.in", "int @NAME@;"}}, {{"NAME", "x"}, {"STALE", "1"}}); });
+  const std::string why = template_error_of([] { (void)fill_texts({{"a.c.in", "int @NAME@;"}}, {{"NAME", "x"}, {"STALE", "1"}}); });
   EXPECT_NE(why.find("@STALE@"), std::string::npos) << why;
 }
 
