@@ -23,7 +23,7 @@ class JointSpaceArm final : public MechanicalSystem {
   void configuration(const double* y, Configuration& X) const override;
   void align_coordinates(double*, const Configuration&) const override {}
   void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const override;
-  const RobotChain* joint_chain() const override { return &dynamics_.chain(); }
+  const RobotChain* joint_chain() const override { return &chain_; }
   const ChainFriction* joint_friction() const override { return &friction_; }
 
   std::unique_ptr<ModelPoint> make_point() const override;
