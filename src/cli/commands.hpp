@@ -15,6 +15,7 @@ struct SimulateOptions {
   std::string csv;      ///< default results/<name>.csv
   std::string metrics;  ///< optional JSON file
   std::string trace;    ///< optional per-sample t, y, u CSV (sampled data)
+  std::string measurement_error;  ///< optional trace t,w_1..w_m added to the measurement (sampled data)
   std::string controller_lib;              ///< optional shared object of an exported controller
   std::string controller_prefix = "ofc_";  ///< its --prefix
   bool stats = false;   ///< print integrator counters and in-process time
@@ -119,5 +120,16 @@ struct ExportOptions {
 
 void add_export(CLI::App& app, ExportOptions& opt);
 int run_export(const ExportOptions& opt);
+
+struct CertifyOptions {
+  std::string scenario;
+  std::string json;         ///< optional JSON certificate (docs/reference/certify.md)
+  double noise_sigmas = 4.0;  ///< K: the noise part of the error box, K sigma
+  std::string adversarial;  ///< optional measurement error trace attaining the largest l1 bound
+  bool linear_only = false; ///< skip the nonlinear certificate (the level set)
+};
+
+void add_certify(CLI::App& app, CertifyOptions& opt);
+int run_certify(const CertifyOptions& opt);
 
 }  // namespace ofc::cli

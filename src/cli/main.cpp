@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   ofc::cli::add_margins(app, margins);
   ofc::cli::ExportOptions export_options;
   ofc::cli::add_export(app, export_options);
+  ofc::cli::CertifyOptions certify;
+  ofc::cli::add_certify(app, certify);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("region")) return ofc::cli::run_region(region);
     if (app.got_subcommand("margins")) return ofc::cli::run_margins(margins);
     if (app.got_subcommand("export")) return ofc::cli::run_export(export_options);
+    if (app.got_subcommand("certify")) return ofc::cli::run_certify(certify);
   } catch (const ofc::InputError& e) {
     std::cerr << "ofc: error: " << e.what() << "\n";
     return 2;

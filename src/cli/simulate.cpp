@@ -6,6 +6,7 @@
 #include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/csv_stream.hpp"
+#include "io/measurement_error_trace.hpp"
 #include "io/output_file.hpp"
 #include "io/result_files.hpp"
 #include "scenario/assembly.hpp"
@@ -18,6 +19,8 @@ void add_simulate(CLI::App& app, SimulateOptions& opt) {
   sub->add_option("--csv", opt.csv, "Time histories (default: results/<name>.csv)");
   sub->add_option("--metrics", opt.metrics, "Write the run's metrics as JSON to this file");
   sub->add_option("--trace", opt.trace, "Write every control sample's t, the measurement y the controller received and its command u (docs/reference/outputs.md)");
+  sub->add_option("--measurement-error", opt.measurement_error,
+                  "Add this trace (CSV t,w_1..w_m, one row per control sample; `ofc certify --adversarial` writes one) to the sensor's output after quantisation (docs/reference/certify.md)");
   sub->add_option("--controller-lib", opt.controller_lib, "Run the controller of this shared object (from `ofc export`, compiled with -shared) in place of ofc's own (docs/reference/export.md)");
   sub->add_option("--controller-prefix", opt.controller_prefix, "The --prefix the shared object was exported with (default ofc_)");
   sub->add_flag("--stats", opt.stats, "Print integrator steps, RHS evaluations and in-process time");
@@ -36,9 +39,13 @@ int run_simulate(const SimulateOptions& opt) {
   // renamed into place only once the run has ended, whatever its status.
   const scenario::Problem problem = scenario::build_problem(sc);
   const scenario::Instance instance = scenario::build_instance(sc, problem);
-  const bool custom = !opt.trace.empty() || !opt.controller_lib.empty();
+  const bool custom = !opt.trace.empty() || !opt.controller_lib.empty() || !opt.measurement_error.empty();
   if (custom && !(instance.options.T > 0.0))
-    throw InputError(sc.file, "sampling.period", "expected a sampling period > 0: --trace and --controller-lib work on sampled data");
+    throw InputError(sc.file, "sampling.period",
+                     "expected a sampling period > 0: --trace, --measurement-error and --controller-lib work on sampled data");
+  simulation::MeasurementErrorTrace error_trace;
+  if (!opt.measurement_error.empty())
+    error_trace = io::read_measurement_error(opt.measurement_error, problem.plant->coordinate_count(), instance.options.T);
   if (!opt.trace.empty()) io::check_writable(opt.trace);
   std::unique_ptr<exporter::LoadedController> lib;
   if (!opt.controller_lib.empty()) {
@@ -86,6 +93,7 @@ int run_simulate(const SimulateOptions& opt) {
     simulation::ClosedLoop loop = st.loop();
     loop.sink = &sink;
     loop.trace = trace.get();
+    if (!opt.measurement_error.empty()) loop.measurement_error = &error_trace;
     r = simulation::run(loop, st.options);
   }
   if (trace) trace->out.commit();

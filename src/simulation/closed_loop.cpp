@@ -135,6 +135,7 @@ class Runner {
     const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;
+      sample_ = k;
       if (k > 0) measure(s, y);
       control_sample(loop_, t, T, y, s, xc, v_, u, xc_next, c_);
       if (loop_.trace) loop_.trace->sample(t, y, plant_.coordinate_count(), c_, na_);
@@ -243,6 +244,15 @@ class Runner {
   }
 
   void measure(const double* s, double* y) {
+    if (loop_.measurement_error) {  // the trace's row for this sample, after quantisation, before re-normalisation
+      if (loop_.sensor) loop_.sensor->measure(s, y);
+      else
+        for (int j = 0; j < plant_.coordinate_count(); ++j) y[j] = s[j];
+      if (const double* w = loop_.measurement_error->at(sample_, error_cursor_))
+        for (int j = 0; j < plant_.coordinate_count(); ++j) y[j] += w[j];
+      plant_.normalise(y);
+      return;
+    }
     if (!loop_.sensor) return exact_measurement(plant_, s, y);
     loop_.sensor->measure(s, y);
     plant_.normalise(y);  // the measured quaternion is re-normalised (docs/model.md §3)
@@ -327,6 +337,8 @@ class Runner {
   double delay_rest_ = 0.0;       ///< r = d - m T
   std::vector<double> inflight_;
   const double* ua_ = c_;         ///< the applied command acting at the current sample instant
+  long sample_ = 0;               ///< the control sample being measured (for the measurement error trace)
+  std::size_t error_cursor_ = 0;  ///< where the trace's lookup stands
 };
 
 /// The plant with a held command, for sample_step.
@@ -404,6 +416,13 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
                          double* xc, double* inflight) {
+  double y[kMaxState], c[kMaxP];
+  exact_measurement(*loop.plant, s, y);
+  delayed_sample_step_measured(loop, t, T, d, options, y, s, xc, inflight, c);
+}
+
+void delayed_sample_step_measured(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options,
+                                  const double* y_raw, double* s, double* xc, double* inflight, double* c) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size(), na = plant.actuator_count();
   long m = 0;
@@ -411,11 +430,13 @@ void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const I
   split_delay(T, d, m, r);
   const long nb = r > 0.0 ? m + 1 : m;
   double y[kMaxState], xc_next[2 * kMaxState];
-  exact_measurement(plant, s, y);
+  for (int j = 0; j < plant.coordinate_count(); ++j) y[j] = y_raw[j];
+  plant.normalise(y);  // as run() re-normalises the measured quaternion
   Vec v, u;
   std::vector<double> seq(static_cast<std::size_t>((nb + 1) * na));  // in flight, then this sample's command
   std::copy(inflight, inflight + nb * na, seq.begin());
   control_sample(loop, t, T, y, s, xc, v, u, xc_next, seq.data() + nb * na);
+  std::copy(seq.data() + nb * na, seq.data() + (nb + 1) * na, c);
   HeldCommand held{&plant, {}};
   OdeIntegrator integrator(ns, &HeldCommand::rhs, &held, options);
   double t0 = t;

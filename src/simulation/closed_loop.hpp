@@ -14,6 +14,7 @@
 
 #include "controllers/controller.hpp"
 #include "sensors/sensor.hpp"
+#include "simulation/measurement_error.hpp"
 #include "simulation/metrics.hpp"
 #include "simulation/ode_integrator.hpp"
 
@@ -72,6 +73,7 @@ struct ClosedLoop {
   StateVec s0;                        ///< initial plant state [y; nu]
   RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
   SampleSink* trace = nullptr;        ///< sampled data: every sample's t, y and c go here when set
+  const MeasurementErrorTrace* measurement_error = nullptr;  ///< sampled data: added to the measurement (after quantisation) when set
 };
 
 /// How a run ended (docs/reference/outputs.md `status`): the kind, for code to branch on, and the text users read.
@@ -138,5 +140,9 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 /// with this sample's command appended.
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
                          double* xc, double* inflight);
+/// delayed_sample_step from a given measurement `y` (re-normalised as run() does); `c` receives
+/// this sample's command (the one appended to `inflight`). For the certificate (stability/one_sample_map.hpp).
+void delayed_sample_step_measured(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options,
+                                  const double* y, double* s, double* xc, double* inflight, double* c);
 
 }  // namespace ofc::simulation

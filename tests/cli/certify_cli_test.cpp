@@ -1,0 +1,83 @@
+// `ofc certify` and `simulate --measurement-error` as a user runs them: exit statuses, bad
+// input named, the JSON layout of docs/reference/certify.md, and the adversarial trace.
+#include <gtest/gtest.h>
+
+#include "support/run_ofc.hpp"
+#include "support/scenarios.hpp"
+
+namespace ofc::test {
+namespace {
+
+class CertifyCli : public CliTest {};
+
+TEST_F(CertifyCli, WritesTheJsonAndAnAdversarialTraceThatSimulateReads) {
+  const std::string s = write_scenario(spacecraft_scenario());
+  const Process p = run_ofc("certify " + s + " --linear-only --json " + path("c.json") + " --adversarial " + path("w.csv"));
+  ASSERT_EQ(p.status, 0) << p.output;
+  const nlohmann::json j = read_json("c.json");
+  EXPECT_FALSE(j["ultimate_bound"]["l1"].contains("pos"));  // n = 0
+  ASSERT_EQ(j["ultimate_bound"]["l1"]["att"].size(), 1u);
+  EXPECT_EQ(j["ultimate_bound"]["l1"]["att"][0].size(), 3u);
+  EXPECT_EQ(j["ultimate_bound"]["l1"]["est"].size(), 3u);
+  EXPECT_EQ(j["wbar"].size(), 4u);
+  EXPECT_LT(j["spectral_radius"].get<double>(), 1.0);
+  // erf(4 / sqrt 2) = 0.99993666 (tables).
+  EXPECT_NEAR(j["noise_probability"].get<double>(), 0.999936657516, 1e-9);
+  // The spacecraft's quantiser: 12 bits over [-1, 1], q = 2^-11; noise_power 1e-12 at T = 5 ms:
+  // sigma = sqrt(1e-12 / 0.005); wbar = q/2 + 4 sigma.
+  EXPECT_NEAR(j["wbar"][0].get<double>(), std::ldexp(1.0, -12) + 4 * std::sqrt(1e-12 / 0.005), 1e-15);
+  nlohmann::json exact = spacecraft_scenario(3.0);
+  exact.erase("sensor");
+  const std::string e = write_scenario(exact, "exact.json");
+  const Process q = run_ofc("simulate " + e + " -q --csv " + path("r.csv") + " --measurement-error " + path("w.csv"));
+  EXPECT_EQ(q.status, 0) << q.output;
+}
+
+TEST_F(CertifyCli, BadInputExitsTwoNamingTheKey) {
+  nlohmann::json ct = spacecraft_scenario();
+  ct["sampling"]["period"] = 0.0;
+  Process p = run_ofc("certify " + write_scenario(ct, "ct.json"));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("sampling.period"), std::string::npos) << p.output;
+  nlohmann::json ns = spacecraft_scenario();
+  ns.erase("sensor");
+  p = run_ofc("certify " + write_scenario(ns, "ns.json"));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("sensor"), std::string::npos) << p.output;
+}
+
+TEST_F(CertifyCli, NoiseSigmasMustBePositive) {
+  const Process p = run_ofc("certify " + write_scenario(spacecraft_scenario()) + " --noise-sigmas 0");
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("--noise-sigmas"), std::string::npos) << p.output;
+}
+
+TEST_F(CertifyCli, UnstableSampledLoopExitsOneWithNoCertificate) {
+  // T = 50 ms with Kp = 1600 on the unit inertia: K_p T^2 / J ~ 4, far beyond the sampled
+  // stability limit of a PD loop (K_p T^2 / J < 4 - 2 K_v T / J by the Jury test of the hand model).
+  nlohmann::json j = spacecraft_scenario();
+  j["sampling"]["period"] = 0.05;
+  j["simulation"]["t_final"] = 3.0;
+  const Process p = run_ofc("certify " + write_scenario(j) + " --linear-only");
+  EXPECT_EQ(p.status, 1) << p.output;
+  EXPECT_NE(p.output.find("no certificate"), std::string::npos) << p.output;
+}
+
+TEST_F(CertifyCli, MeasurementErrorTraceWithWrongColumnsExitsTwo) {
+  const std::string s = write_scenario(spacecraft_scenario());
+  write_text(path("w.csv"), "t,w_1,w_2\n0,0,0\n");
+  Process p = run_ofc("simulate " + s + " -q --csv " + path("r.csv") + " --measurement-error " + path("w.csv"));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("row 1 (header)"), std::string::npos) << p.output;
+  write_text(path("w.csv"), "t,w_1,w_2,w_3,w_4\n0.0025,0,0,0,0\n");
+  p = run_ofc("simulate " + s + " -q --csv " + path("r.csv") + " --measurement-error " + path("w.csv"));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("row 2, column t"), std::string::npos) << p.output;
+  write_text(path("w.csv"), "t,w_1,w_2,w_3,w_4\n0.005,0,x,0,0\n");
+  p = run_ofc("simulate " + s + " -q --csv " + path("r.csv") + " --measurement-error " + path("w.csv"));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("column w_2"), std::string::npos) << p.output;
+}
+
+}  // namespace
+}  // namespace ofc::test
