@@ -112,6 +112,10 @@ void print_report(const Report& r, std::ostream& o) {
     o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";
     for (std::size_t i = 0; i < departures.size(); ++i) o << (i ? ", " : "") << departures[i];
     o << ")\n";
+    if (r.scenario.period > 0 && r.scenario.sensor.present)
+      o << "  What is certified for this sampled loop: `ofc certify` bounds every error coordinate at rest under\n"
+           "  the quantiser's error (always) and K sigma of noise (with its probability per sample), with the\n"
+           "  delay and the model error; not the actuator's saturation, not the motion (docs/reference/certify.md).\n";
   }
   if (!r.ok())
     o << "Note: (B11)-(B14) are sufficient, not necessary, conservative and not invariant under a change of units;\n"
