@@ -11,8 +11,8 @@ printf '%-44s %10s %12s %12s %10s %10s %8s\n' scenario radius worst_l1 worst_ell
 for c in spacecraft_output_feedback spacecraft_passivity_filter spacecraft_actuated formation_two_spacecraft \
          formation_two_spacecraft_passivity_filter manipulator_output_feedback manipulator_passivity_difference \
          panda_joint_output_feedback panda_joint_passivity_difference; do
-  t0=$(date +%s.%N)
-  cpu=$( { /usr/bin/time -f '%U' "$OFC" certify "configs/$c.json" --json "$OUT/$c.json" > "$OUT/$c.txt" 2>/dev/null; } 2>&1 | tail -1)
+  /usr/bin/time -f '%U' -o "$OUT/$c.cpu" "$OFC" certify "configs/$c.json" --json "$OUT/$c.json" > "$OUT/$c.txt" 2>/dev/null
+  cpu=$(tail -1 "$OUT/$c.cpu")
   python3 - "$OUT/$c.json" "$c" "$cpu" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
