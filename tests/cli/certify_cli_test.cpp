@@ -53,8 +53,9 @@ TEST_F(CertifyCli, NoiseSigmasMustBePositive) {
 }
 
 TEST_F(CertifyCli, UnstableSampledLoopExitsOneWithNoCertificate) {
-  // T = 50 ms with Kp = 1600 on the unit inertia: K_p T^2 / J ~ 4, far beyond the sampled
-  // stability limit of a PD loop (K_p T^2 / J < 4 - 2 K_v T / J by the Jury test of the hand model).
+  // T = 50 ms with Kp = 1600 on the unit inertia: K_p T^2 / J = 4, beyond the sampled stability
+  // limit of a PD loop on a double integrator (deadbeat is K_p T^2 = 1; the ZOH PD loop loses
+  // stability below K_p T^2 = 4 whatever K_v); the certificate's radius is 5.66 here.
   nlohmann::json j = spacecraft_scenario();
   j["sampling"]["period"] = 0.05;
   j["simulation"]["t_final"] = 3.0;
