@@ -40,6 +40,8 @@ class Manipulator final : public MechanicalSystem {
   void align_coordinates(double*, const Configuration&) const override {}
   void velocity_from_rate(const double* y, const double* y_dot, Vec& v) const override;
   double min_singular_value(const double* y) const override;
+  const RobotChain* joint_chain() const override { return chain_.get(); }
+  const ChainFriction* joint_friction() const override { return &chain_friction_; }
 
   std::unique_ptr<ModelPoint> make_point() const override;
   void evaluate(const double* y, ModelPoint& point) const override;
