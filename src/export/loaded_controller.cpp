@@ -4,8 +4,6 @@
 
 #include <limits>
 
-#include <Eigen/LU>
-
 namespace ofc::exporter {
 
 namespace {
@@ -20,8 +18,8 @@ void* symbol(void* handle, const std::string& path, const std::string& name) {
 }  // namespace
 
 LoadedController::LoadedController(const std::string& path, const std::string& prefix, int ny, int nu,
-                                   const systems::Manipulator* arm)
-    : ny_(ny), nu_(nu), arm_(arm) {
+                                   const systems::MechanicalSystem* plant)
+    : ny_(ny), nu_(nu), plant_(plant && plant->logs_actuator_command() ? plant : nullptr) {
   // A path without a slash would be searched for on the library path: make it relative to here.
   const std::string where = path.find('/') == std::string::npos ? "./" + path : path;
   handle_ = dlopen(where.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -81,9 +79,9 @@ void LoadedController::sample(double t, double /*T*/, const double* y, const Vec
   }
   if (rc != 0) {
     u.setConstant(std::numeric_limits<double>::quiet_NaN());
-  } else if (arm_) {  // tau -> u = J^-T tau, which the loop maps back by tau = J^T u (41)
-    const Matrix6d J = arm_->J(Eigen::Map<const Vector6d>(y));
-    u = J.transpose().partialPivLu().solve(Vector6d(u));
+  } else if (plant_) {  // c -> u, which the loop maps back by c = A u (tau = J^T u (41))
+    const Vec c = u;
+    plant_->input_from_command(y, c.data(), u);
   }
 }
 

@@ -136,6 +136,7 @@ class Runner {
     const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;
+      sample_ = k;
       if (k > 0) measure(s, y);
       control_sample(loop_, t, T, y, s, xc, v_, u, xc_next, c_);
       if (loop_.trace) loop_.trace->sample(t, y, plant_.coordinate_count(), c_, na_);
@@ -149,7 +150,9 @@ class Runner {
         const bool clamped = actuate(k);
         after = applied_of(k - delay_samples_);
         ua_ = delay_rest_ > 0.0 ? applied_of(k - delay_samples_ - 1) : after;
-        metrics_.add_applied(ua_, na_, clamped);
+        // chatter_applied runs over c_0, c_1, .. in the order they act, not over what acts at t_k
+        // (the zeros before t_0 + d are no command): a pure delay leaves it equal to `chatter`.
+        metrics_.add_applied(applied_of(k), na_, clamped);
       }
       if (k % opt_.log_every == 0) log_row(t, s, xc, u);
       if (k == K) break;
@@ -244,6 +247,15 @@ class Runner {
   }
 
   void measure(const double* s, double* y) {
+    if (loop_.measurement_error) {  // the trace's row for this sample, after quantisation, before re-normalisation
+      if (loop_.sensor) loop_.sensor->measure(s, y);
+      else
+        for (int j = 0; j < plant_.coordinate_count(); ++j) y[j] = s[j];
+      if (const double* w = loop_.measurement_error->at(sample_, error_cursor_))
+        for (int j = 0; j < plant_.coordinate_count(); ++j) y[j] += w[j];
+      plant_.normalise(y);
+      return;
+    }
     if (!loop_.sensor) return exact_measurement(plant_, s, y);
     loop_.sensor->measure(s, y);
     plant_.normalise(y);  // the measured quaternion is re-normalised (docs/model.md §3)
@@ -328,6 +340,8 @@ class Runner {
   double delay_rest_ = 0.0;       ///< r = d - m T
   std::vector<double> inflight_;
   const double* ua_ = c_;         ///< the applied command acting at the current sample instant
+  long sample_ = 0;               ///< the control sample being measured (for the measurement error trace)
+  std::size_t error_cursor_ = 0;  ///< where the trace's lookup stands
 };
 
 /// The plant with a held command, for sample_step.
@@ -405,6 +419,15 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
                          double* xc, double* inflight, const double* applied, double* command, const double* gain) {
+  double y[kMaxState], c[kMaxP];
+  exact_measurement(*loop.plant, s, y);
+  delayed_sample_step_measured(loop, t, T, d, options, y, s, xc, inflight, c, applied, gain);
+  if (command) std::copy(c, c + loop.plant->actuator_count(), command);
+}
+
+void delayed_sample_step_measured(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options,
+                                  const double* y_raw, double* s, double* xc, double* inflight, double* c,
+                                  const double* applied, const double* gain) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size(), na = plant.actuator_count();
   long m = 0;
@@ -412,12 +435,13 @@ void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const I
   split_delay(T, d, m, r);
   const long nb = r > 0.0 ? m + 1 : m;
   double y[kMaxState], xc_next[2 * kMaxState];
-  exact_measurement(plant, s, y);
+  for (int j = 0; j < plant.coordinate_count(); ++j) y[j] = y_raw[j];
+  plant.normalise(y);  // as run() re-normalises the measured quaternion
   Vec v, u;
   std::vector<double> seq(static_cast<std::size_t>((nb + 1) * na));  // in flight, then this sample's command
   std::copy(inflight, inflight + nb * na, seq.begin());
   control_sample(loop, t, T, y, s, xc, v, u, xc_next, seq.data() + nb * na);
-  if (command) std::copy(seq.begin() + nb * na, seq.end(), command);
+  std::copy(seq.data() + nb * na, seq.data() + (nb + 1) * na, c);
   if (gain)
     for (int j = 0; j < na; ++j) seq[static_cast<std::size_t>(nb * na + j)] *= gain[j];
   if (applied) std::copy(applied, applied + na, seq.begin() + nb * na);

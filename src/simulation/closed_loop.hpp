@@ -14,6 +14,7 @@
 
 #include "controllers/controller.hpp"
 #include "sensors/sensor.hpp"
+#include "simulation/measurement_error.hpp"
 #include "simulation/metrics.hpp"
 #include "simulation/ode_integrator.hpp"
 
@@ -73,6 +74,7 @@ struct ClosedLoop {
   StateVec s0;                        ///< initial plant state [y; nu]
   RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
   SampleSink* trace = nullptr;        ///< sampled data: every sample's t, y and c go here when set
+  const MeasurementErrorTrace* measurement_error = nullptr;  ///< sampled data: added to the measurement (after quantisation) when set
 };
 
 /// How a run ended (docs/reference/outputs.md `status`): the kind, for code to branch on, and the text users read.
@@ -145,5 +147,11 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
                          double* xc, double* inflight, const double* applied = nullptr, double* command = nullptr,
                          const double* gain = nullptr);
+/// delayed_sample_step from a given measurement `y` (re-normalised as run() does); `c` receives
+/// this sample's command (the one appended to `inflight`). For the certificate (stability/one_sample_map.hpp).
+/// `applied` and `gain` as in delayed_sample_step (`c` is then the command computed, before either).
+void delayed_sample_step_measured(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options,
+                                  const double* y, double* s, double* xc, double* inflight, double* c,
+                                  const double* applied = nullptr, const double* gain = nullptr);
 
 }  // namespace ofc::simulation
