@@ -66,8 +66,7 @@ class ExportC : public test::CliTest {
 // inertia's contribution to u is >= 1e-6 here. The Comau proxy (DH and URDF) is held to 1e-12
 // relative + 1e-10 N m absolute: its commands agree to 1e-14 relative for the first 0.7 s, then
 // the observer state carries those last-bit differences and its loop (K_p 3e4, 22 s of
-// stick-slip) amplifies them to 1.5e-11 N m (URDF; 4.3e-11 from the DH file while ofc's DH
-// model still runs its own DH recursion), measured; 1e-10 still catches a wrong term (a link
+// stick-slip) amplifies them to 1.5e-11 N m (URDF; 1.7e-11 from the DH file), measured; 1e-10 still catches a wrong term (a link
 // inertia's contribution is >= 1e-4 N m). Break tried: one link inertia of the generated C
 // perturbed by 1e-6 relative (LINK_I[2][0] of the UR5e) fails the replay (ExportC.
 // PerturbedLinkInertiaIsCaught below does it on every run).
