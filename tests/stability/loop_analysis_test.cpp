@@ -63,7 +63,8 @@ TEST(LoopAnalysis, SpacecraftReturnRatioIsTheHandAxisModels) {
   ASSERT_TRUE(a.stable);
   // The linearisation's entries carry ~1e-6 relative central-difference error (h = 1e-6, rtol 1e-12),
   // about 1e-7 absolute in L where |L| <= 1 (measured: off-diagonal entries up to 1.7e-7, and 5e-8
-  // at z = -1 where the hand model's L vanishes): 1e-5 relative plus 1e-6 absolute.
+  // at z = -1 where the hand model's L vanishes; 3e-3 at 0.1 rad/s where |L| ~ 1e4): 1e-5 relative
+  // plus 1e-6 absolute on the diagonal, 1e-6 relative plus 1e-6 absolute off it.
   for (double w : {0.1, 1.0, 10.0, 40.0, 200.0, 628.3185307179586}) {
     const Eigen::MatrixXcd L = response_at(a.loop, w);
     for (int i = 0; i < 3; ++i) {
@@ -71,7 +72,7 @@ TEST(LoopAnalysis, SpacecraftReturnRatioIsTheHandAxisModels) {
       EXPECT_NEAR(std::abs(L(i, i) - hand), 0.0, 1e-5 * std::abs(hand) + 1e-6) << "w " << w << " axis " << i;
       for (int k = 0; k < 3; ++k)
         if (k != i) {
-          EXPECT_LT(std::abs(L(i, k)), 1e-6);
+          EXPECT_LT(std::abs(L(i, k)), 1e-6 * std::abs(hand) + 1e-6);
         }
     }
   }

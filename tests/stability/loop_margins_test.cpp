@@ -186,7 +186,10 @@ TEST(LoopMargins, TextbookLoopApproachesItsContinuousMarginsAsTShrinks) {
   const TextbookErrors fine = textbook_errors(1e-3, 1e-2), coarse = textbook_errors(1e-2, 2e-2);
   const char* names[] = {"gain margin", "its frequency", "phase margin", "its frequency", "delay margin", "disk margin"};
   const double errs[] = {fine.gm, fine.wpc, fine.pm, fine.wgc, fine.dm, fine.disk};
-  for (int k = 0; k < 6; ++k) EXPECT_LT(errs[k], 3e-3) << names[k];
+  // The gain margin is the most sensitive to the hold's lag: the continuous loop with e^{-s T/2}
+  // has its phase crossing at 3.1552 rad/s and a gain margin of 3.5821, 0.50% below 3.6 (measured
+  // here: 0.497%), so its tolerance is 6e-3; the other five 3e-3.
+  for (int k = 0; k < 6; ++k) EXPECT_LT(errs[k], k == 0 ? 6e-3 : 3e-3) << names[k];
   // The exact delay margin at T = 10 ms, corrected by the hold's T/2: O(T^2) = 1e-4 s^2 left, a
   // relative 5e-3 at most (measured 5.0e-3 with the tolerance 3e-3, hence 8e-3; at T = 20 ms 4x that).
   EXPECT_LT(fine.exact, 8e-3);
