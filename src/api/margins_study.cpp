@@ -25,11 +25,12 @@ MarginsStudy::MarginsStudy(scenario::Scenario sc, const std::string& scenario_fi
   mo.resolution = q.resolution;
   mo.max_factor = q.max_factor;
   for (int k = 0; k < q.seeds; ++k) mo.seeds.push_back(sc_.sensor.seed + static_cast<std::uint64_t>(k));
+  for (const std::string& c : q.stresses) mo.only.push_back(campaign::parse_stress_choice(c));
   mo.jobs = q.jobs;
   r.nominal = campaign::nominal_run(sc_);
 }
 
-std::size_t MarginsStudy::stress_count() const { return campaign::stresses_for(sc_, report_.nominal, report_.options).size(); }
+std::size_t MarginsStudy::stress_count() const { return campaign::selected_stresses(sc_, report_.nominal, report_.options).size(); }
 
 bool MarginsStudy::run(const std::atomic<bool>& stop, std::function<void(const std::string&, double)> on_step) {
   io::MarginsReport& r = report_;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/campaign_results.hpp"
 
@@ -19,6 +20,7 @@ struct MarginsRequest {
   double resolution = 0.05;
   double max_factor = 64.0;
   std::optional<double> t_final;  ///< > 0: overrides simulation.t_final of every run
+  std::vector<std::string> stresses;  ///< only these (campaign::parse_stress_choice); empty: all
   int jobs = 1;
 };
 

@@ -15,6 +15,7 @@ struct SimulateOptions {
   std::string csv;      ///< default results/<name>.csv
   std::string metrics;  ///< optional JSON file
   std::string trace;    ///< optional per-sample t, y, u CSV (sampled data)
+  std::string measurement_error;  ///< optional trace t,w_1..w_m added to the measurement (sampled data)
   std::string controller_lib;              ///< optional shared object of an exported controller
   std::string controller_prefix = "ofc_";  ///< its --prefix
   bool stats = false;   ///< print integrator counters and in-process time
@@ -103,11 +104,23 @@ struct MarginsOptions {
   double max_factor = 64.0;  ///< far end of the scale stresses and of T
   std::optional<double> t_final;
   int jobs = 0;
+  std::vector<std::string> stresses;  ///< --stress: only these (campaign::parse_stress_choice); empty: all
   bool progress = false;  ///< progress lines even when stderr is not a terminal
 };
 
 void add_margins(CLI::App& app, MarginsOptions& opt);
 int run_margins(const MarginsOptions& opt);
+
+struct LoopOptions {
+  std::string scenario;
+  std::string json;   ///< optional margins JSON (docs/reference/loop.md)
+  std::string csv;    ///< optional frequency responses CSV
+  double skew = 0.0;  ///< sigma of the disk margins, in [-1, 1]
+  int points = 2000;  ///< frequency grid
+};
+
+void add_loop(CLI::App& app, LoopOptions& opt);
+int run_loop(const LoopOptions& opt);
 
 struct ExportOptions {
   std::string scenario;
@@ -119,6 +132,17 @@ struct ExportOptions {
 
 void add_export(CLI::App& app, ExportOptions& opt);
 int run_export(const ExportOptions& opt);
+
+struct CertifyOptions {
+  std::string scenario;
+  std::string json;         ///< optional JSON certificate (docs/reference/certify.md)
+  double noise_sigmas = 4.0;  ///< K: the noise part of the error box, K sigma
+  std::string adversarial;  ///< optional measurement error trace attaining the largest l1 bound
+  bool linear_only = false; ///< skip the nonlinear certificate (the level set)
+};
+
+void add_certify(CLI::App& app, CertifyOptions& opt);
+int run_certify(const CertifyOptions& opt);
 
 struct DesignOptions {
   std::string design;

@@ -33,10 +33,21 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
   sub->add_option("--seeds", opt.seeds, "Sensor seeds for the noise-dependent stresses: the scenario's seed and the next ones (default 3)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--resolution", opt.resolution, "Relative resolution of each limit (default 0.05)")->check(CLI::PositiveNumber);
-  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
+  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale and gain stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
+  sub->add_option("--stress", opt.stresses,
+                  "Only these stresses (repeatable): model_scale, noise_power, bits, period, friction, delay, limit, "
+                  "each optionally /up or /down (default: every one that applies)")
+      ->check([](const std::string& s) {
+        try {
+          campaign::parse_stress_choice(s);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
   add_progress_flag(sub, opt.progress);
 }
 
@@ -52,7 +63,7 @@ std::string curves_path(const std::string& csv) {
 void print_table(const io::MarginsReport& r, double period, const io::MarginsFiles& files) {
   std::cout << "  stress        dir   nominal      limit        bound hit  binding   reason\n";
   for (const auto& m : r.rows)
-    std::cout << "  " << std::left << std::setw(13) << m.stress.name << " " << std::setw(5) << m.stress.direction << " "
+    std::cout << "  " << std::left << std::setw(13) << campaign::name(m.stress.kind) << " " << std::setw(5) << campaign::name(m.stress.direction) << " "
               << std::setw(12) << num(m.stress.nominal) << " " << std::setw(12) << num(m.limit) << " " << std::setw(10)
               << (m.bound_hit ? "yes" : "no") << " " << std::setw(9) << m.binding_metric << " " << m.reason << "\n"
               << std::right;
@@ -89,6 +100,7 @@ int run_margins(const MarginsOptions& opt) {
   q.resolution = opt.resolution;
   q.max_factor = opt.max_factor;
   q.t_final = opt.t_final;
+  q.stresses = opt.stresses;
   q.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   api::MarginsStudy study(std::move(sc), opt.scenario, q);
   const scenario::Scenario& s = study.scenario();
