@@ -3,7 +3,7 @@
 // command of that channel times 0.95 of the margin settles (the error after the motion shrinks),
 // times 1.05 does not (it grows) — and the margins search on the gain stress stops within a few
 // percent of the all-channel margin.
-// Seen failing on deliberate breaks: the actuator gain ignored by the simulation (both outside
+// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the actuator gain ignored by the simulation (both outside
 // cases settle), the gain applied to channel 0 whatever [i] says (channels 2 and 3).
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // `ofc loop` as a user runs it: the JSON of docs/reference/loop.md (every key, margins as factors,
 // null where none exists with the reason in the text), the CSV's columns and its Nyquist points
 // against the JSON's crossings, and bad input (continuous time, a skew out of range) exiting 2 naming the key.
-// Seen failing on a deliberate break: the csv's Li_re column written from L_ii (NyquistPoints...).
+// A break this test is meant to catch (NOT yet run as a deliberate break; see the commit): the csv's Li_re column written from L_ii (NyquistPoints...).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -10,7 +10,7 @@
 //  - every system type and both controllers: finite margins, each gain margin where the closed
 //    loop's eigenvalues with that gain cross the circle, the rebuilt delayed loop's radius equal to
 //    the sampled Jacobian's.
-// Seen failing on deliberate breaks: the applied command not replaced in delayed_sample_step
+// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the applied command not replaced in delayed_sample_step
 // (L = 0: HandAxisModel), the loop-at-a-time formula's sign flipped (GainMarginsAreWhere...),
 // D-scaling stopped after one iteration (CoupledLoop), the controller rows of the rebuilt delayed
 // loop taken from the plant rows (RebuiltDelayedLoop).

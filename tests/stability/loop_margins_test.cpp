@@ -4,7 +4,7 @@
 // (gain 3.6 at 3.162 rad/s, phase 29.11 deg at 1.784 rad/s, delay 0.2847 s, disk 0.4581) the
 // discrete ones approach as T -> 0.
 //
-// Seen failing on deliberate breaks: the gain-crossing phase taken as arg L instead of 180 + arg L
+// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the gain-crossing phase taken as arg L instead of 180 + arg L
 // (PhaseAndDelay cases), the delay margin taken at the largest phase margin instead of the minimum
 // of PM/w over crossings (TextbookLoop), the endpoint z = -1 left out of the phase crossings
 // (DoubleIntegrator gain margin), the fractional delay's first piece given Psi(r) without
