@@ -21,7 +21,7 @@ std::string num(double v) {
 }
 
 constexpr StressKind kKinds[] = {StressKind::model_scale, StressKind::noise_power, StressKind::bits, StressKind::period,
-                                 StressKind::friction,    StressKind::delay,       StressKind::limit};
+                                 StressKind::friction,    StressKind::delay,       StressKind::limit, StressKind::gain};
 
 /// The knob that applies a stress.
 scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
@@ -32,6 +32,7 @@ scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
     case StressKind::bits: return scenario::Knob::compile("sensor.bits", sc);
     case StressKind::delay: return scenario::Knob::compile("actuator.delay", sc);
     case StressKind::limit: return scenario::Knob::compile("actuator.limit", sc);
+    case StressKind::gain: return scenario::Knob::compile("actuator.gain", sc);
     case StressKind::period: break;
   }
   return scenario::Knob::compile("sampling.period", sc);
@@ -48,6 +49,7 @@ const char* name(StressKind kind) {
     case StressKind::friction: return "friction";
     case StressKind::delay: return "delay";
     case StressKind::limit: return "limit";
+    case StressKind::gain: return "gain";
   }
   return "?";
 }
@@ -102,6 +104,9 @@ std::vector<Stress> stresses_for(const scenario::Scenario& sc, const NominalRun&
     s.push_back({K::delay, up, d0, d0 + opt.max_factor * sc.period, false, sc.sensor.present, true});
     if (nominal.metrics.max_command > 0)
       s.push_back({K::limit, down, 1.0, 1.0 / opt.max_factor, false, sc.sensor.present, false, nominal.metrics.max_command});
+    // The plant-input gain on every channel (nominal 1: a scenario's own `actuator.gain` is replaced).
+    s.push_back({K::gain, down, 1.0, 1.0 / opt.max_factor, false, sc.sensor.present});
+    s.push_back({K::gain, up, 1.0, opt.max_factor, false, sc.sensor.present});
   }
   return s;
 }

@@ -17,6 +17,9 @@
 ///   limit        down      : an actuator limit on every channel (sampled data), as a fraction f
 ///                            of the nominal run's max |command| (L = f max_k ||c_k||_inf, replacing
 ///                            the scenario's own), from 1 down to 1 / max_factor
+///   gain    down / up      : the actuator's `gain` on every channel (sampled data): the command
+///                            the plant receives times a factor, 1 / max_factor .. max_factor, the
+///                            simulation's side of `ofc loop`'s gain margins
 /// The bound: every seed's run ends `ok` and its rms_pos and rms_att are at most rms_factor
 /// times the nominal run's (the scenario itself, its own seed). Each limit is found by
 /// bisection on a log scale between the nominal value and the stress's far end (a factor
@@ -37,7 +40,7 @@
 namespace ofc::campaign {
 
 /// What a stress varies (the list above, in its order).
-enum class StressKind { model_scale, noise_power, bits, period, friction, delay, limit };
+enum class StressKind { model_scale, noise_power, bits, period, friction, delay, limit, gain };
 /// Which way from the nominal value the search goes.
 enum class Direction { up, down };
 

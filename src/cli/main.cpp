@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   ofc::cli::add_region(app, region);
   ofc::cli::MarginsOptions margins;
   ofc::cli::add_margins(app, margins);
+  ofc::cli::LoopOptions loop;
+  ofc::cli::add_loop(app, loop);
   ofc::cli::ExportOptions export_options;
   ofc::cli::add_export(app, export_options);
   ofc::cli::CertifyOptions certify;
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("tune")) return ofc::cli::run_tune(tune);
     if (app.got_subcommand("region")) return ofc::cli::run_region(region);
     if (app.got_subcommand("margins")) return ofc::cli::run_margins(margins);
+    if (app.got_subcommand("loop")) return ofc::cli::run_loop(loop);
     if (app.got_subcommand("export")) return ofc::cli::run_export(export_options);
     if (app.got_subcommand("certify")) return ofc::cli::run_certify(certify);
     if (app.got_subcommand("design")) return ofc::cli::run_design(design);

@@ -33,7 +33,7 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
   sub->add_option("--seeds", opt.seeds, "Sensor seeds for the noise-dependent stresses: the scenario's seed and the next ones (default 3)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--resolution", opt.resolution, "Relative resolution of each limit (default 0.05)")->check(CLI::PositiveNumber);
-  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
+  sub->add_option("--max-factor", opt.max_factor, "Far end of the model/friction scale and gain stresses (1/F .. F), of T (x F), of the delay (+ F T) and of the limit (1/F) (default 64)")
       ->check(CLI::Range(1.0 + 1e-9, 1e6));
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);

@@ -103,7 +103,7 @@ const Rule kRules[] = {
 std::vector<std::string> choices(const std::string& wildcard) {
   if (wildcard == "gain") return {"Kp", "Kv", "Lambda_d", "Lp", "Lv", "Lambda_e"};
   if (wildcard == "block") return {"position", "attitude"};
-  if (wildcard == "limit") return {"limit", "rate_limit"};
+  if (wildcard == "limit") return {"limit", "rate_limit", "gain"};
   if (wildcard == "simulation")
     return {"t_final", "rtol", "atol", "log_period", "min_singular_value", "max_step", "max_seconds", "max_steps",
             "log_every", "order", "integrator", "method"};

@@ -84,16 +84,17 @@ Setter actuator_delay(const Match& m) {
   };
 }
 
-/// `actuator.limit`, `actuator.rate_limit`: a number for every channel, an array, or `[i]` one
-/// of the plant's actuator channels (u for free bodies, one torque per joint for an arm).
+/// `actuator.limit`, `actuator.rate_limit`, `actuator.gain`: a number for every channel, an array,
+/// or `[i]` one of the plant's actuator channels (u for free bodies, one torque per joint for an arm).
 Setter actuator_limits(const Match& m) {
-  const bool limit = m.words[0] == "limit";
+  const std::string word = m.words[0];
   const long i = index_of(m);
   const int channels = m.sizes.commands;
   check_index(m, i, channels, std::to_string(channels) + " actuator channels");
-  return [limit, i, channels, path = m.path](Scenario& s, const KnobValue& v) {
+  return [word, i, channels, path = m.path](Scenario& s, const KnobValue& v) {
     const Reader r(s, path, v);
-    std::vector<double>& field = limit ? s.actuator.limit : s.actuator.rate_limit;
+    std::vector<double>& field = word == "limit" ? s.actuator.limit : word == "gain" ? s.actuator.gain : s.actuator.rate_limit;
+    if (word == "gain" && i >= 0 && field.empty()) field.assign(1, 1.0);  // the channels not set keep 1
     if (i >= 0) set_element(field, i, channels, r.positive(), r);
     else field = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or an array of them, one per channel");
     s.actuator.given = true;
