@@ -146,11 +146,11 @@ TEST_F(RegionCli, MarginsWritesTheTableCurvesAndJsonTheSameForAnyJobs) {
   const std::string table = test::read_text(path("m1.csv"));
   EXPECT_EQ(table.rfind("stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n", 0), 0u);
   for (const char* row : {"model_scale,down,", "model_scale,up,", "noise_power,up,", "bits,down,12,", "period,up,0.005,", "delay,up,0,",
-                          "limit,down,1,"})
+                          "limit,down,1,", "gain,down,1,", "gain,up,1,"})
     EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
   EXPECT_EQ(test::read_text(path("m1_curves.csv")).rfind("stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n", 0), 0u);
   const json j = read_json("m1.json");
-  EXPECT_EQ(j["table"].size(), 7u);
+  EXPECT_EQ(j["table"].size(), 9u);  // the seven stresses above and the actuator gain down and up
   EXPECT_TRUE(j["spectral_radius_period_limit"].is_object());
   // The delay limit's value is checked against the hand-built delayed map in margins_test; here
   // that it is written: between T and 2 T for the paper's gains (1.64 T, docs/studies/actuators.md).

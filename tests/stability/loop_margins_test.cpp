@@ -32,24 +32,24 @@ ChannelMargins siso_margins(const DiscreteLoop& loop, int points, double skew = 
 
 // ---- the double integrator x'' = u with u = -(kp x + kd v) held over each sample -------------------
 
-constexpr double kT = 0.1, kKp = 1.0, kKd = 1.5;
+constexpr double kT_di = 0.1, kKp = 1.0, kKd = 1.5;
 
 DiscreteLoop double_integrator_loop() {
   DiscreteLoop L;
   L.A.resize(2, 2);
-  L.A << 1, kT, 0, 1;
+  L.A << 1, kT_di, 0, 1;
   L.B.resize(2, 1);
-  L.B << kT * kT / 2, kT;
+  L.B << kT_di * kT_di / 2, kT_di;
   L.C.resize(1, 2);
   L.C << kKp, kKd;
   L.D = Eigen::MatrixXd::Zero(1, 1);
-  L.T = kT;
+  L.T = kT_di;
   return L;
 }
 
 /// L(z) = (a z + b) / (z - 1)^2 with a = kp T^2/2 + kd T, b = kp T^2/2 - kd T (by hand from the ZOH model).
 std::complex<double> di_response(double theta) {
-  const double a = kKp * kT * kT / 2 + kKd * kT, b = kKp * kT * kT / 2 - kKd * kT;
+  const double a = kKp * kT_di * kT_di / 2 + kKd * kT_di, b = kKp * kT_di * kT_di / 2 - kKd * kT_di;
   const std::complex<double> z = std::polar(1.0, theta);
   return (a * z + b) / ((z - 1.0) * (z - 1.0));
 }
@@ -58,16 +58,16 @@ TEST(LoopMargins, DoubleIntegratorPdUnderZohMatchesTheClosedForms) {
   const ChannelMargins m = siso_margins(double_integrator_loop(), 2000);
   // Jury on z^2 + (k a - 2) z + (1 + k b): stable iff k < 2 / (kd T) (the root at z = -1), for every k > 0 below.
   ASSERT_TRUE(m.gain_high.value);
-  EXPECT_NEAR(*m.gain_high.value, 2.0 / (kKd * kT), 1e-9);
-  EXPECT_NEAR(m.gain_high.frequency, kPi / kT, 1e-9);
+  EXPECT_NEAR(*m.gain_high.value, 2.0 / (kKd * kT_di), 1e-9);
+  EXPECT_NEAR(m.gain_high.frequency, kPi / kT_di, 1e-9);
   EXPECT_FALSE(m.gain_low.value);
   EXPECT_FALSE(m.gain_low.reason.empty());
   // |a z + b|^2 = |z - 1|^4 on z = e^{j theta}: 4 c^2 - (8 + 2ab) c + 4 - a^2 - b^2 = 0, c = cos theta.
-  const double a = kKp * kT * kT / 2 + kKd * kT, b = kKp * kT * kT / 2 - kKd * kT;
+  const double a = kKp * kT_di * kT_di / 2 + kKd * kT_di, b = kKp * kT_di * kT_di / 2 - kKd * kT_di;
   const double qa = 4, qb = -(8 + 2 * a * b), qc = 4 - a * a - b * b;
   double c = (-qb - std::sqrt(qb * qb - 4 * qa * qc)) / (2 * qa);
   if (!(c >= -1 && c <= 1)) c = (-qb + std::sqrt(qb * qb - 4 * qa * qc)) / (2 * qa);
-  const double theta = std::acos(c), wc = theta / kT;
+  const double theta = std::acos(c), wc = theta / kT_di;
   // 180 deg + arg L = arg(a z + b) - theta (arg(z - 1) = (theta + pi)/2).
   const double pm = std::atan2(a * std::sin(theta), a * std::cos(theta) + b) - theta;
   ASSERT_EQ(m.gain_crossings.size(), 1u);
@@ -85,8 +85,8 @@ TEST(LoopMargins, DoubleIntegratorPdUnderZohMatchesTheClosedForms) {
 /// The double integrator with the command delayed by d = mT + r, by hand (x'' = c held in pieces):
 /// state [x, v, in flight oldest first]; over [0, r) the oldest, over [r, T) the next (or this sample's).
 double di_delayed_radius(double d) {
-  const long m = static_cast<long>(std::floor(d / kT));
-  const double r = d - m * kT, s = kT - r;
+  const long m = static_cast<long>(std::floor(d / kT_di));
+  const double r = d - m * kT_di, s = kT_di - r;
   const int nb = static_cast<int>(r > 0 ? m + 1 : m), n = 2 + nb;
   Eigen::MatrixXd seq = Eigen::MatrixXd::Zero(nb + 1, n);
   for (int i = 0; i < nb; ++i) seq(i, 2 + i) = 1;
@@ -94,7 +94,7 @@ double di_delayed_radius(double d) {
   const Eigen::RowVectorXd a_old = r > 0 ? Eigen::RowVectorXd(seq.row(0)) : Eigen::RowVectorXd::Zero(n);
   const Eigen::RowVectorXd a_new = seq.row(r > 0 ? 1 : 0);
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
-  P(0, 0) = 1, P(0, 1) = kT, P(1, 1) = 1;
+  P(0, 0) = 1, P(0, 1) = kT_di, P(1, 1) = 1;
   P.row(0) += (r * r / 2 + r * s) * a_old + s * s / 2 * a_new;
   P.row(1) += r * a_old + s * a_new;
   for (int i = 0; i < nb; ++i) P.row(2 + i) = seq.row(i + 1);
@@ -110,12 +110,12 @@ TEST(LoopMargins, DoubleIntegratorExactDelayMarginIsWhereTheHandModelsRadiusReac
   const DiscreteLoop L = double_integrator_loop();
   in.A = L.A, in.B = L.B, in.C = -L.C;
   in.plant_dim = in.loop_dim = 2;
-  in.period = kT;
+  in.period = kT_di;
   const ExactDelayMargin e = exact_delay_margin(in);
   ASSERT_TRUE(e.extra);
   EXPECT_NEAR(e.radius_nominal, di_delayed_radius(0.0), 1e-12);
   // The crossing lies inside a sample (r > 0), where the two pieces of the held command matter.
-  EXPECT_GT(std::fmod(*e.extra, kT), 1e-3 * kT);
+  EXPECT_GT(std::fmod(*e.extra, kT_di), 1e-3 * kT_di);
   EXPECT_LT(di_delayed_radius(*e.extra * (1 - 1e-6)), 1.0);
   EXPECT_GT(di_delayed_radius(*e.extra * (1 + 1e-6)), 1.0);
   // Beside the classical estimate: of the same order, not equal (the sampled loop is not L e^{-jw tau}).
