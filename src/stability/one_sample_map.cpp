@@ -15,7 +15,7 @@ namespace {
 /// The quaternion blocks of w: the plant's attitudes, then the observer's Q_e (output feedback).
 std::vector<int> quaternion_offsets(const scenario::Setup& setup) {
   std::vector<int> q = setup.plant->quaternion_blocks();
-  if (dynamic_cast<const controllers::OutputFeedback*>(setup.controller.get()))
+  if (setup.controller->has_observer())  // the output-feedback law: its Q_e blocks too
     for (int i = 0; i < setup.plant->layout().l; ++i)
       q.push_back(setup.plant->state_size() + setup.plant->layout().p() + setup.plant->layout().n + 4 * i);
   return q;
@@ -37,7 +37,7 @@ OneSampleMap::OneSampleMap(scenario::Setup& setup, double rtol, double atol)
   delay_ = setup.options.actuator ? setup.options.actuator->delay : 0.0;
   inflight_ = simulation::commands_in_flight(T_, delay_);
   controller_ = setup.controller.get();
-  if (dynamic_cast<controllers::OutputFeedback*>(controller_)) {
+  if (controller_->has_observer()) {  // output feedback: a copy whose observer the map can set exactly
     exact_observer_ = std::make_unique<controllers::OutputFeedback>(*setup.model, *setup.motion, setup.gains);
     controller_ = exact_observer_.get();
     of_ = exact_observer_.get();
