@@ -30,6 +30,7 @@ packages=(
   qemu-user              # qemu-arm runs that ARM build on the host (scripts/export_pil.sh)
   valgrind               # callgrind instruction counts (scripts/perf_old_new.sh, docs/studies/performance_limits.md)
   linux-perf             # perf stat: the start-up's task-clock and page faults (scripts/startup_cost.sh)
+  clang-format-14        # scripts/check_format.sh against .clang-format (docs/build_and_ci.md)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
 )
 missing=()
