@@ -110,8 +110,11 @@ ChannelMargins channel_margins(const ScalarResponse& L, const std::vector<double
   }
   if (std::abs(g.back()) == 1.0) m.gain_crossings.push_back(w.back());
   if (m.gain_crossings.empty()) {
-    const char* side = std::abs(g.front()) > 1.0 ? "|L| > 1" : "|L| < 1";
-    m.phase.reason = m.delay.reason = std::string("no gain crossing (") + side + " over the whole band (0, pi/T])";
+    // Two whole literals, not a concatenation: gcc 12's -Warray-bounds false positive on
+    // std::string operator+ (the same as the test targets turn off) fails the -Werror build.
+    m.phase.reason = std::abs(g.front()) > 1.0 ? "no gain crossing (|L| > 1 over the whole band (0, pi/T])"
+                                               : "no gain crossing (|L| < 1 over the whole band (0, pi/T])";
+    m.delay.reason = m.phase.reason;
   }
   for (double wc : m.gain_crossings) {
     const double arg = std::arg(L(wc));  // (-pi, pi]
