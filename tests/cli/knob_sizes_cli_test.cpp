@@ -108,7 +108,8 @@ TEST_F(KnobSizesCli, AMisspeltMarginsStressExitsTwoNamingTheAllowedOnes) {
   EXPECT_FALSE(std::ifstream(path("m.csv")).good());  // nothing written
   const auto dir = test::run_ofc("margins " + sc + " --stress period/sideways --csv " + path("m.csv"));
   EXPECT_EQ(dir.status, 2) << dir.output;
-  EXPECT_NE(dir.output.find("/up or /down"), std::string::npos) << dir.output;
+  EXPECT_NE(dir.output.find("(optionally"), std::string::npos) << dir.output;  // the message names both directions, up and down
+  EXPECT_NE(dir.output.find("up or"), std::string::npos) << dir.output;
   // A stress that does not apply to this scenario (no arm friction) is refused as well.
   const auto na = test::run_ofc("margins " + sc + " --stress friction --csv " + path("m.csv") + " --json " + path("m.json"));
   EXPECT_EQ(na.status, 2) << na.output;

@@ -40,7 +40,7 @@ using nlohmann::json;
 
 TEST(NoisePredictionOracle, TwoChannelLoopMatchesItsClosedForm) {
   // x_k+1 = diag(a) x_k + diag(b) m_k, c_k = C x_k + D m_k, cov(m) = diag(S): the states are
-  // independent AR(1) processes, P = diag(b_i^2 S_i / (1 - a_i^2)), and by SPEC 11's formula
+  // independent AR(1) processes, P = diag(b_i^2 S_i / (1 - a_i^2)), and by the prediction's formula of docs/model.md (section 4)
   //   chatter^2 = sum_i C_i^2 (a_i - 1)^2 P_ii + (C_i b_i - D_i)^2 S_i + D_i^2 S_i,
   //   rms_att^2 = |e_att0|^2 + sum_i P_ii (E_att = I), rms_command^2 = sum_i C_i^2 P_ii + D_i^2 S_i.
   // a_2 = 0.999 is slow like the loops' Lambda_d modes. The doubling stops at 1e-15 relative:
@@ -139,7 +139,7 @@ struct KroneckerStein {
   }
 };
 
-/// The prediction's numbers by SPEC 11's formulas from the sensitivities, S and P.
+/// The prediction's numbers by the formulas of docs/model.md (section 4) from the sensitivities, S and P.
 PredictedNoise oracle_prediction(const MeasurementSensitivity& m, const Eigen::VectorXd& S_diag, const Eigen::MatrixXd& P) {
   const Eigen::MatrixXd S = S_diag.asDiagonal();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(P.rows(), P.cols());
