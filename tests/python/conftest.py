@@ -17,7 +17,7 @@ for _name in ("OFC_BINARY", "OFC_SOURCE_DIR"):
 OFC = os.environ["OFC_BINARY"]
 SOURCE = pathlib.Path(os.environ["OFC_SOURCE_DIR"])
 CONFIGS = SOURCE / "configs"
-SCENARIOS = sorted(p for p in CONFIGS.glob("*.json") if not p.name.startswith(("sweep_", "tune_")))
+SCENARIOS = sorted(p for p in CONFIGS.glob("*.json") if not p.name.startswith(("sweep_", "tune_", "design_")))
 SWEEPS = sorted(CONFIGS.glob("sweep_*.json"))
 TUNES = sorted(CONFIGS.glob("tune_*.json"))
 

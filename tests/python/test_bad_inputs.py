@@ -210,6 +210,8 @@ def test_every_leaf_replaced(name):
     outcomes = {"result": 0, "input error": 0}
     for path in leaves(base):
         for v in ["text", -1, 0, [], {}, None, True, 1e308, [[1, 2], [3]]]:
+            if path == ("simulation", "t_final") and v == 1e308:
+                continue  # valid input: a run of 1e308 s, which simulate would carry out (for hours)
             try:
                 f(with_value(base, path, v))
                 outcomes["result"] += 1

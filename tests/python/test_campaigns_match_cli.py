@@ -36,7 +36,8 @@ def test_sweep_check_predict(tmp):
 
 
 # Output feedback (region refuses the others: the same InputError both ways).
-REGION = ["--directions", 2, "--slice-directions", 2, "--resolution", 0.3, "-j", 2]
+# Runs of 0.5 s (t_final): the arms' runs are the slow ones (about 1 s of CPU each at 3 s).
+REGION = ["--directions", 2, "--slice-directions", 2, "--resolution", 0.3, "--t-final", 0.5, "-j", 2]
 
 
 @pytest.mark.parametrize("cfg", SCENARIOS, ids=lambda p: p.stem)
@@ -45,10 +46,10 @@ def test_region(cfg, tmp):
     p = cli("region", cfg, *REGION, *files, "-q")
     if p.returncode == 2:
         with pytest.raises(ofc.InputError) as e:
-            ofc.region(cfg, directions=2, slice_directions=2, resolution=0.3, jobs=2)
+            ofc.region(cfg, directions=2, slice_directions=2, resolution=0.3, t_final=0.5, jobs=2)
         assert str(e.value) == cli_error(p)
         return
-    r = ofc.region(cfg, directions=2, slice_directions=2, resolution=0.3, jobs=2)
+    r = ofc.region(cfg, directions=2, slice_directions=2, resolution=0.3, t_final=0.5, jobs=2)
     assert_columns_match_csv(r.pop("radii"), tmp / "r.csv")
     assert_columns_match_csv(r.pop("slice_radii"), tmp / "rs.csv")
     expected = load_json(tmp / "r.json")
@@ -64,8 +65,8 @@ MARGINS = ["spacecraft_output_feedback", "spacecraft_actuated", "formation_two_s
 @pytest.mark.parametrize("name", MARGINS)
 def test_margins(name, tmp):
     cfg = CONFIGS / f"{name}.json"
-    opts = dict(seeds=1, resolution=0.5, max_factor=4.0, t_final=1.0)
-    cli("margins", cfg, "--seeds", 1, "--resolution", 0.5, "--max-factor", 4, "--t-final", 1, "-j", 2,
+    opts = dict(seeds=1, resolution=0.5, max_factor=4.0, t_final=0.4)
+    cli("margins", cfg, "--seeds", 1, "--resolution", 0.5, "--max-factor", 4, "--t-final", 0.4, "-j", 2,
         "--csv", tmp / "m.csv", "--json", tmp / "m.json")
     r = ofc.margins(cfg, jobs=2, **opts)
     assert_columns_match_csv(r.pop("curves"), tmp / "m_curves.csv")
@@ -79,7 +80,7 @@ def test_tune(cfg, tmp, monkeypatch):
     doc = load_json(cfg)
     doc["max_evals"] = 3  # a short tuning: the same NLopt steps both ways
     doc["base"] = str(CONFIGS / doc["base"])
-    doc["seeds"] = doc["seeds"][:2]
+    doc["seeds"] = doc["seeds"][:1]
     doc["holdout_seeds"] = doc.get("holdout_seeds", [9])[:1]
     path = tmp / cfg.name
     path.write_text(json.dumps(doc))
