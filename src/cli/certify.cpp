@@ -97,8 +97,9 @@ int run_certify(const CertifyOptions& opt) {
   } catch (const std::domain_error& e) {
     std::cout << "ofc certify: " << sc.name << ": " << e.what() << "\n";
     return 1;
+  } catch (const InputError&) {
+    throw;  // bad input: main prints it with its key path and exits 2
   } catch (const std::runtime_error& e) {
-    if (dynamic_cast<const InputError*>(&e)) throw;
     std::cerr << "ofc: error: " << sc.file << ": " << e.what() << "\n";
     return 2;
   }

@@ -59,22 +59,21 @@ class ExportC : public test::CliTest {
 // the measurements the run's controller received, within 1e-12 relative + 1e-12 absolute (the
 // export's promise) for every system type: free bodies, the Comau proxy arm from its DH file and
 // from its URDF and the UR5e (URDF) in operational space, the 7-joint Panda in joint space. The C
-// repeats the C++ operations in order, Eigen's SSE2 reductions and its PartialPivLU solve
-// included (docs/reference/export.md); what is left is the LDLT of M, which ofc pivots and the C
-// does not (a few ulp of |u|, ~1e-15 relative), and the libm of the host, the same for both.
-// 1e-12 leaves three orders of magnitude and still catches any wrong term: a gain's or a link
-// inertia's contribution to u is >= 1e-6 here. The Comau proxy (DH and URDF) is held to 1e-12
-// relative + 1e-10 N m absolute: its commands agree to 1e-14 relative for the first 0.7 s, then
-// the observer state carries those last-bit differences and its loop (K_p 3e4, 22 s of
-// stick-slip) amplifies them to 1.5e-11 N m (URDF; 1.7e-11 from the DH file), measured; 1e-10 still catches a wrong term (a link
-// inertia's contribution is >= 1e-4 N m). Break tried: one link inertia of the generated C
+// repeats the C++ operations in Eigen's order (its SSE2 reductions, the x0 + (x1 + x2) of row 2 of
+// a fixed 3 x 3 product and of a trace, its PartialPivLU and LDLT solves: docs/reference/export.md),
+// so the arms replay bit for bit with gcc 12 and clang-14 (measured max |du| = 0) and the free
+// bodies' filtered baselines within 5.3e-15 N m. The tolerance cannot be looser than that: the
+// Comau proxy's observer (K_p 3e4, 22 s of stick-slip) amplifies a last-bit difference of its
+// state to ~1e-11 N m within 3 s (measured while the C summed the trace and row 2 left to right:
+// 1.4e-11 N m, failing 1e-12). 1e-12 still catches any wrong term: a gain's or a link inertia's
+// contribution to u is >= 1e-6 here. Breaks tried: the trace of R_ee summed (m0 + m4) + m8 in
+// arm_operational.c.in fails the three Comau cases (both controllers, DH and URDF); one link inertia of the generated C
 // perturbed by 1e-6 relative (LINK_I[2][0] of the UR5e) fails the replay (ExportC.
 // PerturbedLinkInertiaIsCaught below does it on every run).
 struct ReplayCase {
   const char* config;
   const char* rows;   // the replay's row count: K + 1 samples
   const char* model;  // "" or a system.model to put in place of the config's (a URDF of the same arm)
-  const char* abs_tol = "1e-12";
 };
 
 class ExportReplay : public ExportC, public ::testing::WithParamInterface<ReplayCase> {};
@@ -89,7 +88,7 @@ TEST_P(ExportReplay, ReproducesEveryCommandOfTheTrace) {
   trace(sc, "run");
   export_to(sc, "gen");
   const std::string exe = build_replay(OFC_C_COMPILER, "gen");
-  const std::string tol = std::string(" 1e-12 ") + GetParam().abs_tol;
+  const std::string tol = " 1e-12 1e-12";
   const auto r = test::shell(exe + " " + path("run.trace.csv") + tol);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find(std::string("rows ") + GetParam().rows + " "), std::string::npos) << r.output;
@@ -105,9 +104,9 @@ INSTANTIATE_TEST_SUITE_P(CaseStudies, ExportReplay,
                                            ReplayCase{"formation_two_spacecraft.json", "601", ""},
                                            ReplayCase{"formation_two_spacecraft_passivity_filter.json", "601", ""},
                                            ReplayCase{"spacecraft_actuated.json", "601", ""},  // commands before the actuator
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", "", "1e-10"},
-                                           ReplayCase{"manipulator_passivity_difference.json", "22001", "", "1e-10"},
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf", "1e-10"},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", ""},
+                                           ReplayCase{"manipulator_passivity_difference.json", "22001", ""},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf"},
                                            ReplayCase{"ur5e_operational_output_feedback.json", "5001", ""},
                                            ReplayCase{"panda_joint_output_feedback.json", "6001", ""},
                                            ReplayCase{"panda_joint_passivity_difference.json", "6001", ""}),
