@@ -251,6 +251,36 @@ if(OFC_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# The libFuzzer harnesses replayed on their seeds in every test run (fuzz/replay_main.cpp): each
+# harness built with the project's compiler and a plain main, one ctest per harness over the seed
+# files scripts/fuzz.sh starts from, so that a harness cannot silently stop compiling.
+if(OFC_BUILD_TESTS AND NOT OFC_FUZZ)
+  file(GLOB OFC_FUZZ_REPLAY_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
+  file(GLOB OFC_SEEDS_SCENARIO CONFIGURE_DEPENDS configs/*.json tests/io/bad_inputs/scenario/*)
+  list(FILTER OFC_SEEDS_SCENARIO EXCLUDE REGEX "/(sweep|tune|design)_[^/]*$")
+  file(GLOB OFC_SEEDS_ROBOT CONFIGURE_DEPENDS configs/robots/*.json tests/io/bad_inputs/robot/*)
+  file(GLOB OFC_SEEDS_SWEEP CONFIGURE_DEPENDS configs/sweep_*.json tests/io/bad_inputs/sweep/*)
+  file(GLOB OFC_SEEDS_TUNE CONFIGURE_DEPENDS configs/tune_*.json tests/io/bad_inputs/tune/*)
+  file(GLOB OFC_SEEDS_URDF CONFIGURE_DEPENDS configs/robots/*.urdf tests/data/urdf/*.urdf)
+  file(GLOB OFC_SEEDS_DESIGN CONFIGURE_DEPENDS configs/design_*.json)
+  file(GLOB OFC_SEEDS_TRACE CONFIGURE_DEPENDS fuzz/seeds/trace_fuzz/*)
+  foreach(src ${OFC_FUZZ_REPLAY_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    string(REPLACE "_fuzz" "" kind ${name})
+    string(TOUPPER ${kind} kind)
+    add_executable(${name}_replay ${src} fuzz/replay_main.cpp)
+    set_target_properties(${name}_replay PROPERTIES UNITY_BUILD OFF)
+    target_include_directories(${name}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name}_replay PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_link_libraries(${name}_replay PRIVATE ofc_core)
+    if(NOT OFC_SEEDS_${kind})
+      message(FATAL_ERROR "fuzz/${name}.cpp: no seed list OFC_SEEDS_${kind} in CMakeLists.txt")
+    endif()
+    add_test(NAME FuzzReplay.${name} COMMAND ${name}_replay ${OFC_SEEDS_${kind}})
+    set_tests_properties(FuzzReplay.${name} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
+
 # libFuzzer harnesses (fuzz/*_fuzz.cpp, one per loader; scripts/fuzz.sh): clang only. The library
 # gets coverage and sanitizer instrumentation, each harness links libFuzzer's main.
 if(OFC_FUZZ)

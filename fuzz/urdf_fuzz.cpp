@@ -13,7 +13,7 @@
 #include "fuzz/fuzz_support.hpp"
 #include "io/input_error.hpp"
 #include "io/urdf_file.hpp"
-#include "systems/chain_dynamics.hpp"
+#include "systems/forward_dynamics.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   ofc::fuzz::initialise();
@@ -33,9 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const ofc::io::UrdfRobot robot = ofc::io::load_urdf(path);
     const ofc::systems::RobotChain& c = robot.chain;
     if (c.n() < 1 || c.n() > ofc::systems::kMaxJoints) std::abort();  // the reader promises a usable chain
-    const ofc::systems::ChainDynamics dyn(c);
     const ofc::systems::JointVec zero = ofc::systems::JointVec::Zero(c.n());
-    const ofc::systems::JointVec qdd = dyn.forward_dynamics(c.q_rest, zero, zero);
+    const ofc::systems::JointVec qdd = ofc::systems::forward_dynamics(c, c.q_rest, zero, zero);
     if (!qdd.allFinite()) std::abort();  // a singular mass matrix or a non-finite value passed the reader
   } catch (const ofc::io::InputError&) {
   }

@@ -6,14 +6,15 @@
 # Corpora grow in fuzz/corpus/<harness>/ (git-ignored) from seeds: configs/, configs/robots/
 # (the URDFs, alone and with their side files after a NUL byte, for urdf_fuzz), tests/data/urdf/
 # and tests/io/bad_inputs/.
-# Logs: fuzz/logs/<harness>.log; crash artefacts: fuzz/artifacts/. Exit 1 when any harness found one.
+# Logs: fuzz/logs/<harness>.log; crash artefacts: fuzz/artifacts/. Leaks inside Debian's urdfdom
+# are suppressed (fuzz/lsan.supp); any other leak is a finding. Exit 1 when any harness found one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 seconds=${1:-60}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzz robot_fuzz sweep_fuzz tune_fuzz urdf_fuzz)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(scenario_fuzz robot_fuzz sweep_fuzz tune_fuzz urdf_fuzz design_fuzz trace_fuzz)
 parallel_runs=${PARALLEL:-2}
 
 if [ -z "${NO_BUILD:-}" ]; then  # NO_BUILD=1: run the harnesses already in build-fuzz
@@ -38,6 +39,10 @@ seed robot_fuzz configs/robots/*.json tests/io/bad_inputs/robot/*
 seed sweep_fuzz configs/sweep_*.json tests/io/bad_inputs/sweep/*
 seed tune_fuzz configs/tune_*.json tests/io/bad_inputs/tune/*
 seed urdf_fuzz configs/robots/*.urdf tests/data/urdf/*.urdf
+seed design_fuzz configs/design_*.json
+# trace_fuzz's input: one byte that picks the loop (low 4 bits: channels - 1; bits 4-5: the
+# period, 0 = 10 ms, 1 = 1 ms, 2 = 0.25 s), then the CSV that `certify --adversarial` writes.
+seed trace_fuzz fuzz/seeds/trace_fuzz/*
 for u in configs/robots/*.urdf; do  # a URDF, a NUL byte, its side file: urdf_fuzz's two-file input
   side=${u%.urdf}.robot.json
   if [ -f "$side" ]; then { cat "$u"; printf '\0'; cat "$side"; } > "build-fuzz/seeds/urdf_fuzz/$(basename "$u").with_side"; fi
@@ -47,7 +52,8 @@ mkdir -p fuzz/logs fuzz/artifacts
 run_one() {
   local h=$1
   mkdir -p "fuzz/corpus/$h"
-  nice -n 19 "build-fuzz/$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+  LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
+    nice -n 19 "build-fuzz/$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
     -dict=fuzz/ofc.dict -artifact_prefix="fuzz/artifacts/$h-" -print_final_stats=1 \
     "fuzz/corpus/$h" "build-fuzz/seeds/$h" > "fuzz/logs/$h.log" 2>&1 || true
 }
