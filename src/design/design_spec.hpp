@@ -29,15 +29,19 @@ enum class RequirementKind { tracking, torque_limit, delay, delay_margin, disk_m
 /// The kind's name in design files and tables.
 const char* name(RequirementKind kind);
 
+/// The error coordinates a `certificate` requirement bounds (stability::CoordinateBound::Block).
+enum class CertificateBlock { position, attitude, estimate };
+
 struct Requirement {
   RequirementKind kind = RequirementKind::tracking;
   std::string key;              ///< `requirements[i]`, for messages
   // tracking
   std::string metric;           ///< a metric of docs/reference/outputs.md
   std::optional<double> after;  ///< [s] the metric over t >= after (rms_/max_ metrics only)
-  double max = 0.0;             ///< tracking, chatter: the bound on the worst run
+  double max = 0.0;             ///< tracking, chatter: the bound on the worst run; certificate: on the l1 bound
   // torque_limit
   std::vector<double> limit;    ///< 1 or one per command channel, > 0
+  std::string limit_from_model; ///< "model": the URDF the limits were read from (else empty)
   double saturated_max = 1.0;   ///< bound on `saturated` of every run
   // delay
   double delay = 0.0;           ///< [s] the actuator delay of every run
@@ -45,10 +49,15 @@ struct Requirement {
   double min = 0.0;
   // model_error: the controller model's inertias and masses times each factor (and 1)
   double scale_low = 1.0, scale_high = 1.0;
-  // certificate
-  std::optional<double> max_ultimate_att, max_ultimate_pos;
-  // disk_margin
+  // disk_margin: `min_alpha` on the all-channel alpha (guaranteed, mu's upper bound) or on the
+  // smallest loop-at-a-time alpha, with the disk's skew sigma (`ofc loop --skew`)
   double min_alpha = 0.0;
+  bool disk_all_channels = true;
+  double skew = 0.0;
+  // certificate: `ofc certify`'s certificate exists (spectral radius < 1 at the noise-free fixed
+  // point) and, with `coordinates`, the largest l1 ultimate bound of that block <= `max`
+  std::optional<CertificateBlock> certificate_block;
+  double noise_sigmas = 4.0;  ///< K of the error box (`ofc certify --noise-sigmas`)
 };
 
 struct DesignBudget {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "campaign/ordered_pool.hpp"
+#include "design/linear_requirements.hpp"
 #include "scenario/assembly.hpp"
 #include "scenario/input_error.hpp"
 #include "simulation/metric_table.hpp"
@@ -149,6 +150,16 @@ Evaluator::Evaluator(const DesignSpec& spec) : spec_(&spec) {
     }
   }
   for (const Requirement& r : spec.requirements) windows_ = windows_ || (r.kind == RequirementKind::tracking && r.after);
+  for (const Requirement& r : spec.requirements) {
+    if (r.kind != RequirementKind::certificate || !r.certificate_block) continue;
+    const systems::Layout L = scenario::build_problem(base).plant->layout();
+    if ((*r.certificate_block == CertificateBlock::attitude && L.l == 0) ||
+        (*r.certificate_block == CertificateBlock::estimate && !base.output_feedback()))
+      throw InputError(spec.file, r.key + ".coordinates",
+                       *r.certificate_block == CertificateBlock::attitude
+                           ? "position or estimate: the base scenario has no attitude coordinates"
+                           : "position or attitude: the base scenario's controller has no observer (no estimate error)");
+  }
 }
 
 scenario::Scenario Evaluator::corner_with(std::size_t k, const std::vector<double>& p) const {
@@ -244,6 +255,22 @@ CandidateResult Evaluator::evaluate(const std::vector<double>& p, const std::vec
     if (delay_method.empty()) delay_method = "linearised sampled loop, exact (spectral radius 1)";
   }
 
+  // disk_margin and certificate: ofc loop's and ofc certify's analyses of every corner, the worst.
+  std::vector<LinearValue> linear(spec.requirements.size());
+  for (std::size_t k = 0; k < spec.requirements.size() && invalid.empty(); ++k) {
+    const Requirement& r = spec.requirements[k];
+    if (r.kind != RequirementKind::disk_margin && r.kind != RequirementKind::certificate) continue;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const scenario::Scenario sc = corner_with(c, p);
+      LinearValue v = r.kind == RequirementKind::disk_margin ? disk_margin_value(r, sc) : certificate_value(r, sc);
+      if (!v.reason.empty()) v.reason = corners_[c].label + ": " + v.reason;
+      const bool worse = !v.value || (c == 0) ||
+                         (linear[k].value && (r.kind == RequirementKind::disk_margin ? *v.value < *linear[k].value : *v.value > *linear[k].value));
+      if (worse) linear[k] = v;
+      if (!linear[k].value) break;  // no number at one corner: none for the requirement
+    }
+  }
+
   // Each requirement's worst value over the runs.
   out.values.resize(spec.requirements.size());
   for (std::size_t k = 0; k < spec.requirements.size(); ++k) {
@@ -290,7 +317,10 @@ CandidateResult Evaluator::evaluate(const std::vector<double>& p, const std::vec
         break;
       case RequirementKind::disk_margin:
       case RequirementKind::certificate:
-        v.method = "not available in this build";  // the reader refuses these kinds until their analyses exist
+        v.value = linear[k].value;
+        v.bound = r.kind == RequirementKind::disk_margin ? r.min_alpha : (r.certificate_block ? r.max : 1.0);
+        v.method = linear_method(r, nc, corners_[0].scenario.actuator.given && !corners_[0].scenario.actuator.limit.empty());
+        if (!linear[k].reason.empty()) v.method += " (" + linear[k].reason + ")";
         break;
     }
     const bool lower = r.kind == RequirementKind::delay_margin || r.kind == RequirementKind::disk_margin;
@@ -305,6 +335,7 @@ CandidateResult Evaluator::evaluate(const std::vector<double>& p, const std::vec
       v.g = v.bound > 0 ? *v.value / v.bound : (*v.value > 0 ? kFailureG : 0.0);
     }
     v.pass = v.value.has_value() && v.g <= 1.0 && out.failed == 0 && (!count || *v.value == 0.0);
+    if (r.kind == RequirementKind::certificate && !r.certificate_block) v.pass = v.pass && v.g < 1.0;  // radius < 1 strictly
   }
   out.worst_g = 0.0;
   for (const RequirementValue& v : out.values) out.worst_g = std::max(out.worst_g, v.g);

@@ -44,7 +44,8 @@ FeasibilityReport check_feasibility(const DesignSpec& spec) {
     const Requirement& r = spec.requirements[k];
     if (r.kind == RequirementKind::torque_limit) limit_req = k;
     if (r.kind == RequirementKind::tracking)
-      report.notes.push_back(r.key + ": the quantisation floor of the bound is not checked before the search (needs `ofc certify`)");
+      report.notes.push_back(r.key + ": no quantisation floor is checked before the search (certify's l1 bound is a worst case, "
+                                     "not a floor: docs/reference/design.md#infeasible)");
   }
   if (!limit_req) return report;
   const Requirement& r = spec.requirements[*limit_req];

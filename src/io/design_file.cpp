@@ -6,6 +6,7 @@
 #include "io/scenario.hpp"
 #include "io/sweep_file.hpp"
 #include "io/tune_file.hpp"
+#include "io/urdf_file.hpp"
 #include "simulation/metric_table.hpp"
 
 namespace ofc::io {
@@ -27,7 +28,8 @@ tuning::TuneParameter design_parameter(const std::string& path, const JsonNode& 
   return tune_parameter(path, JsonNode(as_object, node.file(), node.path()), base);
 }
 
-Requirement requirement(const JsonNode& node, bool has_position) {
+Requirement requirement(const JsonNode& node, const scenario::Scenario& base) {
+  const bool has_position = base.has_position();
   Requirement r;
   r.key = node.path();
   if (!node.is_object()) node.fail("a requirement object {\"kind\": ..., ...}");
@@ -52,7 +54,22 @@ Requirement requirement(const JsonNode& node, bool has_position) {
     r.kind = RequirementKind::torque_limit;
     node.only_keys({"kind", "limit", "saturated_max"});
     const JsonNode L = node["limit"];
-    r.limit = L.is_array() ? L.numbers() : std::vector<double>{L.number()};
+    if (L.is_string()) {
+      // "model": the plant model file's own limits, a URDF's <limit effort> per chain joint (a DH
+      // robot file holds none).
+      if (L.string() != "model") L.fail("a positive number, one per command channel, or \"model\" (the URDF's <limit effort>)");
+      const std::string& model = base.system.model_path;
+      if (!base.manipulator() || !is_urdf_path(model))
+        L.fail(std::string("numbers: \"model\" reads a URDF's <limit effort>, and the base's ") +
+               (base.manipulator() ? "robot file " + model + " is not a URDF (a DH robot file holds no torque limits)"
+                                   : "system is not an arm with a model file"));
+      r.limit = load_urdf(model).effort;
+      r.limit_from_model = model;
+      for (std::size_t i = 0; i < r.limit.size(); ++i)
+        if (!(r.limit[i] > 0)) L.fail("numbers: " + model + " gives joint " + std::to_string(i + 1) + " no positive <limit effort>");
+    } else {
+      r.limit = L.is_array() ? L.numbers() : std::vector<double>{L.number()};
+    }
     if (r.limit.empty()) L.fail("a positive number, or one per command channel");
     for (std::size_t i = 0; i < r.limit.size(); ++i)
       if (!(r.limit[i] > 0)) (L.is_array() ? L[i] : L).fail("a positive limit");
@@ -79,11 +96,30 @@ Requirement requirement(const JsonNode& node, bool has_position) {
     r.kind = RequirementKind::chatter;
     node.only_keys({"kind", "max"});
     r.max = node["max"].positive();
+  } else if (kind == "disk_margin") {
+    r.kind = RequirementKind::disk_margin;
+    node.only_keys({"kind", "min_alpha", "channels", "skew"});
+    r.min_alpha = node["min_alpha"].positive();
+    if (const auto c = node.get("channels")) r.disk_all_channels = c->one_of({"all", "each"}) == "all";
+    if (const auto k = node.get("skew")) {
+      r.skew = k->number();
+      if (!(r.skew >= -1.0 && r.skew <= 1.0)) k->fail("a skew sigma in [-1, 1]");
+    }
   } else {
-    // The linear analyses these kinds need (`ofc loop`'s disk margin, `ofc certify`'s bound) are
-    // not part of this build: refused rather than silently passed.
-    node["kind"].fail(std::string("a kind this build can verify: `") + kind +
-                      "` needs " + (kind == "disk_margin" ? "`ofc loop`" : "`ofc certify`") + ", which this build does not have");
+    r.kind = RequirementKind::certificate;
+    node.only_keys({"kind", "coordinates", "max", "noise_sigmas"});
+    if (node.has("coordinates") != node.has("max"))
+      node[node.has("max") ? "coordinates" : "max"].fail(
+          "both `coordinates` and `max` (a bound on their l1 ultimate bound), or neither (the certificate exists)");
+    if (const auto c = node.get("coordinates")) {
+      const std::string b = c->one_of({"position", "attitude", "estimate"});
+      r.certificate_block = b == "position" ? design::CertificateBlock::position
+                            : b == "attitude" ? design::CertificateBlock::attitude
+                                              : design::CertificateBlock::estimate;
+      if (b == "position" && !has_position) c->fail("attitude or estimate: the base scenario has no position coordinates");
+      r.max = node["max"].positive();
+    }
+    if (const auto k = node.get("noise_sigmas")) r.noise_sigmas = k->positive();
   }
   return r;
 }
@@ -115,7 +151,7 @@ DesignFile load_design(const std::string& path) {
   if (!reqs.is_array() || reqs.size() == 0) reqs.fail("a non-empty array of requirements");
   bool limit = false, delay = false, model = false;
   for (std::size_t i = 0; i < reqs.size(); ++i) {
-    Requirement r = requirement(reqs[i], s.base.has_position());
+    Requirement r = requirement(reqs[i], s.base);
     auto once = [&](bool& seen, const char* what) {
       if (seen) reqs[i]["kind"].fail(std::string("at most one `") + what + "` requirement");
       seen = true;
@@ -123,10 +159,14 @@ DesignFile load_design(const std::string& path) {
     if (r.kind == RequirementKind::torque_limit) once(limit, "torque_limit");
     if (r.kind == RequirementKind::delay) once(delay, "delay");
     if (r.kind == RequirementKind::model_error) once(model, "model_error");
-    if ((r.kind == RequirementKind::torque_limit || r.kind == RequirementKind::delay || r.kind == RequirementKind::delay_margin) &&
+    if ((r.kind == RequirementKind::torque_limit || r.kind == RequirementKind::delay || r.kind == RequirementKind::delay_margin ||
+         r.kind == RequirementKind::disk_margin || r.kind == RequirementKind::certificate) &&
         !(s.base.period > 0))
       reqs[i]["kind"].fail(std::string("a kind for a continuous-time base: `") + design::name(r.kind) +
                            "` needs a sampled-data base scenario (sampling.period > 0)");
+    if (r.kind == RequirementKind::certificate && !s.base.sensor.given)
+      reqs[i]["kind"].fail("a kind for this base: `certificate` bounds the error of the sensor's quantiser and noise, and the base "
+                           "scenario has no `sensor` block");
     s.requirements.push_back(std::move(r));
   }
 

@@ -1,6 +1,7 @@
 #include "io/design_results.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "io/output_file.hpp"
@@ -42,13 +43,24 @@ std::string requirement_text(const design::Requirement& r) {
   switch (r.kind) {
     case RequirementKind::tracking:
       return r.metric + (r.after ? " after " + num(*r.after) + " s" : "") + " <= " + num(r.max);
-    case RequirementKind::torque_limit: return "|command_i| <= " + limits(r.limit) + ", saturated <= " + num(r.saturated_max);
+    case RequirementKind::torque_limit:
+      return "|command_i| <= " + limits(r.limit) +
+             (r.limit_from_model.empty() ? "" : " (<limit effort> of " + std::filesystem::path(r.limit_from_model).filename().string() + ")") +
+             ", saturated <= " + num(r.saturated_max);
     case RequirementKind::delay: return "actuator delay " + num(r.delay) + " s in every run";
     case RequirementKind::delay_margin: return "extra input delay tolerated >= " + num(r.min) + " s";
-    case RequirementKind::disk_margin: return "disk margin alpha >= " + num(r.min_alpha);
+    case RequirementKind::disk_margin:
+      return std::string(r.disk_all_channels ? "disk margin, all channels at once" : "disk margin, each channel") + " alpha >= " +
+             num(r.min_alpha) + (r.skew != 0.0 ? " (skew " + num(r.skew) + ")" : "");
     case RequirementKind::model_error: return "controller model x" + num(r.scale_low) + " .. x" + num(r.scale_high);
     case RequirementKind::chatter: return "chatter <= " + num(r.max);
-    case RequirementKind::certificate: return "certified ultimate bound";
+    case RequirementKind::certificate:
+      if (!r.certificate_block) return "certificate exists (spectral radius < 1)";
+      return std::string("certified l1 ultimate bound of ") +
+             (*r.certificate_block == design::CertificateBlock::position   ? "position"
+              : *r.certificate_block == design::CertificateBlock::attitude ? "attitude"
+                                                                           : "estimate") +
+             " <= " + num(r.max) + (r.noise_sigmas != 4.0 ? " (K = " + num(r.noise_sigmas) + ")" : "");
   }
   return "";
 }

@@ -99,7 +99,8 @@ Lines scan(const std::string& xml, const std::string& file, std::vector<std::str
       if (const tinyxml2::XMLElement* lim = e->FirstChildElement("limit"))
         if ((lim->Attribute("effort") || lim->Attribute("velocity")) && reported.insert("limit").second)
           warnings.push_back(file + ":" + std::to_string(lim->GetLineNum()) +
-                             ": <limit effort velocity> ignored (only lower and upper are used), here and below");
+                             ": <limit velocity> ignored, <limit effort> used only by a design's torque_limit \"model\" "
+                             "(docs/reference/design.md), here and below");
     }
     if (tag == "transmission" || tag == "gazebo" || tag == "ros2_control")
       warnings.push_back(at + ": <" + tag + "> ignored (ofc does not use it)");
@@ -304,6 +305,7 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
       if (!(j.lower < j.upper)) throw InputError(at, "joint '" + jt->name + "' <limit>", "lower < upper");
     }
     j.inertial = LinkInertial{};
+    out.effort.push_back(jt->limits && jt->limits->effort > 0.0 ? jt->limits->effort : 0.0);
     chain.joints.push_back(j);
     ++body;
     pending = Frame{};

@@ -5,7 +5,8 @@
 ///    the only leaf link); revolute and continuous joints move, fixed joints are merged (their
 ///    transforms into the next joint's origin or the tip, their links' inertials into the moving
 ///    link they hang from); prismatic, floating and planar joints on the chain are errors;
-///  - per joint `<origin xyz rpy>`, `<axis>` (normalised), `<limit lower upper>`,
+///  - per joint `<origin xyz rpy>`, `<axis>` (normalised), `<limit lower upper>` (and `effort`, kept
+///    beside the chain for a design's torque limit),
 ///    `<dynamics damping friction>` as viscous and Coulomb friction;
 ///  - per link `<inertial>`: mass, `<origin>` (the COM and the inertial frame's rotation) and the
 ///    inertia about the COM in that frame, rotated into the link frame. A link moved by a chain
@@ -31,6 +32,9 @@ namespace ofc::io {
 struct UrdfRobot {
   systems::RobotChain chain;
   std::vector<std::string> warnings;  ///< ignored tags and links, one sentence each
+  /// Per chain joint, `<limit effort>` [N m] (0: none given). Not part of the model: a design's
+  /// torque_limit "model" reads it (io/design_file.cpp).
+  std::vector<double> effort;
 };
 
 /// True when `path` names a URDF (ends in `.urdf`).

@@ -3,7 +3,10 @@
 // refused with the file, the line and the element.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <regex>
 #include <string>
 
 #include "io/input_error.hpp"
@@ -190,6 +193,29 @@ TEST(UrdfFile, MissingMeshIsFineAndIgnoredTagsAreReported) {
   }
   EXPECT_TRUE(transmission);
   EXPECT_TRUE(limit);
+}
+
+// <limit effort> per chain joint, for a design's torque_limit "model": the Panda's file read here
+// by a regular expression over its text (each revolute joint's effort, in file order: the chain's
+// order in this file), and a hand-written chain where a joint without `effort` reads 0 and a fixed
+// joint adds no entry. Broken on purpose (0 pushed for every joint instead of the effort): both
+// checks failed.
+TEST(UrdfFile, EffortLimitsArePerChainJoint) {
+  const std::string path = test::source_file("configs/robots/panda.urdf");
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex joint(R"re(<joint[^>]*type="revolute"[\s\S]*?effort="([0-9.eE+-]+)")re");
+  std::vector<double> expected;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), joint); it != std::sregex_iterator(); ++it)
+    expected.push_back(std::stod((*it)[1].str()));
+  ASSERT_EQ(expected.size(), 7u);
+  EXPECT_EQ(io::load_urdf(path).effort, expected);
+  const std::string xml = std::string(kHead) + kLink1 +
+      R"(<joint name="f" type="fixed"><parent link="l1"/><child link="l2"/></joint>
+<link name="l2"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+<joint name="j2" type="continuous"><parent link="l2"/><child link="l3"/><axis xyz="0 1 0"/></joint>
+<link name="l3"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>)";
+  EXPECT_EQ(io::parse_urdf(xml, "e.urdf").effort, (std::vector<double>{1.0, 0.0}));
 }
 
 }  // namespace
