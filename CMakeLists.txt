@@ -91,6 +91,8 @@ file(GLOB OFC_LIB_SOURCES CONFIGURE_DEPENDS
 # The exported controller's C (src/export/templates/*.c.in, *.h.in), embedded as string literals
 # into one generated translation unit at build time (cmake/embed_templates.cmake).
 file(GLOB OFC_EXPORT_TEMPLATES CONFIGURE_DEPENDS src/export/templates/*.in)
+# ... and the export tests' replay harness, which `ofc design` compiles for its SIL replay (src/design/sil_replay.hpp).
+list(APPEND OFC_EXPORT_TEMPLATES ${CMAKE_CURRENT_SOURCE_DIR}/tests/export/replay.c)
 set(OFC_EXPORT_TEMPLATES_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/export_templates.cpp)
 add_custom_command(OUTPUT ${OFC_EXPORT_TEMPLATES_CPP}
   COMMAND ${CMAKE_COMMAND} "-DTEMPLATES=${OFC_EXPORT_TEMPLATES}" -DOUT=${OFC_EXPORT_TEMPLATES_CPP}

@@ -11,12 +11,13 @@ import csv
 import json
 import math
 import os
+import resource
 import subprocess
 import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DEFAULT = ["configs/design_spacecraft.json", "configs/design_panda.json"]
+DEFAULT = ["configs/design_spacecraft.json", "configs/design_arm.json", "configs/design_panda.json"]
 
 
 def recheck(ofc, design_dir, design_file, work):
@@ -66,6 +67,33 @@ def recheck(ofc, design_dir, design_file, work):
             else:
                 continue
             worst[k] = max(worst.get(k, -math.inf), v)
+    # The linear requirements by the commands they name, on design.json itself (the nominal model).
+    for k, r in enumerate(reqs):
+        if r["kind"] == "disk_margin":
+            out = subprocess.run([ofc, "loop", os.path.join(design_dir, "design.json"), "--json", os.path.join(design_dir, "recheck_loop.json"),
+                                  "--skew", str(r.get("skew", 0))], capture_output=True, text=True)
+            j = json.load(open(os.path.join(design_dir, "recheck_loop.json")))
+            if not j["stable"]:
+                worst[k] = 0.0
+            elif r.get("channels", "all") == "all":
+                worst[k] = j["all"]["disk"]["alpha_lower"]
+            else:
+                worst[k] = min(c["disk"]["alpha"] for c in j["channels"])
+        elif r["kind"] == "certificate":
+            out = subprocess.run([ofc, "certify", os.path.join(design_dir, "design.json"), "--linear-only", "--noise-sigmas",
+                                  str(r.get("noise_sigmas", 4)), "--json", os.path.join(design_dir, "recheck_cert.json")],
+                                 capture_output=True, text=True)
+            if out.returncode != 0:
+                worst[k] = math.inf
+                continue
+            j = json.load(open(os.path.join(design_dir, "recheck_cert.json")))
+            if "coordinates" not in r:
+                worst[k] = j["spectral_radius"]
+            else:
+                block = {"position": "pos", "attitude": "att", "estimate": "est"}[r["coordinates"]]
+                flat = j["ultimate_bound"]["l1"][block]
+                flat = [x for b in flat for x in (b if isinstance(b, list) else [b])]
+                worst[k] = max(flat)
     return reqs, worst
 
 
@@ -77,22 +105,29 @@ def main():
         name = json.load(open(preset))["name"]
         d = os.path.join(out, name)
         t0 = time.time()
-        r = subprocess.run([ofc, "design", preset, "--out", d, "-q"], capture_output=True, text=True, cwd=os.path.dirname(preset))
+        c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        r = subprocess.run([ofc, "design", preset, "--out", d, "-q", "--jobs", "2"], capture_output=True, text=True,
+                           cwd=os.path.dirname(preset))
         seconds = time.time() - t0
-        print(f"## {name}\n\n`ofc design {os.path.relpath(preset, ROOT)}`: exit {r.returncode} in {seconds:.0f} s\n")
+        c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
+        print(f"## {name}\n\n`ofc design {os.path.relpath(preset, ROOT)} --jobs 2`: exit {r.returncode} in {seconds:.0f} s wall, "
+              f"{cpu:.0f} s CPU\n")
         print("```\n" + r.stdout.strip() + "\n```\n")
         if r.returncode == 2:
             print(r.stderr)
             continue
         rows = list(csv.DictReader(open(os.path.join(d, "requirements.csv"))))
         reqs, worst = recheck(ofc, d, preset, d)
-        print("| requirement | design's verification | verdict | re-check: 8 fresh seeds, tolerances x0.01 | still |")
+        print("| requirement | design's verification | verdict | re-check: 8 fresh seeds, tolerances x0.01 (`ofc loop`/`certify` on design.json) | still |")
         print("|---|---|---|---|---|")
         for k, row in enumerate(rows):
             row["requirement"] = row["requirement"].replace("|", "\\|")  # a Markdown cell
             if k in worst:
                 bound = float(row["bound"]) if row["bound"] else float("nan")
-                still = "PASS" if worst[k] <= bound else "FAIL"
+                lower = reqs[k]["kind"] == "disk_margin"
+                still = "PASS" if (worst[k] >= bound if lower else worst[k] <= bound and not (
+                    reqs[k]["kind"] == "certificate" and "coordinates" not in reqs[k] and worst[k] >= 1)) else "FAIL"
                 flipped += row["verdict"] == "PASS" and still == "FAIL"
                 print(f"| {row['requirement']} | {row['value']} | {row['verdict']} | {worst[k]:.4g} | {still} |")
             else:

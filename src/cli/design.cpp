@@ -16,6 +16,9 @@
 #include "design/feasibility.hpp"
 #include "design/search.hpp"
 #include "io/design_file.hpp"
+#include "design/sil_replay.hpp"
+#include "design/verification.hpp"
+#include "io/design_report.hpp"
 #include "io/design_results.hpp"
 #include "io/output_file.hpp"
 
@@ -54,6 +57,7 @@ int run_design(const DesignOptions& opt) {
   const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::string dir = (opt.out.empty() ? "results/" + spec.name : opt.out) + "/";
   for (const char* f : {"design.json", "requirements.csv", "requirements.md", "search.csv", "verify.csv"}) io::check_writable(dir + f);
+  for (const std::string& f : io::verification_files()) io::check_writable(dir + f);
   const design::Evaluator evaluator(spec);  // checks every parameter path against the base
   for (const auto& w : spec.base.warnings) std::cerr << "warning: " << w << "\n";
   std::cout << spec.name << ": " << spec.parameters.size() << " parameters, " << spec.requirements.size() << " requirements, "
@@ -102,25 +106,37 @@ int run_design(const DesignOptions& opt) {
               << num(spec.base_values[i]) << ")\n";
   std::cout << "  worst g on the search seeds " << num(best.worst_g) << (best.pass ? "" : " (a requirement fails)") << "\n";
 
-  // Verification: fresh seeds, every corner, tolerances 10x tighter. The table says what it finds.
-  design::EvaluationOptions vo;
-  vo.jobs = jobs;
-  vo.tolerance_factor = 0.1;
-  const design::CandidateResult v = evaluator.evaluate(best.p, spec.verify_seeds, vo);
+  // Verification: fresh seeds, every corner, tolerances 10x tighter; the designed scenario's
+  // margins, certificate, export and its SIL replay. The table says what the verification finds.
+  const design::Verification ver = design::verify(evaluator, best.p, jobs);
+  const design::CandidateResult& v = ver.result;
   io::write_verify_csv(dir + "verify.csv", evaluator, v);
   std::ostringstream d;
   d << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g " << num(best.worst_g) << " on "
     << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size() << " seeds: " << (v.pass ? "PASS" : "FAIL")
     << " (ofc " << version_string() << ")";
   io::write_design_json(dir + "design.json", file, best.p, d.str());
+  io::write_verification_files(dir, spec.name, ver, version_string());
+  design::SilReplay replay;
+  // The export tests' tolerances: 1e-12, 1e-10 N m for an arm (the Comau proxy's stick-slip loop
+  // carries the C's last-bit differences: docs/reference/export.md).
+  const double sil_abs = ver.scenario.manipulator() ? 1e-10 : 1e-12;
+  if (ver.code) replay = design::run_sil_replay(dir + "export", dir + "export/trace.csv", sil_abs);
   const auto rows = io::requirement_rows(spec, &v, feasibility);
+  const std::string title = spec.name + ": " + (v.pass ? "every requirement passes" : "a requirement fails");
   io::write_requirements_csv(dir + "requirements.csv", rows);
-  io::write_requirements_md(dir + "requirements.md", spec.name + ": " + (v.pass ? "every requirement passes" : "a requirement fails"), rows,
-                            feasibility.notes);
+  io::write_requirements_md(dir + "requirements.md", title, rows, feasibility.notes);
+  io::DesignReport report{title, rows, feasibility.notes, best.p, static_cast<long>(r.evaluations.size()), r.stop_reason, replay};
+  io::write_design_report(dir + "report.md", evaluator, ver, report);
   std::cout << "verification on " << spec.verify_seeds.size() << " seeds x " << evaluator.corners().size()
             << " corner(s), integrator tolerances x0.1:";
   print_rows(rows);
-  std::cout << "\n-> " << dir << "design.json, requirements.md, requirements.csv, verify.csv\n";
+  std::cout << "\n  loop margins: " << (ver.loop ? (ver.loop->stable && ver.loop->all ? "all-channel disk alpha >= " + num(ver.loop->all->alpha_lower)
+                                                                                      : "none (the loop is not stable)")
+                                               : "none: " + ver.loop_error)
+            << "\n  certificate: " << (ver.certificate ? "spectral radius " + num(ver.certificate->model.spectral_radius) : "none: " + ver.certificate_error)
+            << "\n  export: " << (ver.code ? "export/ofc_controller.{h,c}; SIL replay " + std::string(replay.ran ? (replay.passed ? "PASS: " : "FAIL: ") : "") + replay.summary : "none: " + ver.export_error) << "\n";
+  std::cout << "\n-> " << dir << "report.md, design.json, requirements.md, requirements.csv, verify.csv, loop.json, certificate.json, export/\n";
   if (r.interrupted) {
     std::cout << "interrupted: the best candidate so far is verified and written\n";
     return interrupt_status();
