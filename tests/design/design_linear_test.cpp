@@ -5,15 +5,17 @@
 // (rigid_body) and on the DH arm (manipulator, the Comau proxy's model file).
 //
 // Deliberate breaks run (each failed the tests below, then was reverted):
-//  - linear_requirements.cpp reading alpha_upper instead of alpha_lower: the spacecraft's and the
-//    arm's all-channel values differed from loop.json's alpha_lower;
-//  - the certificate's block bound as the smallest l1 bound instead of the largest: the attitude
-//    and position values differed from certificate.json's largest.
+//  - the all-channel value times (1 + 1e-6): the spacecraft's and the arm's all-channel checks
+//    failed (kSame is 1e-9), and so did the flips around the true value;
+//  - "each" as the largest loop-at-a-time alpha instead of the smallest: the spacecraft's check;
+//  - the certificate's block bound read from the ellipsoid instead of the l1 bound: the attitude
+//    (spacecraft) and position (arm) checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "design/evaluation.hpp"
@@ -155,6 +157,38 @@ TEST(DesignLinear, ArmDiskMarginAndPositionCertificateAreWhatLoopAndCertifyWrite
   const double pos = largest_entry(f.read("cert.json")["ultimate_bound"]["l1"]["pos"]);
   EXPECT_NEAR(*c.values[1].value, all, kSame * all);
   EXPECT_NEAR(*c.values[2].value, pos, kSame * pos);
+}
+
+// torque_limit "model": the base's URDF's <limit effort> per joint (the Panda's file has seven,
+// each effort="87", counted here in its text); a DH robot file holds none and is refused naming
+// the key. Broken on purpose (io/urdf_file pushing 0 for every effort): load_design threw, the
+// limit refused.
+TEST(DesignLinear, TorqueLimitFromTheModelIsTheUrdfsEffort) {
+  std::ifstream in(fs::path(OFC_SOURCE_DIR) / "configs/panda_joint_output_feedback.json");
+  json base = json::parse(in);
+  const LinearFolder f("effort", base);
+  fs::create_directories(f.dir / "robots");
+  fs::copy_file(fs::path(OFC_SOURCE_DIR) / "configs/robots/panda.urdf", f.dir / "robots/panda.urdf");
+  std::ifstream urdf(f.dir / "robots/panda.urdf");
+  const std::string text((std::istreambuf_iterator<char>(urdf)), std::istreambuf_iterator<char>());
+  std::size_t count = 0;
+  for (std::size_t k = text.find("effort=\"87\""); k != std::string::npos; k = text.find("effort=\"87\"", k + 1)) ++count;
+  ASSERT_EQ(count, 7u);
+  json d = linear_design("controller.Lambda_d", 2, 50, json::parse(R"([ { "kind": "torque_limit", "limit": "model" } ])"));
+  std::ofstream(f.dir / "design.json") << d.dump(2);
+  const io::DesignFile file = io::load_design((f.dir / "design.json").string());
+  EXPECT_EQ(file.spec.requirements[1].limit, std::vector<double>(7, 87.0));
+
+  std::ifstream dh_in(fs::path(OFC_SOURCE_DIR) / "configs/manipulator_output_feedback.json");
+  json dh = json::parse(dh_in);
+  std::ofstream(f.dir / "base.json") << dh.dump(2);
+  fs::copy_file(fs::path(OFC_SOURCE_DIR) / "configs/robots/comau_smart3s_proxy.json", f.dir / "robots/comau_smart3s_proxy.json");
+  try {
+    io::load_design((f.dir / "design.json").string());
+    ADD_FAILURE() << "a DH robot file's \"model\" limit was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key_path(), "requirements[1].limit") << e.what();
+  }
 }
 
 TEST(DesignLinear, RefusesBadLinearRequirementsNamingTheKey) {
