@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "math/eigen_order.hpp"
+
 #include "systems/kinematics.hpp"
 
 namespace ofc::systems {
@@ -15,17 +17,21 @@ void link_inertias(const RobotChain& chain, ChainTerms& t) {
     // parallel-axis theorem to the base origin.
     const LinkInertial& li = chain.joints[l].inertial;
     const Matrix3d& R = t.R[l + 1];
-    const Vector3d c = t.o[l + 1] + R * li.com;
+    const Vector3d c = t.o[l + 1] + eigen_order::mul(R, li.com);
     LinkSpatialInertia& s = t.link[l];
     s.m = li.m;
     s.h = li.m * c;
-    s.Ibar.noalias() = R * li.I * R.transpose();
+    s.Ibar = eigen_order::mul_transposed(eigen_order::mul(R, li.I), R);  // R I R^T, Eigen's bits inlined
     s.Ibar += li.m * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
   }
 }
 
 void crba(const RobotChain& chain, const JointVec& q, ChainTerms& t, DynamicsLevel level) {
   kinematics(chain, q, t);
+  crba_at_frames(chain, t, level);
+}
+
+void crba_at_frames(const RobotChain& chain, ChainTerms& t, DynamicsLevel level) {
   const int n = chain.n();
   t.level = level;
   link_inertias(chain, t);

@@ -21,6 +21,9 @@ void link_inertias(const RobotChain& chain, ChainTerms& t);
 /// diagonal); at level derivatives also dM_q/dq_i. g_q is rnea.hpp's gravity_torque.
 void crba(const RobotChain& chain, const JointVec& q, ChainTerms& t,
           DynamicsLevel level = DynamicsLevel::derivatives);
+/// The same after t's frames are filled (kinematics.hpp's frames() or kinematics()): what a plant
+/// that needs no Jacobian calls (forward_dynamics.hpp), saving J's cost.
+void crba_at_frames(const RobotChain& chain, ChainTerms& t, DynamicsLevel level);
 
 /// d/dt M_q along qdot = sum_i qdot_i dM_q/dq_i (after crba at level derivatives).
 JointMat mass_matrix_dot(const ChainTerms& t, const JointVec& qdot);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "math/eigen_order.hpp"
+
 namespace ofc::systems {
 
 using namespace plucker;
@@ -9,16 +11,21 @@ using namespace plucker;
 namespace {
 
 /// Rodrigues: rotation by angle about the unit axis k.
+/// Entry by entry as Eigen's `Identity() + s * K + (1.0 - c) * (K * K)` (math/eigen_order.hpp: the
+/// same bits, inlined).
 Matrix3d rotation(const Vector3d& k, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  const double c = std::cos(angle), s = std::sin(angle), omc = 1.0 - c;
   Matrix3d K;
   K << 0.0, -k.z(), k.y(), k.z(), 0.0, -k.x(), -k.y(), k.x(), 0.0;
-  return Matrix3d::Identity() + s * K + (1.0 - c) * (K * K);
+  const Matrix3d K2 = eigen_order::mul(K, K);
+  Matrix3d R;
+  for (int i = 0; i < 9; ++i) R.data()[i] = ((i % 4 == 0 ? 1.0 : 0.0) + s * K.data()[i]) + omc * K2.data()[i];
+  return R;
 }
 
 }  // namespace
 
-void kinematics(const RobotChain& chain, const JointVec& q, ChainTerms& t) {
+void frames(const RobotChain& chain, const JointVec& q, ChainTerms& t) {
   const int n = chain.n();
   t.n = n;
   t.q = q;
@@ -26,22 +33,32 @@ void kinematics(const RobotChain& chain, const JointVec& q, ChainTerms& t) {
   t.o[0].setZero();
   for (int j = 0; j < n; ++j) {
     const ChainJoint& jt = chain.joints[j];
-    t.o[j + 1] = t.o[j] + t.R[j] * jt.p;
-    const Matrix3d Rorigin = t.R[j] * jt.R;
-    t.R[j + 1] = Rorigin * rotation(jt.axis, q[j]);
-    t.z[j] = Rorigin * jt.axis;  // = R[j+1] axis: the axis is invariant under its own rotation
+    // Eigen's products in its order, inlined (math/eigen_order.hpp): the same bits.
+    t.o[j + 1] = t.o[j] + eigen_order::mul(t.R[j], jt.p);
+    const Matrix3d Rorigin = eigen_order::mul(t.R[j], jt.R);
+    t.R[j + 1] = eigen_order::mul(Rorigin, rotation(jt.axis, q[j]));
+    t.z[j] = eigen_order::mul(Rorigin, jt.axis);  // = R[j+1] axis: the axis is invariant under its own rotation
   }
-  t.R_ee = t.R[n] * chain.R_tip;
-  t.p_ee = t.o[n] + t.R[n] * chain.p_tip;
+  t.R_ee = eigen_order::mul(t.R[n], chain.R_tip);
+  t.p_ee = t.o[n] + eigen_order::mul(t.R[n], chain.p_tip);
+  for (int j = 0; j < n; ++j) t.S[j] = spatial(t.z[j], t.o[j + 1].cross(t.z[j]));
+}
+
+void jacobians(ChainTerms& t) {
+  const int n = t.n;
   t.J_geometric.resize(6, n);
   t.J.resize(6, n);
   for (int j = 0; j < n; ++j) {
     t.J_geometric.col(j).head<3>() = t.z[j].cross(t.p_ee - t.o[j + 1]);
     t.J_geometric.col(j).tail<3>() = t.z[j];
-    t.S[j] = spatial(t.z[j], t.o[j + 1].cross(t.z[j]));
   }
   t.J.topRows<3>() = t.J_geometric.topRows<3>();
   t.J.bottomRows<3>().noalias() = t.R_ee.transpose() * t.J_geometric.bottomRows<3>();
+}
+
+void kinematics(const RobotChain& chain, const JointVec& q, ChainTerms& t) {
+  frames(chain, q, t);
+  jacobians(t);
 }
 
 ChainJacobian jacobian_dot_geometric(const ChainTerms& t, const JointVec& qdot) {

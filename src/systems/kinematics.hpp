@@ -10,8 +10,14 @@
 
 namespace ofc::systems {
 
-/// Fill t's frames, end-effector pose, S_j, J_geometric and J at q (t.n = chain.n()).
+/// Fill t's frames, end-effector pose, S_j, J_geometric and J at q (t.n = chain.n()):
+/// frames() then jacobians().
 void kinematics(const RobotChain& chain, const JointVec& q, ChainTerms& t);
+/// The part of kinematics() that needs no Jacobian: t's frames R, o, z, the end-effector pose and
+/// S_j at q (what the pose and the plant's dynamics read; J_geometric and J are left as they were).
+void frames(const RobotChain& chain, const JointVec& q, ChainTerms& t);
+/// J_geometric and J from t's frames (after frames()), the same values kinematics() gives.
+void jacobians(ChainTerms& t);
 
 /// d/dt J_geometric along qdot at t.q (exact, analytic; after kinematics) [m/s per rad; 1/s].
 ChainJacobian jacobian_dot_geometric(const ChainTerms& t, const JointVec& qdot);

@@ -39,7 +39,7 @@ Matrix6d Manipulator::J(const Vector6d& q) const {
 
 void Manipulator::forward_kinematics(const Vector6d& q, Configuration& X) const {
   ChainTerms t;
-  kinematics(*chain_, JointVec(q), t);
+  frames(*chain_, JointVec(q), t);  // the pose alone: no Jacobian
   X.x = t.p_ee;
   X.Q[0] = Quaternion::from_rotation_matrix(t.R_ee);
 }

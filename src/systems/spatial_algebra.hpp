@@ -4,6 +4,7 @@
 /// aba.cpp). Hand-written rather than taken from a library:
 /// these five lines of algebra are all ofc needs, and Pinocchio or RBDL would be a dependency for
 /// them (KDL, which Debian has, is the tests' independent oracle and must stay independent).
+#include "math/eigen_order.hpp"
 #include "math/types.hpp"
 
 namespace ofc::systems {
@@ -33,7 +34,7 @@ inline Vector6d spatial(const Vector3d& top, const Vector3d& bottom) {
 inline Vector6d apply(const LinkSpatialInertia& I, const Vector6d& s) {
   const Vector3d w = s.head<3>();
   const Vector3d v = s.tail<3>();
-  return spatial(I.Ibar * w + I.h.cross(v), I.m * v - I.h.cross(w));
+  return spatial(eigen_order::mul(I.Ibar, w) + I.h.cross(v), I.m * v - I.h.cross(w));  // Ibar w: Eigen's bits, inlined
 }
 
 /// Motion cross product a x b (the derivative of b carried by motion a).
