@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <string_view>
 
 #include "cli/commands.hpp"
 #include "cli/suggest.hpp"
@@ -36,6 +37,13 @@ std::string without_prefix(const std::string& what) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // `ofc --version` alone answers before the command tree is built: building CLI11's tree of every
+  // subcommand and option costs about as much as the rest of the process's start-up
+  // (docs/studies/performance_limits.md, section 8). The output is the version flag's below.
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    std::cout << "ofc " << ofc::version_string() << "\n";
+    return 0;
+  }
   CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ofc " + ofc::version_string(), "Print the version (and the git revision it was built from) and exit");
