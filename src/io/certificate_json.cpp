@@ -82,12 +82,18 @@ json certificate_json(const stability::Certificate& c, std::optional<double> ome
   return j;
 }
 
-void write_certificate_json(const std::string& path, const std::string& name, const stability::Certificate& c,
-                            std::optional<double> omega, const std::string& version) {
+std::string certificate_json_text(const std::string& name, const stability::Certificate& c, std::optional<double> omega,
+                                  const std::string& version) {
   json j = certificate_json(c, omega);
   j["scenario"] = name;
   j["ofc_version"] = version;
-  write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  return j.dump(2) + "\n";
+}
+
+void write_certificate_json(const std::string& path, const std::string& name, const stability::Certificate& c,
+                            std::optional<double> omega, const std::string& version) {
+  const std::string text = certificate_json_text(name, c, omega, version);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
 }  // namespace ofc::io

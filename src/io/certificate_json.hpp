@@ -16,6 +16,9 @@ namespace ofc::io {
 ///  "omega_rho_radius"} or {"error": why}, "lambda", "mu", "outside": [..]} (position keys absent when n = 0).
 nlohmann::json certificate_json(const stability::Certificate& c, std::optional<double> omega_rho_radius);
 
+/// The text `write_certificate_json` writes (the module ofc.certify returns it parsed).
+std::string certificate_json_text(const std::string& scenario_name, const stability::Certificate& c,
+                                  std::optional<double> omega_rho_radius, const std::string& version);
 void write_certificate_json(const std::string& path, const std::string& scenario_name, const stability::Certificate& c,
                             std::optional<double> omega_rho_radius, const std::string& version);
 

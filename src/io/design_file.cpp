@@ -126,8 +126,9 @@ Requirement requirement(const JsonNode& node, const scenario::Scenario& base) {
 
 }  // namespace
 
-DesignFile load_design(const std::string& path) {
-  const std::string text = read_text_file(path);
+DesignFile load_design(const std::string& path) { return parse_design(read_text_file(path), path); }
+
+DesignFile parse_design(const std::string& text, const std::string& path) {
   const json doc = parse_json_text(text, path);
   DesignFile file;
   design::DesignSpec& s = file.spec;

@@ -19,5 +19,7 @@ struct DesignFile {
 
 /// Read and check a design file and its base scenario. Throws InputError.
 DesignFile load_design(const std::string& path);
+/// The same from the file's text (`path` names it in messages; `base` resolves against its folder).
+DesignFile parse_design(const std::string& text, const std::string& path);
 
 }  // namespace ofc::io

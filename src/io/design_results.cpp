@@ -82,12 +82,17 @@ json designed_document(const DesignFile& file, const std::vector<double>& p, con
 }
 
 void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description) {
+  const std::string text = design_json_text(path, file, p, description);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
+}
+
+std::string design_json_text(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description) {
   json doc = designed_document(file, p, description);
   // Robot files are named relative to the scenario file: re-anchor them at DIR (knobs vary no
   // model path, so the base's resolved paths are the design's).
   const scenario::Scenario& sc = file.spec.base;
   rebase_model_paths(doc, path, sc.system.model_path, sc.controller_model ? sc.controller_model->model_path : "");
-  write_atomically(path, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
+  return doc.dump(2) + "\n";
 }
 
 std::vector<RequirementRow> requirement_rows(const design::DesignSpec& spec, const design::CandidateResult* v,
@@ -122,12 +127,17 @@ std::vector<RequirementRow> requirement_rows(const design::DesignSpec& spec, con
 }
 
 void write_requirements_csv(const std::string& path, const std::vector<RequirementRow>& rows) {
-  write_atomically(path, [&](std::ostream& o) {
-    o << "kind,requirement,value,bound,margin,method,verdict\n";
-    for (const auto& r : rows)
-      o << field(r.kind) << "," << field(r.requirement) << "," << field(r.value) << "," << field(r.bound) << "," << field(r.margin) << ","
-        << field(r.method) << "," << field(r.verdict) << "\n";
-  });
+  const std::string text = requirements_csv_text(rows);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
+}
+
+std::string requirements_csv_text(const std::vector<RequirementRow>& rows) {
+  std::ostringstream o;
+  o << "kind,requirement,value,bound,margin,method,verdict\n";
+  for (const auto& r : rows)
+    o << field(r.kind) << "," << field(r.requirement) << "," << field(r.value) << "," << field(r.bound) << "," << field(r.margin) << ","
+      << field(r.method) << "," << field(r.verdict) << "\n";
+  return o.str();
 }
 
 void write_requirements_md(const std::string& path, const std::string& title, const std::vector<RequirementRow>& rows,
@@ -150,39 +160,49 @@ void write_requirements_md(const std::string& path, const std::string& title, co
 }
 
 void write_search_csv(const std::string& path, const design::DesignSpec& spec, const design::SearchResult& r) {
-  write_atomically(path, [&](std::ostream& o) {
-    o << "candidate";
-    for (const auto& p : spec.parameters) o << "," << field(p.path);
-    o << ",worst_g";
-    for (std::size_t k = 0; k < spec.requirements.size(); ++k) o << ",g_" << k + 1 << "_" << design::name(spec.requirements[k].kind);
-    o << ",failed,pass\n";
-    for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
-      const design::CandidateResult& c = r.evaluations[i];
-      o << i;
-      for (double x : c.p) o << "," << format_double(x);
-      o << "," << format_double(c.worst_g);
-      for (const auto& v : c.values) o << "," << format_double(v.g);
-      o << "," << c.failed << "," << (c.pass ? 1 : 0) << "\n";
-    }
-  });
+  const std::string text = search_csv_text(spec, r);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
+}
+
+std::string search_csv_text(const design::DesignSpec& spec, const design::SearchResult& r) {
+  std::ostringstream o;
+  o << "candidate";
+  for (const auto& p : spec.parameters) o << "," << field(p.path);
+  o << ",worst_g";
+  for (std::size_t k = 0; k < spec.requirements.size(); ++k) o << ",g_" << k + 1 << "_" << design::name(spec.requirements[k].kind);
+  o << ",failed,pass\n";
+  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
+    const design::CandidateResult& c = r.evaluations[i];
+    o << i;
+    for (double x : c.p) o << "," << format_double(x);
+    o << "," << format_double(c.worst_g);
+    for (const auto& v : c.values) o << "," << format_double(v.g);
+    o << "," << c.failed << "," << (c.pass ? 1 : 0) << "\n";
+  }
+  return o.str();
 }
 
 void write_verify_csv(const std::string& path, const design::Evaluator& ev, const design::CandidateResult& v) {
+  const std::string text = verify_csv_text(ev, v);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
+}
+
+std::string verify_csv_text(const design::Evaluator& ev, const design::CandidateResult& v) {
   const auto& table = simulation::metric_table(true);
-  write_atomically(path, [&](std::ostream& o) {
-    o << "corner,model_scale,seed,status";
-    for (const auto& m : table) o << "," << m.name;
-    o << "\n";
-    for (const design::RunOutcome& run : v.runs) {
-      const design::Corner& c = ev.corners()[run.corner];
-      o << field(c.label) << "," << format_double(c.model_scale) << "," << run.seed << "," << field(run.status);
-      for (const auto& m : table) {
-        const bool absent = (m.position_only() && !run.metrics.has_position) || (m.actuator_only() && !run.metrics.has_actuator);
-        o << "," << (absent ? std::string() : format_double(m.value(run.metrics)));
-      }
-      o << "\n";
+  std::ostringstream o;
+  o << "corner,model_scale,seed,status";
+  for (const auto& m : table) o << "," << m.name;
+  o << "\n";
+  for (const design::RunOutcome& run : v.runs) {
+    const design::Corner& c = ev.corners()[run.corner];
+    o << field(c.label) << "," << format_double(c.model_scale) << "," << run.seed << "," << field(run.status);
+    for (const auto& m : table) {
+      const bool absent = (m.position_only() && !run.metrics.has_position) || (m.actuator_only() && !run.metrics.has_actuator);
+      o << "," << (absent ? std::string() : format_double(m.value(run.metrics)));
     }
-  });
+    o << "\n";
+  }
+  return o.str();
 }
 
 }  // namespace ofc::io

@@ -13,8 +13,7 @@ json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(
 
 }  // namespace
 
-void write_loop_json(const std::string& path, const std::string& scenario_name, const stability::LoopAnalysis& a,
-                     const std::string& version) {
+std::string loop_json_text(const std::string& scenario_name, const stability::LoopAnalysis& a, const std::string& version) {
   json j;
   j["scenario"] = scenario_name;
   j["ofc_version"] = version;
@@ -58,7 +57,13 @@ void write_loop_json(const std::string& path, const std::string& scenario_name, 
     j["all"] = nullptr;
   }
   j["delay_margin_exact"] = optional_json(a.delay_exact.extra);
-  write_atomically(path, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  return j.dump(2) + "\n";
+}
+
+void write_loop_json(const std::string& path, const std::string& scenario_name, const stability::LoopAnalysis& a,
+                     const std::string& version) {
+  const std::string text = loop_json_text(scenario_name, a, version);
+  write_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
 void write_loop_csv(const std::string& path, const stability::LoopAnalysis& a) {

@@ -7,6 +7,8 @@
 
 namespace ofc::io {
 
+/// The text `write_loop_json` writes (the module's ofc.loop returns it parsed).
+std::string loop_json_text(const std::string& scenario_name, const stability::LoopAnalysis& analysis, const std::string& version);
 void write_loop_json(const std::string& path, const std::string& scenario_name, const stability::LoopAnalysis& analysis,
                      const std::string& version);
 

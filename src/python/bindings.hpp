@@ -6,5 +6,6 @@ namespace ofc::python {
 
 void bind_runs(pybind11::module_& m);       ///< simulate, check, export (runs.cpp)
 void bind_campaigns(pybind11::module_& m);  ///< sweep, region, margins, tune (campaigns.cpp)
+void bind_analyses(pybind11::module_& m);   ///< certify, loop, design (analyses.cpp)
 
 }  // namespace ofc::python

@@ -141,6 +141,18 @@ py::dict columns_of_fields(const std::vector<std::string>& names, const std::vec
   return out;
 }
 
+py::dict columns_of_doubles(const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows) {
+  py::dict out;
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    py::array_t<double> a(n);
+    auto m = a.mutable_unchecked<1>();
+    for (py::ssize_t r = 0; r < n; ++r) m(r) = c < rows[r].size() ? rows[r][c] : NAN;
+    out[py::str(names[c])] = a;
+  }
+  return out;
+}
+
 py::dict columns_of_csv(const std::string& text) {
   std::istringstream in(text);
   std::string line;

@@ -46,7 +46,9 @@ py::object from_json(const std::string& text);
 /// int64 where every field is an integer, float64 where every field is a number or empty (NaN),
 /// else an array of str. Needs the GIL.
 py::dict columns_of_csv(const std::string& text);
-/// The same from fields already split.
+/// {name: float64 array} of rows of numbers (row r, column c: rows[r][c]). Needs the GIL.
+py::dict columns_of_doubles(const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows);
+/// The same as columns_of_csv from fields already split.
 py::dict columns_of_fields(const std::vector<std::string>& names, const std::vector<std::vector<std::string>>& rows);
 
 /// Runs `f` (without the GIL when `release`); a JSON exception that escaped io/'s checks becomes

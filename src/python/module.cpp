@@ -32,4 +32,5 @@ PYBIND11_MODULE(ofc, m) {
   });
   ofc::python::bind_runs(m);
   ofc::python::bind_campaigns(m);
+  ofc::python::bind_analyses(m);
 }

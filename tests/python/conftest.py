@@ -20,6 +20,7 @@ CONFIGS = SOURCE / "configs"
 SCENARIOS = sorted(p for p in CONFIGS.glob("*.json") if not p.name.startswith(("sweep_", "tune_", "design_")))
 SWEEPS = sorted(CONFIGS.glob("sweep_*.json"))
 TUNES = sorted(CONFIGS.glob("tune_*.json"))
+DESIGNS = sorted(CONFIGS.glob("design_*.json"))
 
 
 def cli(*args, cwd=None):
@@ -45,9 +46,13 @@ def csv_fields(path):
 
 
 def same_bits(a, b):
-    """Two float64 arrays equal bit for bit (NaN included)."""
+    """Two float64 arrays equal bit for bit, NaN in the same places (of either sign: the CLI
+    writes every NaN as `nan`, so its sign bit is not in the file)."""
     a, b = np.ascontiguousarray(a, dtype=np.float64), np.ascontiguousarray(b, dtype=np.float64)
-    return a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64))
+    if a.shape != b.shape:
+        return False
+    na, nb = np.isnan(a), np.isnan(b)
+    return np.array_equal(na, nb) and np.array_equal(a[~na].view(np.uint64), b[~nb].view(np.uint64))
 
 
 def assert_columns_match_csv(columns, path):

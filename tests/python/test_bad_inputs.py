@@ -13,6 +13,7 @@ SPACECRAFT = CONFIGS / "spacecraft_output_feedback.json"
 PASSIVITY = CONFIGS / "spacecraft_passivity_filter.json"
 SWEEP = CONFIGS / "sweep_spacecraft_gains.json"
 TUNE = CONFIGS / "tune_spacecraft.json"
+DESIGN = CONFIGS / "design_spacecraft.json"
 
 
 def doc(path):
@@ -26,10 +27,13 @@ SCENARIO_FUNCTIONS = {
     "export": lambda s, **k: ofc.export(s, **k),
     "region": lambda s, **k: ofc.region(s, directions=1, slice_directions=0, **k),
     "margins": lambda s, **k: ofc.margins(s, seeds=1, resolution=0.9, max_factor=2.0, t_final=0.2, **k),
+    "certify": lambda s, **k: ofc.certify(s, linear_only=True, **k),
+    "loop": lambda s, **k: ofc.loop(s, points=16, **k),
 }
 CAMPAIGN_FUNCTIONS = {
     "sweep": lambda s, **k: ofc.sweep(s, shard="1/400", **k),
     "tune": lambda s, **k: ofc.tune(s, **k),
+    "design": lambda s, **k: ofc.design(s, **k),
 }
 ALL = {**SCENARIO_FUNCTIONS, **CAMPAIGN_FUNCTIONS}
 
@@ -85,7 +89,7 @@ def test_scenario_dict_errors(name):
     assert e.value.key_path == "system"
 
 
-@pytest.mark.parametrize("name", CAMPAIGN_FUNCTIONS)
+@pytest.mark.parametrize("name", ["sweep", "tune"])
 def test_campaign_dict_errors(name, tmp):
     d = doc(SWEEP if name == "sweep" else TUNE)
     with pytest.raises(ofc.InputError) as e:  # `base` relative to the current directory: not there
@@ -115,12 +119,15 @@ BAD_ARGUMENTS = [
     ("margins", dict(max_factor=1.0), "max_factor"), ("margins", dict(t_final=0.0), "t_final"),
     ("margins", dict(resolution=float("inf")), "resolution"), ("margins", dict(jobs=-3), "jobs"),
     ("simulate", dict(progress=5), "progress"),
+    ("certify", dict(noise_sigmas=0.0), "noise_sigmas"), ("certify", dict(noise_sigmas=float("inf")), "noise_sigmas"),
+    ("loop", dict(skew=1.5), "skew"), ("loop", dict(skew=float("nan")), "skew"), ("loop", dict(points=15), "points"),
 ]
 
 
 @pytest.mark.parametrize("name,kwargs,key", BAD_ARGUMENTS, ids=lambda x: str(x))
 def test_bad_arguments(name, kwargs, key):
-    f = {"simulate": ofc.simulate, "check": ofc.check, "export": ofc.export, "region": ofc.region, "margins": ofc.margins}[name]
+    f = {"simulate": ofc.simulate, "check": ofc.check, "export": ofc.export, "region": ofc.region, "margins": ofc.margins,
+         "certify": ofc.certify, "loop": ofc.loop}[name]
     with pytest.raises(ofc.InputError) as e:
         f(SPACECRAFT, **kwargs)
     assert (e.value.file, e.value.key_path) == ("arguments", key), str(e.value)
@@ -134,7 +141,7 @@ def test_bad_shard(shard):
 
 
 def test_bad_jobs():
-    for f in (lambda: ofc.sweep(SWEEP, jobs=-1), lambda: ofc.tune(TUNE, jobs=-1)):
+    for f in (lambda: ofc.sweep(SWEEP, jobs=-1), lambda: ofc.tune(TUNE, jobs=-1), lambda: ofc.design(DESIGN, jobs=-1)):
         with pytest.raises(ofc.InputError) as e:
             f()
         assert e.value.key_path == "jobs"
@@ -200,7 +207,7 @@ def with_value(d, path, v):
     return d
 
 
-@pytest.mark.parametrize("name", ["simulate", "check", "export"])
+@pytest.mark.parametrize("name", ["simulate", "check", "export", "certify", "loop"])
 def test_every_leaf_replaced(name):
     """Every value of the spacecraft scenario replaced by values of other types and signs: an
     InputError or a result, never another exception."""
