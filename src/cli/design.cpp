@@ -118,10 +118,8 @@ int run_design(const DesignOptions& opt) {
   io::write_design_json(dir + "design.json", file, best.p, d.str());
   io::write_verification_files(dir, spec.name, ver, version_string());
   design::SilReplay replay;
-  // The export tests' tolerances: 1e-12, 1e-10 N m for an arm (the Comau proxy's stick-slip loop
-  // carries the C's last-bit differences: docs/reference/export.md).
-  const double sil_abs = ver.scenario.manipulator() ? 1e-10 : 1e-12;
-  if (ver.code) replay = design::run_sil_replay(dir + "export", dir + "export/trace.csv", sil_abs);
+  // The export tests' tolerance for every system type (docs/reference/export.md).
+  if (ver.code) replay = design::run_sil_replay(dir + "export", dir + "export/trace.csv", 1e-12);
   const auto rows = io::requirement_rows(spec, &v, feasibility);
   const std::string title = spec.name + ": " + (v.pass ? "every requirement passes" : "a requirement fails");
   io::write_requirements_csv(dir + "requirements.csv", rows);

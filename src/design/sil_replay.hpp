@@ -3,9 +3,8 @@
 /// harness of the export tests (tests/export/replay.c, embedded in ofc at build time) compiled
 /// with the exported C by the host's C compiler ($CC, else `cc`), fed the trace of ofc's own run
 /// (t, the measurement y, ofc's command u per sample) and required to reproduce every command
-/// within |u_c - u| <= 1e-12 |u| + abs_tolerance (the double export performs ofc's operations in
-/// ofc's order: docs/reference/export.md; the export tests hold free bodies and the joint-space
-/// Panda to 1e-12 and the Comau arm, whose stick-slip loop amplifies the last bits, to 1e-10 N m).
+/// within |u_c - u| <= 1e-12 |u| + abs_tolerance (the export tests' 1e-12 for every system type:
+/// the double export performs ofc's operations in ofc's order, docs/reference/export.md).
 /// Without a C compiler the replay is reported as not run.
 #include <string>
 
