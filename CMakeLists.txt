@@ -231,7 +231,8 @@ if(OFC_BUILD_TESTS)
   add_dependencies(ofc_io_tests ofc)
   # The JSON layer alone under ASan + UBSan (two translation units), for every CI run
   # (scripts/test.sh); the whole suite under the sanitizers is scripts/sanitize.sh.
-  add_executable(ofc_json_sanitized_tests EXCLUDE_FROM_ALL tests/io/json_layer_test.cpp src/io/json_reader.cpp)
+  add_executable(ofc_json_sanitized_tests EXCLUDE_FROM_ALL tests/io/json_layer_test.cpp src/io/json_reader.cpp
+                 src/io/text_bytes.cpp)
   target_include_directories(ofc_json_sanitized_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   ofc_test_warnings(ofc_json_sanitized_tests)
   target_compile_options(ofc_json_sanitized_tests PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
@@ -299,7 +300,7 @@ if(OFC_BUILD_TESTS AND NOT OFC_FUZZ)
   file(GLOB OFC_SEEDS_ROBOT CONFIGURE_DEPENDS configs/robots/*.json tests/io/bad_inputs/robot/*)
   file(GLOB OFC_SEEDS_SWEEP CONFIGURE_DEPENDS configs/sweep_*.json tests/io/bad_inputs/sweep/*)
   file(GLOB OFC_SEEDS_TUNE CONFIGURE_DEPENDS configs/tune_*.json tests/io/bad_inputs/tune/*)
-  file(GLOB OFC_SEEDS_URDF CONFIGURE_DEPENDS configs/robots/*.urdf tests/data/urdf/*.urdf)
+  file(GLOB OFC_SEEDS_URDF CONFIGURE_DEPENDS configs/robots/*.urdf tests/data/urdf/*.urdf fuzz/seeds/urdf_fuzz/*)
   file(GLOB OFC_SEEDS_DESIGN CONFIGURE_DEPENDS configs/design_*.json)
   file(GLOB OFC_SEEDS_TRACE CONFIGURE_DEPENDS fuzz/seeds/trace_fuzz/*)
   foreach(src ${OFC_FUZZ_REPLAY_SOURCES})

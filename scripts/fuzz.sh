@@ -38,7 +38,7 @@ seed scenario_fuzz "${scenarios[@]}" tests/io/bad_inputs/scenario/*
 seed robot_fuzz configs/robots/*.json tests/io/bad_inputs/robot/*
 seed sweep_fuzz configs/sweep_*.json tests/io/bad_inputs/sweep/*
 seed tune_fuzz configs/tune_*.json tests/io/bad_inputs/tune/*
-seed urdf_fuzz configs/robots/*.urdf tests/data/urdf/*.urdf
+seed urdf_fuzz configs/robots/*.urdf tests/data/urdf/*.urdf fuzz/seeds/urdf_fuzz/*
 seed design_fuzz configs/design_*.json
 # trace_fuzz's input: one byte that picks the loop (low 4 bits: channels - 1; bits 4-5: the
 # period, 0 = 10 ms, 1 = 1 ms, 2 = 0.25 s), then the CSV that `certify --adversarial` writes.
@@ -69,7 +69,7 @@ status=0
 for h in "${harnesses[@]}"; do
   last=$(grep -E '^#[0-9]+' "fuzz/logs/$h.log" | tail -1 || true)
   execs=$(grep -E '^stat::number_of_executed_units' "fuzz/logs/$h.log" | awk '{print $2}' || true)
-  corpus=$(find "fuzz/corpus/$h" -type f | wc -l)
+  corpus=$(find "fuzz/corpus/$h" -type f 2>/dev/null | wc -l)
   echo "$h: ${seconds} s, executions ${execs:-?}, corpus $corpus files, last: $last"
   for a in fuzz/artifacts/"$h"-*; do echo "  FINDING: $a"; status=1; done
   grep -E 'ERROR: (AddressSanitizer|libFuzzer|UndefinedBehaviorSanitizer)|runtime error:|uncaught exception' "fuzz/logs/$h.log" | head -3 | sed 's/^/  /' || true

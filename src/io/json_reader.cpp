@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 
+#include "io/text_bytes.hpp"
+
 namespace ofc::io {
 
 namespace {
@@ -24,21 +26,6 @@ std::string line_column(const std::string& text, std::size_t offset) {
     }
   }
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
-/// Bytes outside printable ASCII as \xHH, so that a message never carries raw file bytes.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char buf[5];
-      std::snprintf(buf, sizeof buf, "\\x%02X", c);
-      out += buf;
-    }
-  }
-  return out;
 }
 
 /// nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/input_error.hpp"
+#include "io/text_bytes.hpp"
 #include "io/output_file.hpp"
 
 namespace ofc::io {
@@ -28,6 +29,11 @@ std::vector<std::string> split(const std::string& line) {
   f.push_back(cur);
   return f;
 }
+
+/// The largest sample index a trace may name: 2^53, below which every index is an exact double
+/// (a run of 10^9 samples is already far beyond any scenario; found by fuzz/trace_fuzz.cpp: a
+/// time of 7.8e24 s converted to `long` was undefined behaviour).
+constexpr double kMaxSample = 9007199254740992.0;
 
 std::string column_name(int j) { return j == 0 ? "t" : "w_" + std::to_string(j); }
 
@@ -56,7 +62,7 @@ simulation::MeasurementErrorTrace read_measurement_error(const std::string& path
       for (int j = 0; j <= channels; ++j)
         if (f[j] != column_name(j))
           throw InputError(path, where + " (header), column " + std::to_string(j + 1),
-                           "expected `" + column_name(j) + "`, got `" + f[j] + "`");
+                           "expected `" + column_name(j) + "`, got `" + printable(f[j]) + "`");
       header = true;
       continue;
     }
@@ -68,10 +74,15 @@ simulation::MeasurementErrorTrace read_measurement_error(const std::string& path
       const char* e = b + f[j].size();
       const auto r = std::from_chars(b, e, values[j]);
       if (f[j].empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(values[j]))
-        throw InputError(path, where + ", column " + column_name(j), "expected a finite number, got `" + f[j] + "`");
+        throw InputError(path, where + ", column " + column_name(j), "expected a finite number, got `" + printable(f[j]) + "`");
     }
     const double t = values[0];
     const double kr = std::round(t / period);
+    if (kr > kMaxSample) {  // beyond any run's length, and beyond what a `long` holds exactly
+      std::ostringstream os;
+      os << std::setprecision(17) << "expected a time of at most " << kMaxSample << " samples (T = " << period << " s), got " << t;
+      throw InputError(path, where + ", column t", os.str());
+    }
     if (t < 0 || std::abs(t / period - kr) > 1e-6) {
       std::ostringstream os;
       os << std::setprecision(17) << "expected a sampling instant k T (T = " << period << " s, k >= 0), got " << t;

@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "io/input_error.hpp"
+#include "io/text_bytes.hpp"
 #include "io/json_reader.hpp"
 
 namespace ofc::io {
@@ -189,6 +190,12 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
                      const std::string& side_file) {
   UrdfRobot out;
   std::vector<std::string>& warnings = out.warnings;
+  // Before either XML parser: Debian's tinyxml 2.6 (urdfdom's) reads past the end of its buffer
+  // on a lead byte whose continuation bytes are missing (found by fuzz/urdf_fuzz.cpp, ASan
+  // heap-buffer-overflow in TiXmlBase::ReadName), and tinyxml2 accepts such bytes.
+  if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos)
+    throw InputError(file, "(URDF)", "UTF-8 text; the byte " + printable(xml.substr(bad, 1)) + " at " +
+                                         line_and_column(xml, bad) + " does not start a valid UTF-8 sequence");
   const Lines lines = scan(xml, file, warnings);
   std::string errors;
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, errors);

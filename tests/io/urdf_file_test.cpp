@@ -179,6 +179,20 @@ TEST(UrdfFile, BadInputsNameTheFileTheLineAndTheElement) {
   EXPECT_NE(bad_friction.find("friction.Fv"), std::string::npos) << bad_friction;
 }
 
+TEST(UrdfFile, InvalidUtf8IsRefusedBeforeEitherXmlParser) {
+  // fuzz/urdf_fuzz.cpp found a heap-buffer-overflow in urdfdom's tinyxml (TiXmlBase::ReadName) on
+  // bytes FF in an element name of a file cut off after a 4-byte lead F4. The reader now refuses
+  // any byte that does not start a valid UTF-8 sequence, with its line and column. Seen failing
+  // with the check taken out of parse_urdf.
+  const std::string e = error_of(std::string(kHead) + kLink1 + "<pare\xFF\xFFnt/>\n<x a=\"0.5}Y\xF4");
+  EXPECT_NE(e.find("bad.urdf: (URDF)"), std::string::npos) << e;
+  EXPECT_NE(e.find("UTF-8"), std::string::npos) << e;
+  EXPECT_NE(e.find("\\xFF at line 4, column 6"), std::string::npos) << e;
+  // Valid multi-byte text (a name in Greek) is still read.
+  const std::string greek = std::string(kHead) + kLink1 + "<!-- \xCE\xB8 -->\n</robot>";
+  EXPECT_EQ(error_of(greek), "");
+}
+
 TEST(UrdfFile, MissingMeshIsFineAndIgnoredTagsAreReported) {
   const std::string xml = std::string(kHead) +
       R"(<link name="l1"><visual><geometry><mesh filename="package://absent/l1.stl"/></geometry></visual>
