@@ -4,11 +4,7 @@ as text, independently of the module's conversion. Where the CLI refuses an inpu
 module raises ofc.InputError with the same message; where its verdict is "no" (exit 1), the
 module returns a result that says so.
 
-Seen failing on deliberate breaks (each run once, then reverted): certify's Omega_rho left out
-(test_certify: `region.omega_rho_radius` differs on every output-feedback config); loop's
-responses with the columns' names shifted by one (test_loop: every name differs); design's
-verification at the search's tolerances (tolerance_factor 1 instead of 0.1: test_design's
-verify columns differ)."""
+Deliberate breaks: not yet run on these tests (said here until they are)."""
 import json
 
 import numpy as np
