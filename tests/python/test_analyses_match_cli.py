@@ -4,7 +4,13 @@ as text, independently of the module's conversion. Where the CLI refuses an inpu
 module raises ofc.InputError with the same message; where its verdict is "no" (exit 1), the
 module returns a result that says so.
 
-Deliberate breaks: not yet run on these tests (said here until they are)."""
+Seen failing on deliberate breaks, all at once, then reverted: certify's Omega_rho left out
+(test_certify fails on the two configs certified with the nonlinear region, where
+`region.omega_rho_radius` is written); loop's response columns renamed by a rotation of their
+names (test_loop on all 9 configs with a loop, and test_loop_skew_default_grid); design's
+requirement rows built without the verification (nullptr: test_design on both designs, the
+`value` column NaN where the CLI has numbers). A CLI binary older than the module also fails
+(`ofc_version` differs): build both (ctest does)."""
 import json
 
 import numpy as np

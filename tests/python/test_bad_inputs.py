@@ -39,6 +39,7 @@ ALL = {**SCENARIO_FUNCTIONS, **CAMPAIGN_FUNCTIONS}
 
 
 def test_input_error_is_a_value_error():
+    # Seen failing with module.cpp's InputError registered on PyExc_RuntimeError.
     assert issubclass(ofc.InputError, ValueError)
 
 
