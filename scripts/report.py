@@ -319,7 +319,8 @@ class Report:
     def extra(self, kind, table):
         files = sorted(glob.glob(os.path.join(self.results, f"*_{kind}.json")) +
                        glob.glob(os.path.join(self.results, "region", f"*_{kind}.json")) +  # scripts/region_study.sh's folder
-                       (glob.glob(os.path.join(self.results, "loop", f"*_{kind}.json")) if kind == "loop" else []))  # scripts/loop_margins.sh's
+                       (glob.glob(os.path.join(self.results, "loop", f"*_{kind}.json")) if kind == "loop" else []) +  # scripts/loop_margins.sh's
+                       (glob.glob(os.path.join(self.results, "certificate", f"*_{kind}.json")) if kind == "certify" else []))  # certificate_study.sh's
         if not files:
             self.missing.append((f"{kind} (ofc {kind})", f"no <name>_{kind}.json"))
             return []
@@ -341,7 +342,7 @@ class Report:
                 except Exception as e:  # a plot module's failure is reported on the page; the report is still written
                     self.problems.append(f"scripts/plot_{kind}.py on {rel(p, self.results)}: {type(e).__name__}: {e}")
             out.append({"name": os.path.basename(p)[: -len(f"_{kind}.json")], "file": rel(p, self.results),
-                        "table": table(doc), "figures": figs})
+                        "table": table(doc, p) if getattr(table, "wants_path", False) else table(doc), "figures": figs})
         return out
 
 
@@ -375,6 +376,27 @@ def loop_table(doc):
     return {"head": list(keys), "rows": rows, "note": note}
 
 
+def certify_table(doc, path):
+    """Per error coordinate: the l1 and ellipsoid bounds and the largest simulated deviation from the
+    fixed point at rest (scripts/plot_certify.py reads the run beside the JSON); the note says what
+    is certified and what not."""
+    keys = ("coordinate", "l1_bound", "ellipsoid_bound", "simulated_at_rest", "simulated / bound")
+    plot = Report.module(None, "plot_certify")
+    rows = []
+    for name, b, e, sim in (plot.rest_deviation(path) if plot else []):
+        rows.append([("coordinate", name), ("l1_bound", fmt(b)), ("ellipsoid_bound", fmt(e)),
+                     ("simulated_at_rest", fmt(sim) if sim is not None else "no run"),
+                     ("simulated / bound", fmt(sim / b) if sim is not None and b > 0 else "-")])
+    prob = doc.get("noise_probability")
+    certified = (f"spectral radius {fmt(doc.get('spectral_radius'))}; error box q/2 + K sigma, K = {fmt(doc.get('noise_sigmas'))}: "
+                 "the quantiser's part always, the noise part per sample and channel with probability "
+                 f"{fmt(prob) if prob is not None else '1 (no noise)'}; NOT certified: " + "; ".join(doc.get("outside", [])))
+    return {"head": list(keys), "rows": rows, "note": ("certified", certified)}
+
+
+certify_table.wants_path = True
+
+
 def ofc_version(binary):
     if binary and os.access(binary, os.X_OK):
         r = subprocess.run([binary, "--version"], capture_output=True, text=True)
@@ -394,6 +416,7 @@ def build(results, configs, binary):
         "sweeps": rep.sweeps(), "tunes": rep.tunes(),
         "regions": rep.extra("region", region_table), "margins": rep.extra("margins", margins_table),
         "loops": rep.extra("loop", loop_table),
+        "certificates": rep.extra("certify", certify_table),
     }
     page["missing"], page["problems"] = rep.missing, rep.problems
     page["provenance"] = rep.provenance

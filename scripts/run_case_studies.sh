@@ -3,7 +3,8 @@
 # (Sec. IV.A spacecraft, Sec. IV.B manipulator) and a small campaign into results/: time
 # histories (CSV), metrics (JSON), the sensor comparison over seeds 1-8, the stability check,
 # a gain sweep with its summary, the tuning presets and front (results/tune/), the region of
-# attraction and margins (results/region/), plots, and
+# attraction and margins (results/region/), the loop margins (results/loop/), the certificate
+# of the sampled loop beside runs at rest (results/certificate/), plots, and
 # results/report.html holding all of it.
 #
 # Each stage is announced with what it writes and ends with its time; the long ones (tuning,
@@ -56,6 +57,7 @@ sweep() {
 tuning() { bash scripts/tune_study.sh build/ofc; }                    # the presets and the front (about 3 min)
 region() { OFC=build/ofc JOBS="$(nproc)" bash scripts/region_study.sh; }  # region and margins (about 4 min)
 loop_margins() { bash scripts/loop_margins.sh build/ofc; }          # ofc loop of both case studies, the gain stress
+certificate() { bash scripts/certificate_study.sh build/ofc; }       # ofc certify of the presets, runs at rest beside the bounds
 report() { $py scripts/report.py results --out results/report.html --ofc build/ofc; }  # prints its path
 
 stages=(
@@ -65,6 +67,7 @@ stages=(
   "tuning|tuning|results/tune/ (tuned scenarios, evaluations, front, plots)"
   "region and margins|region|results/region/ (region, margins, figures)"
   "loop margins|loop_margins|results/loop/ (ofc loop: margins JSON, Bode/Nyquist CSV; the gain stress)"
+  "certificate|certificate|results/certificate/ (ofc certify of the presets, runs at rest, the adversarial trace)"
   "report|report|results/report.html"
 )
 failed=()

@@ -1,5 +1,6 @@
 #include "campaign/margins.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -32,7 +33,8 @@ scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
     case StressKind::bits: return scenario::Knob::compile("sensor.bits", sc);
     case StressKind::delay: return scenario::Knob::compile("actuator.delay", sc);
     case StressKind::limit: return scenario::Knob::compile("actuator.limit", sc);
-    case StressKind::gain: return scenario::Knob::compile("actuator.gain", sc);
+    case StressKind::gain:
+      return scenario::Knob::compile(st.channel < 0 ? std::string("actuator.gain") : "actuator.gain[" + std::to_string(st.channel) + "]", sc);
     case StressKind::period: break;
   }
   return scenario::Knob::compile("sampling.period", sc);
@@ -64,9 +66,16 @@ std::string stress_kind_names() {
 
 StressChoice parse_stress_choice(const std::string& text) {
   const std::size_t slash = text.find('/');
-  const std::string kind = text.substr(0, slash);
+  std::string kind = text.substr(0, slash);
   StressChoice c;
-  bool known = false;
+  bool known = false, channel_ok = true;
+  if (const std::size_t open = kind.find('['); open != std::string::npos) {  // gain[i]
+    const std::string digits = kind.substr(open + 1, kind.size() - open - 2);
+    channel_ok = kind.substr(0, open) == "gain" && kind.back() == ']' && !digits.empty() && digits.size() < 6 &&
+                 digits.find_first_not_of("0123456789") == std::string::npos;
+    if (channel_ok) c.channel = std::stoi(digits);
+    kind = kind.substr(0, open);
+  }
   for (StressKind k : kKinds)
     if (kind == name(k)) {
       c.kind = k;
@@ -78,12 +87,17 @@ StressChoice parse_stress_choice(const std::string& text) {
     else if (dir == "down") c.direction = Direction::down;
     else known = false;
   }
-  if (!known)
-    throw std::invalid_argument("expected a stress among " + stress_kind_names() + " (optionally /up or /down), got \"" + text + "\"");
+  if (!known || !channel_ok)
+    throw std::invalid_argument("expected a stress among " + stress_kind_names() +
+                                " (gain[i]: channel i alone, 0-based; optionally /up or /down), got \"" + text + "\"");
   return c;
 }
 
-std::string label(const Stress& st) { return std::string(name(st.kind)) + "/" + name(st.direction); }
+std::string stress_name(const Stress& st) {
+  return st.channel < 0 ? std::string(name(st.kind)) : std::string(name(st.kind)) + "[" + std::to_string(st.channel) + "]";
+}
+
+std::string label(const Stress& st) { return stress_name(st) + "/" + name(st.direction); }
 
 std::vector<Stress> stresses_for(const scenario::Scenario& sc, const NominalRun& nominal, const MarginsOptions& opt) {
   std::vector<Stress> s;
@@ -234,12 +248,26 @@ std::vector<Stress> selected_stresses(const scenario::Scenario& sc, const Nomina
                        "not applicable to " + sc.file + " (its stresses: " + applicable + ")");
     }
   }
-  for (const Stress& st : all)  // stresses_for's order, each once
+  for (const Stress& st : all) {  // stresses_for's order, each once (gain[i]: each channel asked once)
+    bool whole = false;
+    std::vector<int> channels;
     for (const StressChoice& c : opt.only)
       if (st.kind == c.kind && (!c.direction || st.direction == *c.direction)) {
-        out.push_back(st);
-        break;
+        if (c.channel < 0) whole = true;
+        else if (std::find(channels.begin(), channels.end(), c.channel) == channels.end()) channels.push_back(c.channel);
       }
+    if (whole) out.push_back(st);
+    for (int i : channels) {
+      Stress one = st;
+      one.channel = i;
+      try {
+        knob_of(sc, one);  // the index against the plant's actuator channels
+      } catch (const InputError& e) {
+        throw InputError("--stress", label(one), std::string("not applicable to ") + sc.file + ": " + e.what());
+      }
+      out.push_back(one);
+    }
+  }
   return out;
 }
 

@@ -19,7 +19,10 @@
 ///                            the scenario's own), from 1 down to 1 / max_factor
 ///   gain    down / up      : the actuator's `gain` on every channel (sampled data): the command
 ///                            the plant receives times a factor, 1 / max_factor .. max_factor, the
-///                            simulation's side of `ofc loop`'s gain margins
+///                            simulation's side of `ofc loop`'s gain margins; `gain[i]` (asked for
+///                            by name only) the gain of channel i alone (0-based, as the knob
+///                            `actuator.gain[i]`), the others at the scenario's, the side of `loop`'s
+///                            loop-at-a-time margin of channel i + 1
 /// The bound: every seed's run ends `ok` and its rms_pos and rms_att are at most rms_factor
 /// times the nominal run's (the scenario itself, its own seed). Each limit is found by
 /// bisection on a log scale between the nominal value and the stress's far end (a factor
@@ -55,8 +58,9 @@ std::string stress_kind_names();
 struct StressChoice {
   StressKind kind = StressKind::model_scale;
   std::optional<Direction> direction;  ///< none: every direction of the kind
+  int channel = -1;                    ///< `gain[i]`: channel i alone; -1 every channel
 };
-/// Parses `text` (e.g. "model_scale/down"). Throws std::invalid_argument naming the allowed
+/// Parses `text` (e.g. "model_scale/down", "gain[1]/up"). Throws std::invalid_argument naming the allowed
 /// kinds and directions, with `text` as given, for anything else: a misspelt stress is never
 /// taken for another.
 StressChoice parse_stress_choice(const std::string& text);
@@ -85,7 +89,11 @@ struct Stress {
   bool noise_dependent = false;
   bool linear = false;    ///< bisect on a linear scale to an absolute resolution (the delay)
   double unit = 1.0;      ///< the knob receives value x unit (limit: the nominal max |command|)
+  int channel = -1;       ///< gain: the one channel stressed (0-based), -1 every channel
 };
+
+/// The stress's name in outputs: the kind's, with `[i]` for one channel's gain ("gain[1]").
+std::string stress_name(const Stress& stress);
 
 struct NominalRun;
 

@@ -86,9 +86,7 @@ void print(const scenario::Scenario& sc, const stability::Certificate& c, std::o
 int run_certify(const CertifyOptions& opt) {
   const scenario::Scenario sc = io::load_scenario(opt.scenario);
   for (const auto& w : sc.warnings) std::cerr << "warning: " << w << "\n";
-  if (!(opt.noise_sigmas > 0.0) || !std::isfinite(opt.noise_sigmas))
-    throw InputError("command line", "--noise-sigmas", "expected a number K > 0, got " + num(opt.noise_sigmas));
-  stability::CertifyOptions co;
+  stability::CertifyOptions co;  // certify() refuses K <= 0 naming --noise-sigmas (one check, not two)
   co.noise_sigmas = opt.noise_sigmas;
   co.nonlinear = !opt.linear_only;
   stability::Certificate c;

@@ -107,15 +107,11 @@ void print_report(const Report& r, std::ostream& o) {
     << "Initial state: ||zeta(0)|| = " << num(r.initial_norm) << (r.initial_norm < r.region.radius ? " < " : " >= ")
     << num(r.region.radius) << (r.inside() ? ": inside Omega_rho, Theorem 1 guarantees convergence from it\n"
                                              : ": Theorem 1 does not guarantee convergence from it\n");
-  const std::vector<std::string>& departures = r.departures;
-  if (!departures.empty()) {
+  if (!r.departures.empty()) {
     o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";
-    for (std::size_t i = 0; i < departures.size(); ++i) o << (i ? ", " : "") << departures[i];
-    o << ")\n";
-    if (r.scenario.period > 0 && r.scenario.sensor.present)
-      o << "  What is certified for this sampled loop: `ofc certify` bounds every error coordinate at rest under\n"
-           "  the quantiser's error (always) and K sigma of noise (with its probability per sample), with the\n"
-           "  delay and the model error; not the actuator's saturation, not the motion (docs/reference/certify.md).\n";
+    for (std::size_t i = 0; i < r.departures.size(); ++i) o << (i ? ", " : "") << r.departures[i].what;
+    o << ")\n  What is certified of each (docs/reference/certify.md):\n";
+    for (const auto& d : r.departures) o << "    " << d.what << ": " << d.certify << "\n";
   }
   if (!r.ok())
     o << "Note: (B11)-(B14) are sufficient, not necessary, conservative and not invariant under a change of units;\n"

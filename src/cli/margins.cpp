@@ -38,8 +38,8 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
   sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("-j,--jobs", opt.jobs, "Threads: stresses run at once (default: all cores)")->check(CLI::PositiveNumber);
   sub->add_option("--stress", opt.stresses,
-                  "Only these stresses (repeatable): model_scale, noise_power, bits, period, friction, delay, limit, "
-                  "each optionally /up or /down (default: every one that applies)")
+                  "Only these stresses (repeatable): model_scale, noise_power, bits, period, friction, delay, limit, gain "
+                  "(gain[i]: channel i alone, 0-based), each optionally /up or /down (default: every one that applies)")
       ->check([](const std::string& s) {
         try {
           campaign::parse_stress_choice(s);
@@ -63,7 +63,7 @@ std::string curves_path(const std::string& csv) {
 void print_table(const io::MarginsReport& r, double period, const io::MarginsFiles& files) {
   std::cout << "  stress        dir   nominal      limit        bound hit  binding   reason\n";
   for (const auto& m : r.rows)
-    std::cout << "  " << std::left << std::setw(13) << campaign::name(m.stress.kind) << " " << std::setw(5) << campaign::name(m.stress.direction) << " "
+    std::cout << "  " << std::left << std::setw(13) << campaign::stress_name(m.stress) << " " << std::setw(5) << campaign::name(m.stress.direction) << " "
               << std::setw(12) << num(m.stress.nominal) << " " << std::setw(12) << num(m.limit) << " " << std::setw(10)
               << (m.bound_hit ? "yes" : "no") << " " << std::setw(9) << m.binding_metric << " " << m.reason << "\n"
               << std::right;

@@ -91,14 +91,14 @@ void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
   write_atomically(files.csv, [&](std::ostream& o) {
     o << "stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n";
     for (const auto& m : r.rows)
-      o << campaign::name(m.stress.kind) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
+      o << campaign::stress_name(m.stress) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
         << (m.bound_hit ? 1 : 0) << "," << m.binding_metric << "," << csv_text(m.reason) << "," << format_double(m.resolution) << "\n";
   });
   write_atomically(files.curves, [&](std::ostream& o) {
     o << "stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n";
     for (const auto& m : r.rows)
       for (const auto& p : m.points)
-        o << campaign::name(m.stress.kind) << "," << format_double(p.value) << "," << p.seed << "," << csv_text(p.status) << ","
+        o << campaign::stress_name(m.stress) << "," << format_double(p.value) << "," << p.seed << "," << csv_text(p.status) << ","
           << (p.metrics.has_position ? format_double(p.metrics.rms_pos) : "") << "," << format_double(p.metrics.rms_att) << ","
           << format_double(p.metrics.chatter) << "," << (p.meets ? 1 : 0) << "\n";
   });
@@ -116,7 +116,7 @@ void write_margins_files(const MarginsFiles& files, const MarginsReport& r) {
   j["curves_csv"] = file_name(files.curves);
   json table = json::array();
   for (const auto& m : r.rows)
-    table.push_back({{"stress", campaign::name(m.stress.kind)}, {"direction", campaign::name(m.stress.direction)}, {"nominal", m.stress.nominal},
+    table.push_back({{"stress", campaign::stress_name(m.stress)}, {"direction", campaign::name(m.stress.direction)}, {"nominal", m.stress.nominal},
                      {"limit", number_or_null(m.limit)}, {"bound_hit", m.bound_hit}, {"binding_metric", m.binding_metric},
                      {"reason", m.reason}, {"resolution", m.resolution}});
   j["table"] = table;

@@ -38,6 +38,13 @@ json certificate_json(const stability::Certificate& c, std::optional<double> ome
   if (M.n_att > 0) off["att"] = M.offset_att();
   if (M.n_est > 0) off["est"] = M.offset_est();
   j["fixed_point_offset"] = off;
+  // e_j* per coordinate, in the bounds' layout (the bounds are on |e_j - e_j*|).
+  j["fixed_point_errors"] = blocks(c, [&](const auto& b) {
+    const int index = b.block == Block::position ? b.component
+                      : b.block == Block::attitude ? M.n_pos + 3 * b.body + b.component
+                                                   : M.n_pos + M.n_att + b.component;
+    return M.e(index);
+  });
   j["fixed_point_residual"] = M.residual;
   j["spectral_radius"] = M.spectral_radius;
   j["dimension"] = M.A.rows();

@@ -57,6 +57,8 @@ void write_check_json(const std::string& path, const std::string& scenario_name,
   j["omega_radius"] = r.region.radius;
   j["initial_norm"] = r.initial_norm;
   j["initial_inside"] = r.inside();
+  j["departures"] = json::array();
+  for (const auto& d : r.departures) j["departures"].push_back({{"what", d.what}, {"certify", d.certify}});
   const auto& b = r.bounds;
   j["bounds"] = {{"M_m", b.M_m}, {"M_M", b.M_M}, {"C_M", b.C_M}, {"v_dM", b.v_dM}, {"poses", b.poses}, {"method", b.method}};
   const auto& g = r.eig;

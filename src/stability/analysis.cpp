@@ -1,5 +1,6 @@
 #include "stability/analysis.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,15 +15,36 @@ std::string num(double v) {
   return os.str();
 }
 
-std::vector<std::string> departures(const scenario::Scenario& sc) {
-  std::vector<std::string> d;
-  if (sc.period > 0) d.push_back("sampled data (T = " + num(sc.period) + " s)");
-  if (sc.sensor.present) d.push_back("sensor noise / quantisation");
-  if (sc.controller_model) d.push_back("a controller model that differs from the plant");
+std::vector<Departure> departures(const scenario::Scenario& sc) {
+  std::vector<Departure> d;
+  const bool certifiable = sc.period > 0 && sc.sensor.present;  // what `ofc certify` needs
+  const std::string at_rest = "certified at rest by `ofc certify` (not the motion before it): ";
+  if (sc.period > 0)
+    d.push_back({"sampled data (T = " + num(sc.period) + " s)",
+                 certifiable ? at_rest + "its map is the sampled loop's own one-sample map"
+                             : "not certified: `ofc certify` needs a sensor block (the error it bounds is the sensor's); `ofc loop` gives the sampled loop's margins"});
+  if (sc.sensor.present)
+    d.push_back({"sensor noise / quantisation",
+                 certifiable ? at_rest + "the quantiser's error always; the noise only up to K sigma per sample and channel, with probability erf(K / sqrt 2) each (0.9999367 for K = 4), not beyond"
+                             : "not certified: a continuous-time scenario"});
+  if (sc.controller_model)
+    d.push_back({"a controller model that differs from the plant",
+                 certifiable ? at_rest + "the fixed point the wrong model rests at is found, its offset reported and the bounds taken about it"
+                             : "not certified (needs sampled data with a sensor)"});
   const auto& cm = sc.controller_model;
   if (sc.manipulator() && sc.system.friction.any() && !(cm && cm->friction.any()))
-    d.push_back("plant friction the controller does not model");
-  if (sc.actuator.given) d.push_back("an actuator (limit, rate limit or delay) between the command and the plant");
+    d.push_back({"plant friction the controller does not model",
+                 certifiable ? at_rest + "in the map (the plant as simulate integrates it), so in the fixed point's offset"
+                             : "not certified (needs sampled data with a sensor)"});
+  if (sc.actuator.given) {
+    bool saturates = false;
+    for (double v : sc.actuator.limit) saturates = saturates || std::isfinite(v);
+    for (double v : sc.actuator.rate_limit) saturates = saturates || std::isfinite(v);
+    std::string c = !certifiable ? "not certified (needs sampled data with a sensor)"
+                                 : at_rest + "the delay and the gain (the commands in flight are in the map)";
+    if (saturates) c += "; NOT the limit or rate limit: the certificate assumes no channel saturates";
+    d.push_back({"an actuator (limit, rate limit or delay) between the command and the plant", c});
+  }
   return d;
 }
 

@@ -15,6 +15,13 @@
 
 namespace ofc::stability {
 
+/// A departure of the scenario from Theorem 1's assumptions, and what `ofc certify` guarantees of
+/// the sampled loop despite it (docs/reference/certify.md), and what not.
+struct Departure {
+  std::string what;
+  std::string certify;
+};
+
 struct Analysis {
   ModelBounds bounds;
   GainEigenvalues eig;
@@ -23,7 +30,7 @@ struct Analysis {
   Conditions conditions;  ///< at the asked rho, else at rho_max (or rho -> 0+ when none exists)
   Region region;
   double initial_norm = 0;
-  std::vector<std::string> departures;  ///< what of Theorem 1's assumptions this scenario breaks
+  std::vector<Departure> departures;  ///< what of Theorem 1's assumptions this scenario breaks
   std::optional<Linearisation> lin;
   std::string lin_error;  ///< why there is no linearisation
   std::optional<NoisePrediction> prediction;  ///< sampled data with a sensor, locally stable

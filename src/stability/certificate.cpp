@@ -1,6 +1,7 @@
 #include "stability/certificate.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "scenario/assembly.hpp"
@@ -23,7 +24,11 @@ Certificate certify(const scenario::Scenario& sc, const CertifyOptions& opt) {
     throw InputError(sc.file, "sampling.period",
                      "expected a sampling period > 0: certify bounds the sampled, quantised loop (a continuous-time scenario has none)");
   if (!(opt.noise_sigmas > 0.0) || !std::isfinite(opt.noise_sigmas))
-    throw InputError("command line", "--noise-sigmas", "expected a number K > 0");
+    throw InputError("command line", "--noise-sigmas", "expected a number K > 0, got " + [&] {
+      std::ostringstream os;
+      os << opt.noise_sigmas;
+      return os.str();
+    }());
   scenario::Setup setup = scenario::build_setup(sc);
   if (!setup.sensor)
     throw InputError(sc.file, "sensor",

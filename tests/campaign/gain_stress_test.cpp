@@ -3,14 +3,16 @@
 // command of that channel times 0.95 of the margin settles (the error after the motion shrinks),
 // times 1.05 does not (it grows) — and the margins search on the gain stress stops within a few
 // percent of the all-channel margin.
-// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the actuator gain ignored by the simulation (both outside
-// cases settle), the gain applied to channel 0 whatever [i] says (channels 2 and 3).
+// Deliberate breaks seen failing (each compiled into a copy of the library, 2026-12-24): the
+// actuator gain ignored by the simulation (EachChannels..., MarginsSearch...), the gain of channel 0
+// applied to every channel (EachChannels...).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "campaign/margins.hpp"
+#include "scenario/input_error.hpp"
 #include "scenario/assembly.hpp"
 #include "stability/loop_analysis.hpp"
 #include "support/scenarios.hpp"
@@ -91,6 +93,47 @@ TEST(GainStress, MarginsSearchStopsBelowTheAllChannelGainMargin) {
   // percent of the margin on either side, which a margin wrong by 10% would miss.
   EXPECT_LE(row.limit, 1.05 * k);
   EXPECT_GE(row.limit, 0.9 * k);
+}
+
+TEST(GainStress, OneChannelsSearchStopsAtThatChannelsMarginNotTheSmallest) {
+  // `--stress gain[i]/up`: channel i's gain alone. The spacecraft's axes have inertias 1, 0.63,
+  // 0.85 and the same gains, so their margins differ (measured: the largest is 4.160, 1.13 x the
+  // smallest, 3.684, near which the all-channel search stops: 1.012 x it above): the search on
+  // gain[i] of the channel with the largest margin must stop within a few percent of that margin,
+  // 0.97 k to 1.05 k (resolution 2%, the rms bound crossed just past the margin, as above), which
+  // excludes the smallest margin by 8%.
+  const scenario::Scenario sc = test::scenario_from(quiet_spacecraft(4.0));
+  const stability::LoopAnalysis a = stability::analyse_loop(sc);
+  int widest = 0;
+  double smallest = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    smallest = std::min(smallest, *a.per_channel[i].gain_high.value);
+    if (*a.per_channel[i].gain_high.value > *a.per_channel[widest].gain_high.value) widest = i;
+  }
+  const double k = *a.per_channel[widest].gain_high.value;
+  ASSERT_GT(k, 1.1 * smallest) << "the test needs channels whose margins differ";
+  MarginsOptions opt;
+  opt.rms_factor = 4.0;
+  opt.resolution = 0.02;
+  opt.only = {parse_stress_choice("gain[" + std::to_string(widest) + "]/up")};
+  EXPECT_EQ(opt.only[0].channel, widest);
+  const NominalRun nominal = nominal_run(sc);
+  const std::vector<Stress> list = selected_stresses(sc, nominal, opt);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(label(list[0]), "gain[" + std::to_string(widest) + "]/up");
+  const MarginRow row = margin_of(sc, list[0], nominal, opt);
+  EXPECT_TRUE(row.bound_hit);
+  EXPECT_LE(row.limit, 1.05 * k);
+  EXPECT_GE(row.limit, 0.97 * k);
+  // A channel the plant does not have, and a malformed index, are refused naming the stress.
+  opt.only = {parse_stress_choice("gain[3]")};
+  try {
+    selected_stresses(sc, nominal, opt);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key_path(), "gain[3]/down");
+  }
+  for (const char* bad : {"gain[x]", "gain[1", "delay[0]", "gain[]"}) EXPECT_THROW(parse_stress_choice(bad), std::invalid_argument) << bad;
 }
 
 }  // namespace

@@ -1,6 +1,12 @@
 // `ofc certify` and `simulate --measurement-error` as a user runs them: exit statuses, bad
 // input named, the JSON layout of docs/reference/certify.md, and the adversarial trace.
+// Deliberate breaks seen failing (each compiled into a copy of ofc, 2026-12-24): the box's
+// quantiser part q/4 instead of q/2, and the noise probability erf(K/2) (WritesTheJson...), the
+// exit status 2 for "no certificate" (UnstableSampledLoop...), the trace reader's header error
+// without "(header)" (MeasurementErrorTrace...).
 #include <gtest/gtest.h>
+
+#include <map>
 
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
@@ -34,8 +40,11 @@ TEST_F(CertifyCli, WritesTheJsonAndAnAdversarialTraceThatSimulateReads) {
 }
 
 TEST_F(CertifyCli, BadInputExitsTwoNamingTheKey) {
+  // Continuous time without a sensor (a sensor needs sampled data, which the reader checks first):
+  // certify's own refusal, naming the period before it would name the missing sensor.
   nlohmann::json ct = spacecraft_scenario();
   ct["sampling"]["period"] = 0.0;
+  ct.erase("sensor");
   Process p = run_ofc("certify " + write_scenario(ct, "ct.json"));
   EXPECT_EQ(p.status, 2) << p.output;
   EXPECT_NE(p.output.find("sampling.period"), std::string::npos) << p.output;
@@ -62,6 +71,30 @@ TEST_F(CertifyCli, UnstableSampledLoopExitsOneWithNoCertificate) {
   const Process p = run_ofc("certify " + write_scenario(j) + " --linear-only");
   EXPECT_EQ(p.status, 1) << p.output;
   EXPECT_NE(p.output.find("no certificate"), std::string::npos) << p.output;
+}
+
+TEST_F(CertifyCli, CheckListsWhatIsCertifiedOfEachDeparture) {
+  // An actuator with a limit and a delay on the sampled, quantised spacecraft: `check` names each
+  // departure with what `certify` covers; the limit (saturation) is not covered, the delay is, and
+  // the noise's probability is erf(4 / sqrt 2) = 0.9999367 (tables).
+  nlohmann::json j = spacecraft_scenario();
+  j["actuator"] = {{"limit", 5.0}, {"delay", 0.002}};
+  const Process p = run_ofc("check " + write_scenario(j) + " --json " + path("k.json"));
+  ASSERT_EQ(p.status, 0) << p.output;
+  const nlohmann::json k = read_json("k.json");
+  ASSERT_GE(k["departures"].size(), 3u);  // sampled data, the sensor, the actuator (and the spacecraft's model error)
+  std::map<std::string, std::string> by_what;
+  for (const auto& d : k["departures"]) by_what[d["what"].get<std::string>().substr(0, 6)] = d["certify"].get<std::string>();
+  ASSERT_TRUE(by_what.count("sensor") && by_what.count("an act") && by_what.count("sample")) << k["departures"].dump();
+  EXPECT_NE(by_what["sensor"].find("0.9999367"), std::string::npos) << by_what["sensor"];
+  EXPECT_NE(by_what["sensor"].find("quantiser's error always"), std::string::npos);
+  EXPECT_NE(by_what["an act"].find("the delay"), std::string::npos);
+  EXPECT_NE(by_what["an act"].find("NOT the limit"), std::string::npos);
+  EXPECT_NE(p.output.find("What is certified of each"), std::string::npos) << p.output;
+  // Without a limit nothing saturates: the actuator's line does not deny it.
+  j["actuator"] = {{"delay", 0.002}};
+  ASSERT_EQ(run_ofc("check " + write_scenario(j, "d.json") + " --json " + path("d.json.out")).status, 0);
+  for (const auto& d : read_json("d.json.out")["departures"]) EXPECT_EQ(d["certify"].get<std::string>().find("NOT"), std::string::npos);
 }
 
 TEST_F(CertifyCli, MeasurementErrorTraceWithWrongColumnsExitsTwo) {

@@ -1,7 +1,10 @@
 // `ofc loop` as a user runs it: the JSON of docs/reference/loop.md (every key, margins as factors,
 // null where none exists with the reason in the text), the CSV's columns and its Nyquist points
 // against the JSON's crossings, and bad input (continuous time, a skew out of range) exiting 2 naming the key.
-// A break this test is meant to catch (NOT yet run as a deliberate break; see the commit): the csv's Li_re column written from L_ii (NyquistPoints...).
+// Deliberate breaks seen failing (each compiled into a copy of ofc, 2026-12-24): a null margin
+// written as 0 (JsonHasEveryKey), the csv's Li_re written with its sign flipped (NyquistPoints; L_ii
+// in its place would not be seen: the spacecraft's axes decouple), the continuous-time error naming
+// `sampling` (ContinuousTime), the skew's check written so that nan passes (SkewOutOfRange).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -8,7 +8,11 @@
 //    for the spacecraft, at least as large as Theorem 1's Omega_rho.
 // Deliberate breaks seen failing: the trace not added in closed_loop.cpp's measure() and the l1
 // bound scaled by 0.97 (each fails AdversarialTraceReachesTheBound...), the ellipsoid's radius
-// r = beta / (1 - gamma) halved (EllipsoidNeverBelowL1..., through its invariance check).
+// r = beta / (1 - gamma) halved (EllipsoidNeverBelowL1..., through its invariance check) (these
+// three by the certify branch); on 2026-12-24, each compiled into a copy of the library: the map's
+// B (the measurement error's Jacobian, the sampled hold's input matrix) halved (Adversarial...,
+// RegionIsInside...), the remainder left out of the region's contraction test (RegionIsInside...:
+// runs from the boundary of the too-large level leave it).
 #include "stability/certificate.hpp"
 
 #include <gtest/gtest.h>

@@ -10,10 +10,18 @@
 //  - every system type and both controllers: finite margins, each gain margin where the closed
 //    loop's eigenvalues with that gain cross the circle, the rebuilt delayed loop's radius equal to
 //    the sampled Jacobian's.
-// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the applied command not replaced in delayed_sample_step
-// (L = 0: HandAxisModel), the loop-at-a-time formula's sign flipped (GainMarginsAreWhere...),
-// D-scaling stopped after one iteration (CoupledLoop), the controller rows of the rebuilt delayed
-// loop taken from the plant rows (RebuiltDelayedLoop).
+// Deliberate breaks seen failing (each compiled into a copy of the library, 2026-12-24):
+//  - the return ratio's sign flipped (L.C = C in from_plant_input): SpacecraftReturnRatio (it crashed
+//    SpacecraftGainMargins on the empty margins then: that test now asserts the channels first);
+//  - the phase margin's sign flipped, or the phase crossing not refined: SpacecraftGainMargins;
+//  - the fractional delay's first piece without Phi(T - r): SpacecraftExactDelayMargin;
+//  - the rebuilt delayed loop's controller rows taken from the plant rows: SpacecraftExactDelayMargin,
+//    Configs/0 (spacecraft) and /5 (arm);
+//  - the loop-at-a-time formula's sign flipped (L_ii + ...): Configs/3 (formation), /5 (arm), /6 (Panda)
+//    (the spacecraft's axes decouple: it cannot see this one);
+//  - D-scaling stopped after one iteration: CoupledLoop;
+//  - the disk matrix shifted by (sigma + 1)/2: DecoupledSpacecraft, CoupledLoop;
+//  - the continuous-time error naming `sampling` instead of `sampling.period`: ContinuousTimeScenario.
 #include "stability/loop_analysis.hpp"
 
 #include <gtest/gtest.h>
@@ -60,7 +68,7 @@ LoopAnalysis spacecraft_loop(double delay = -1.0, int points = 2000) {
 TEST(LoopAnalysis, SpacecraftReturnRatioIsTheHandAxisModels) {
   const LoopAnalysis a = spacecraft_loop();
   ASSERT_EQ(a.channels, 3);
-  ASSERT_TRUE(a.stable);
+  EXPECT_TRUE(a.stable);  // L(z) is built before (and whatever) the closed loop's verdict: compared below either way
   // The linearisation's entries carry ~1e-6 relative central-difference error (h = 1e-6, rtol 1e-12),
   // about 1e-7 absolute in L where |L| <= 1 (measured: off-diagonal entries up to 1.7e-7, and 5e-8
   // at z = -1 where the hand model's L vanishes; 3e-3 at 0.1 rad/s where |L| ~ 1e4): 1e-5 relative
@@ -80,6 +88,7 @@ TEST(LoopAnalysis, SpacecraftReturnRatioIsTheHandAxisModels) {
 
 TEST(LoopAnalysis, SpacecraftGainMarginsAreWhereTheHandClosedLoopCrossesTheCircle) {
   const LoopAnalysis a = spacecraft_loop();
+  ASSERT_EQ(a.per_channel.size(), 3u) << "no margins: " << a.unstable_reason;
   for (int i = 0; i < 3; ++i) {
     const DiscreteLoop h = hand_axis_open_loop(kAxisInertia[i]);
     auto radius = [&](double k) { return closed_loop_radius(h, Eigen::MatrixXcd::Constant(1, 1, k)); };
@@ -124,7 +133,8 @@ TEST(LoopAnalysis, SpacecraftExactDelayMarginAgreesWithCheckAndTheHandModel) {
 
 TEST(LoopAnalysis, DecoupledSpacecraftsAllChannelDiskMarginIsItsSmallestLoopAtATime) {
   const LoopAnalysis a = spacecraft_loop();
-  ASSERT_TRUE(a.all);
+  ASSERT_TRUE(a.all) << a.unstable_reason;
+  ASSERT_EQ(a.per_channel.size(), 3u);
   double smallest = 1e300;
   for (const auto& c : a.per_channel) smallest = std::min(smallest, c.disk_alpha);
   EXPECT_NEAR(a.all->alpha_lower, smallest, 1e-5 * smallest);  // the off-diagonal ~1e-6 of L

@@ -4,11 +4,15 @@
 // (gain 3.6 at 3.162 rad/s, phase 29.11 deg at 1.784 rad/s, delay 0.2847 s, disk 0.4581) the
 // discrete ones approach as T -> 0.
 //
-// Breaks these tests are meant to catch (NOT yet run as deliberate breaks; see the commit): the gain-crossing phase taken as arg L instead of 180 + arg L
-// (PhaseAndDelay cases), the delay margin taken at the largest phase margin instead of the minimum
-// of PM/w over crossings (TextbookLoop), the endpoint z = -1 left out of the phase crossings
-// (DoubleIntegrator gain margin), the fractional delay's first piece given Psi(r) without
-// Phi(T - r) (exact delay margin cases), the disk skew sign flipped (DiskGeometry).
+// Deliberate breaks seen failing (each compiled into a copy of the library, 2026-12-24):
+//  - z = -1 left out of the phase crossings: DoubleIntegratorPdUnderZoh (its gain margin is there);
+//  - the phase margin's sign flipped, -(arg L + 180): DoubleIntegratorPdUnderZoh, DoubleIntegratorExact
+//    (through the classical delay it is compared with), TextbookLoop;
+//  - the gain crossing not refined, taken at the grid point after it (off by one): DoubleIntegratorPdUnderZoh,
+//    TextbookLoop, RefinedResultsDoNotDependOnTheGrid;
+//  - the phase crossing not refined (the grid point after it): RefinedResultsDoNotDependOnTheGrid;
+//  - the skew's sign flipped in the disk's lower gain: DiskGeometry;
+//  - the fractional delay's first piece Psi(r) without Phi(T - r): DoubleIntegratorExactDelayMargin.
 #include "stability/loop_margins.hpp"
 
 #include <gtest/gtest.h>
