@@ -89,7 +89,7 @@ StressChoice parse_stress_choice(const std::string& text) {
   }
   if (!known || !channel_ok)
     throw std::invalid_argument("expected a stress among " + stress_kind_names() +
-                                " (gain[i]: channel i alone, 0-based; optionally /up or /down), got \"" + text + "\"");
+                                ", or gain[i] for channel i alone, 0-based (optionally /up or /down), got \"" + text + "\"");
   return c;
 }
 

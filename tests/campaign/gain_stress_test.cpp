@@ -5,7 +5,8 @@
 // percent of the all-channel margin.
 // Deliberate breaks seen failing (each compiled into a copy of the library, 2026-12-24): the
 // actuator gain ignored by the simulation (EachChannels..., MarginsSearch...), the gain of channel 0
-// applied to every channel (EachChannels...).
+// applied to every channel (EachChannels...), gain[i]'s channel ignored by the stress's knob (the
+// search then stresses every channel: OneChannelsSearch...).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -3,7 +3,9 @@
 // Deliberate breaks seen failing (each compiled into a copy of ofc, 2026-12-24): the box's
 // quantiser part q/4 instead of q/2, and the noise probability erf(K/2) (WritesTheJson...), the
 // exit status 2 for "no certificate" (UnstableSampledLoop...), the trace reader's header error
-// without "(header)" (MeasurementErrorTrace...).
+// without "(header)" (MeasurementErrorTrace...), K = 0 let through (NoiseSigmasMustBePositive), the
+// continuous-time error naming `sampling` (BadInput...: the sensor is removed so that certify's own
+// check is reached), the actuator's "NOT the limit" left out (CheckListsWhatIsCertified...).
 #include <gtest/gtest.h>
 
 #include <map>

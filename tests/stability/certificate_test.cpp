@@ -12,7 +12,10 @@
 // three by the certify branch); on 2026-12-24, each compiled into a copy of the library: the map's
 // B (the measurement error's Jacobian, the sampled hold's input matrix) halved (Adversarial...,
 // RegionIsInside...), the remainder left out of the region's contraction test (RegionIsInside...:
-// runs from the boundary of the too-large level leave it).
+// runs from the boundary of the too-large level leave it), the quantiser's q/2 left out of the
+// error box (RunsAtRest...: the spacecraft's runs reach 1.43 of that bound). RunsAtRest does not see
+// a box of q/4 + K sigma (the runs reach about 0.25 of the true bound: a worst case over the box is
+// far above what noise does), nor did it have to: the closed form and the adversarial trace pin it.
 #include "stability/certificate.hpp"
 
 #include <gtest/gtest.h>
