@@ -32,6 +32,10 @@ packages=(
   linux-perf             # perf stat: the start-up's task-clock and page faults (scripts/startup_cost.sh)
   clang-format-14        # scripts/check_format.sh against .clang-format (docs/build_and_ci.md)
   gdb                    # the disassembly that shows Debian's SUNDIALS is unoptimised (docs/studies/performance_limits.md §6)
+  python3-dev            # Python headers and libpython: the `ofc` Python module (src/python/, docs/python.md)
+  pybind11-dev           # pybind11: the bindings of the `ofc` Python module (src/python/)
+  python3-numpy          # numpy: the module's time histories and sweep columns (src/python/, tests/python/)
+  python3-pytest         # pytest: the Python module's tests (tests/python/, registered with ctest)
 )
 missing=()
 for p in "${packages[@]}"; do
