@@ -106,7 +106,7 @@ MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
     std::ostringstream o;
     o << "stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n";
     for (const auto& m : r.rows)
-      o << campaign::name(m.stress.kind) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
+      o << campaign::stress_name(m.stress) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
         << (m.bound_hit ? 1 : 0) << "," << m.binding_metric << "," << csv_text(m.reason) << "," << format_double(m.resolution) << "\n";
     t.csv = o.str();
   }
@@ -115,7 +115,7 @@ MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
     o << "stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n";
     for (const auto& m : r.rows)
       for (const auto& p : m.points)
-        o << campaign::name(m.stress.kind) << "," << format_double(p.value) << "," << p.seed << "," << csv_text(p.status) << ","
+        o << campaign::stress_name(m.stress) << "," << format_double(p.value) << "," << p.seed << "," << csv_text(p.status) << ","
           << (p.metrics.has_position ? format_double(p.metrics.rms_pos) : "") << "," << format_double(p.metrics.rms_att) << ","
           << format_double(p.metrics.chatter) << "," << (p.meets ? 1 : 0) << "\n";
     t.curves = o.str();
@@ -134,7 +134,7 @@ MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
   if (!files.curves.empty()) j["curves_csv"] = file_name(files.curves);
   json table = json::array();
   for (const auto& m : r.rows)
-    table.push_back({{"stress", campaign::name(m.stress.kind)}, {"direction", campaign::name(m.stress.direction)}, {"nominal", m.stress.nominal},
+    table.push_back({{"stress", campaign::stress_name(m.stress)}, {"direction", campaign::name(m.stress.direction)}, {"nominal", m.stress.nominal},
                      {"limit", number_or_null(m.limit)}, {"bound_hit", m.bound_hit}, {"binding_metric", m.binding_metric},
                      {"reason", m.reason}, {"resolution", m.resolution}});
   j["table"] = table;

@@ -56,6 +56,8 @@ std::string check_json_text(const std::string& scenario_name, const stability::A
   j["omega_radius"] = r.region.radius;
   j["initial_norm"] = r.initial_norm;
   j["initial_inside"] = r.inside();
+  j["departures"] = json::array();
+  for (const auto& d : r.departures) j["departures"].push_back({{"what", d.what}, {"certify", d.certify}});
   const auto& b = r.bounds;
   j["bounds"] = {{"M_m", b.M_m}, {"M_M", b.M_M}, {"C_M", b.C_M}, {"v_dM", b.v_dM}, {"poses", b.poses}, {"method", b.method}};
   const auto& g = r.eig;
