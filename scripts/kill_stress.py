@@ -11,9 +11,10 @@ modes taking turns for each command:
   uniform   after a delay drawn uniformly from [0, 1.2 d] (seeded: the same --seed draws the
             same delays); under load this mostly lands before anything is written;
   mid-write once a temporary of one of its outputs (NAME.tmp.PID of this process, or a sweep's
-            NAME.partial) exists (a busy poll), after a further delay drawn from [0, 0.5 d] (none
-            when every output is under 64 kB: such a write lasts well under a millisecond):
-            before the rename;
+            NAME.partial) exists (a busy poll), after a further delay drawn from [0, 0.5 d] for
+            the commands that stream rows into a temporary as they run (simulate, sweep, tune);
+            at once for certify and design, which write each file whole at the end, and for
+            outputs under 64 kB: before the rename;
   rename    as soon as one final name has been replaced (its inode changed): between the renames
             of two outputs.
 A kill that leaves a temporary of the killed process behind is counted as mid-write; every
@@ -68,8 +69,9 @@ def read(path):
 class Case:
     """One command: its arguments, its result files, and optionally the resume command."""
 
-    def __init__(self, name, args, outputs, resume=None, folder=None):
+    def __init__(self, name, args, outputs, resume=None, folder=None, streams=True):
         self.name, self.args, self.outputs, self.resume, self.folder = name, args, outputs, resume, folder
+        self.streams = streams  # writes rows as it runs (a temporary lives long) rather than each file at once
         self.reference, self.previous, self.duration = {}, {}, 0.0
 
 
@@ -119,8 +121,8 @@ def main():
         Case("tune", ["tune", W("tune.json"), "-q", "--jobs", "2", "--out", W("tuned.json"), "--evaluations", W("ev.csv")],
              [W("tuned.json"), W("ev.csv")]),
         Case("certify", ["certify", W("cert.json"), "--json", W("cert.out.json"), "--adversarial", W("adv.csv")],
-             [W("cert.out.json"), W("adv.csv")]),
-        Case("design", ["design", W("design.json"), "-q", "--jobs", "2", "--out", W("design_out")], [], folder=W("design_out")),
+             [W("cert.out.json"), W("adv.csv")], streams=False),
+        Case("design", ["design", W("design.json"), "-q", "--jobs", "2", "--out", W("design_out")], [], folder=W("design_out"), streams=False),
     ]
     previous_args = {
         "simulate": ["simulate", W("sim_prev.json"), "-q", "--csv", W("sim.csv"), "--metrics", W("sim.metrics.json")],
@@ -203,8 +205,8 @@ def main():
                     out.write(b)
         delay = rng.uniform(0.0, 1.2 * case.duration)
         extra = rng.uniform(0.0, 0.5 * case.duration)
-        if small(case):
-            extra = 0.0  # small outputs are written in well under a millisecond: kill as soon as a temporary is seen
+        if small(case) or not case.streams:
+            extra = 0.0  # a file written at once, not streamed: kill as soon as its temporary is seen
         before = {f: inode(f) for f in case.outputs}
         p = subprocess.Popen([ofc] + case.args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         t0 = time.monotonic()
