@@ -241,6 +241,8 @@ if(OFC_BUILD_TESTS)
   target_compile_definitions(ofc_json_sanitized_tests PRIVATE OFC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)
   gtest_discover_tests(ofc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Every C++ file formatted as .clang-format says (scripts/check_format.sh, clang-format-14).
+  add_test(NAME Format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_format.sh)
   # SIGKILL at random moments (scripts/kill_stress.py; the README's figures use --kills 150).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME KillStress COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_stress.py

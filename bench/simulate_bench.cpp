@@ -54,11 +54,15 @@ BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, arkode_erk, "arkode_erk")->Unit(b
 BENCHMARK_CAPTURE(BM_SpacecraftOutputFeedback, cvode, "cvode")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, arkode_erk, "arkode_erk")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SpacecraftPassivityFilter, cvode, "cvode")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_no_friction, "arkode_erk", false)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_no_friction, "arkode_erk", false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 BENCHMARK_CAPTURE(BM_ArmOutputFeedback, arkode_erk_friction, "arkode_erk", true)->Unit(benchmark::kMillisecond)->Iterations(1);
 // Same-tolerance figure (rtol 1e-8, atol 1e-10, default order-4 table) and the tight reference
 // (rtol 1e-10, atol 1e-12, order 5) the shipped setting is checked against.
-BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk4_rtol1e-8, "", 4, 1e-8, 1e-10)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk5_rtol1e-10_reference, "", 5, 1e-10, 1e-12)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk4_rtol1e - 8, "", 4, 1e-8, 1e-10)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_ArmOutputFeedbackWith, erk5_rtol1e - 10_reference, "", 5, 1e-10, 1e-12)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace

@@ -46,7 +46,8 @@ std::string write_short_sweep() {
 double process_cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 std::map<std::string, double>& one_thread_rate() {
@@ -86,7 +87,8 @@ void BM_Sweep(benchmark::State& state, const std::string& name, const std::strin
   state.counters["failed"] = static_cast<double>(failed);
   state.counters["runs_per_s"] = rate;
   if (jobs == 1) one_thread_rate()[name] = rate;
-  else if (one_thread_rate().count(name)) state.counters["efficiency"] = rate / (jobs * one_thread_rate()[name]);
+  else if (one_thread_rate().count(name))
+    state.counters["efficiency"] = rate / (jobs * one_thread_rate()[name]);
 }
 
 void BM_SweepGains(benchmark::State& state) {

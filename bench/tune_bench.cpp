@@ -45,6 +45,9 @@ void BM_SpacecraftTuning1000Runs(benchmark::State& state, const char* integrator
 }
 
 BENCHMARK_CAPTURE(BM_SpacecraftTuning1000Runs, cvode, "cvode")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-BENCHMARK_CAPTURE(BM_SpacecraftTuning1000Runs, arkode_erk, "arkode_erk")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK_CAPTURE(BM_SpacecraftTuning1000Runs, arkode_erk, "arkode_erk")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace

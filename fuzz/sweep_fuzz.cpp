@@ -3,9 +3,9 @@
 /// the campaign (base problem and model bounds) and, for sweeps of up to 64 runs (a fuzzed grid
 /// may hold 10^9), every run's scenario with its overrides applied, parsed and assembled
 /// (Sweep::validate). Only InputError may escape; anything else is a finding.
+#include "campaign/sweep.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "io/input_error.hpp"
-#include "campaign/sweep.hpp"
 #include "io/sweep_file.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

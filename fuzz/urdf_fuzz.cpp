@@ -25,8 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t urdf_size = nul ? static_cast<std::size_t>(nul - data) : size;
   const std::string path = ofc::fuzz::write_input(data, urdf_size, "urdf_input.urdf");
   const std::string side = ofc::io::urdf_side_path(path);
-  if (nul)
-    (void)ofc::fuzz::write_input(nul + 1, size - urdf_size - 1, "urdf_input.robot.json");
+  if (nul) (void)ofc::fuzz::write_input(nul + 1, size - urdf_size - 1, "urdf_input.robot.json");
   else
     std::remove(side.c_str());
   try {

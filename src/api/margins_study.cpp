@@ -30,7 +30,9 @@ MarginsStudy::MarginsStudy(scenario::Scenario sc, const std::string& scenario_fi
   r.nominal = campaign::nominal_run(sc_);
 }
 
-std::size_t MarginsStudy::stress_count() const { return campaign::selected_stresses(sc_, report_.nominal, report_.options).size(); }
+std::size_t MarginsStudy::stress_count() const {
+  return campaign::selected_stresses(sc_, report_.nominal, report_.options).size();
+}
 
 bool MarginsStudy::run(const std::atomic<bool>& stop, std::function<void(const std::string&, double)> on_step) {
   io::MarginsReport& r = report_;

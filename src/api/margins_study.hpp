@@ -19,7 +19,7 @@ struct MarginsRequest {
   int seeds = 3;  ///< the scenario's sensor seed and the next ones
   double resolution = 0.05;
   double max_factor = 64.0;
-  std::optional<double> t_final;  ///< > 0: overrides simulation.t_final of every run
+  std::optional<double> t_final;      ///< > 0: overrides simulation.t_final of every run
   std::vector<std::string> stresses;  ///< only these (campaign::parse_stress_choice); empty: all
   int jobs = 1;
 };

@@ -20,10 +20,8 @@ scenario::Scenario with_t_final(scenario::Scenario sc, const std::optional<doubl
 }  // namespace
 
 RegionStudy::RegionStudy(scenario::Scenario sc, const std::string& scenario_file, const RegionRequest& q)
-    : sc_(with_t_final(std::move(sc), q.t_final)),
-      problem_(scenario::build_problem(sc_)),
-      instance_(scenario::build_instance(sc_, problem_)),
-      slice_directions_(q.slice_directions) {
+    : sc_(with_t_final(std::move(sc), q.t_final)), problem_(scenario::build_problem(sc_)),
+      instance_(scenario::build_instance(sc_, problem_)), slice_directions_(q.slice_directions) {
   const systems::Layout L = problem_.plant->layout();
   const stability::Analysis a = stability::analyse(sc_, problem_, instance_, {std::nullopt, false});
   io::RegionReport& r = report_;

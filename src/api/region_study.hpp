@@ -19,8 +19,8 @@ struct RegionRequest {
   int directions = 16;
   std::optional<std::uint64_t> seed;  ///< default: the scenario's sensor.seed
   double tolerance = 1e-2, resolution = 0.05, min_scale = 1e-3, max_scale = 10.0;
-  std::optional<double> t_final;      ///< > 0: overrides simulation.t_final of every run
-  int slice_directions = 16;          ///< 0: no slice
+  std::optional<double> t_final;  ///< > 0: overrides simulation.t_final of every run
+  int slice_directions = 16;      ///< 0: no slice
   int jobs = 1;
 };
 

@@ -35,8 +35,8 @@ std::string tuned_description(const tuning::TuneSpec& spec, const tuning::Evalua
                               const std::string& version) {
   std::ostringstream d;
   d << "ofc tune " << spec.file << ": " << spec.algorithm << (spec.local_algorithm.empty() ? "" : " + " + spec.local_algorithm)
-    << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << io::format_double(best.J) << " on " << spec.seeds.size()
-    << " search seeds (ofc " << version << ")";
+    << ", best feasible of " << r.evaluations.size() << " evaluations, J = " << io::format_double(best.J) << " on "
+    << spec.seeds.size() << " search seeds (ofc " << version << ")";
   return d.str();
 }
 

@@ -14,9 +14,9 @@
 namespace ofc::api {
 
 struct TuneStages {
-  tuning::TuneResult search;                   ///< on `J` (predicted for a staged file)
-  std::optional<tuning::TuneResult> polish;    ///< two_stage: simulated, from the search's best point
-  std::optional<tuning::TuneSpec> polish_spec; ///< the polish's spec (its start points)
+  tuning::TuneResult search;                    ///< on `J` (predicted for a staged file)
+  std::optional<tuning::TuneResult> polish;     ///< two_stage: simulated, from the search's best point
+  std::optional<tuning::TuneSpec> polish_spec;  ///< the polish's spec (its start points)
   /// The result that counts: the polish when there was one, else the search.
   const tuning::TuneResult& final_result() const { return polish ? *polish : search; }
   /// The polish's evaluations continue the search's numbering from here (0 without a polish).

@@ -21,21 +21,29 @@ std::string num(double v) {
   return os.str();
 }
 
-constexpr StressKind kKinds[] = {StressKind::model_scale, StressKind::noise_power, StressKind::bits, StressKind::period,
+constexpr StressKind kKinds[] = {StressKind::model_scale, StressKind::noise_power, StressKind::bits,  StressKind::period,
                                  StressKind::friction,    StressKind::delay,       StressKind::limit, StressKind::gain};
 
 /// The knob that applies a stress.
 scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
   switch (st.kind) {
-    case StressKind::model_scale: return scenario::Knob::model_scale(sc);
-    case StressKind::friction: return scenario::Knob::friction_scale(sc);
-    case StressKind::noise_power: return scenario::Knob::compile("sensor.noise_power", sc);
-    case StressKind::bits: return scenario::Knob::compile("sensor.bits", sc);
-    case StressKind::delay: return scenario::Knob::compile("actuator.delay", sc);
-    case StressKind::limit: return scenario::Knob::compile("actuator.limit", sc);
+    case StressKind::model_scale:
+      return scenario::Knob::model_scale(sc);
+    case StressKind::friction:
+      return scenario::Knob::friction_scale(sc);
+    case StressKind::noise_power:
+      return scenario::Knob::compile("sensor.noise_power", sc);
+    case StressKind::bits:
+      return scenario::Knob::compile("sensor.bits", sc);
+    case StressKind::delay:
+      return scenario::Knob::compile("actuator.delay", sc);
+    case StressKind::limit:
+      return scenario::Knob::compile("actuator.limit", sc);
     case StressKind::gain:
-      return scenario::Knob::compile(st.channel < 0 ? std::string("actuator.gain") : "actuator.gain[" + std::to_string(st.channel) + "]", sc);
-    case StressKind::period: break;
+      return scenario::Knob::compile(
+          st.channel < 0 ? std::string("actuator.gain") : "actuator.gain[" + std::to_string(st.channel) + "]", sc);
+    case StressKind::period:
+      break;
   }
   return scenario::Knob::compile("sampling.period", sc);
 }
@@ -44,14 +52,22 @@ scenario::Knob knob_of(const scenario::Scenario& sc, const Stress& st) {
 
 const char* name(StressKind kind) {
   switch (kind) {
-    case StressKind::model_scale: return "model_scale";
-    case StressKind::noise_power: return "noise_power";
-    case StressKind::bits: return "bits";
-    case StressKind::period: return "period";
-    case StressKind::friction: return "friction";
-    case StressKind::delay: return "delay";
-    case StressKind::limit: return "limit";
-    case StressKind::gain: return "gain";
+    case StressKind::model_scale:
+      return "model_scale";
+    case StressKind::noise_power:
+      return "noise_power";
+    case StressKind::bits:
+      return "bits";
+    case StressKind::period:
+      return "period";
+    case StressKind::friction:
+      return "friction";
+    case StressKind::delay:
+      return "delay";
+    case StressKind::limit:
+      return "limit";
+    case StressKind::gain:
+      return "gain";
   }
   return "?";
 }
@@ -84,8 +100,10 @@ StressChoice parse_stress_choice(const std::string& text) {
   if (slash != std::string::npos) {
     const std::string dir = text.substr(slash + 1);
     if (dir == "up") c.direction = Direction::up;
-    else if (dir == "down") c.direction = Direction::down;
-    else known = false;
+    else if (dir == "down")
+      c.direction = Direction::down;
+    else
+      known = false;
   }
   if (!known || !channel_ok)
     throw std::invalid_argument("expected a stress among " + stress_kind_names() +
@@ -111,8 +129,7 @@ std::vector<Stress> stresses_for(const scenario::Scenario& sc, const NominalRun&
   if (noisy && sc.sensor.bits.size() == 1 && sc.sensor.bits[0] > 1)
     s.push_back({K::bits, down, static_cast<double>(sc.sensor.bits[0]), 1.0, true, true});
   if (sc.period > 0) s.push_back({K::period, up, sc.period, sc.period * opt.max_factor, false, sc.sensor.present});
-  if (sc.manipulator() && sc.system.friction.any())
-    s.push_back({K::friction, up, 1.0, opt.max_factor, false, false});
+  if (sc.manipulator() && sc.system.friction.any()) s.push_back({K::friction, up, 1.0, opt.max_factor, false, false});
   if (sc.period > 0) {
     const double d0 = sc.actuator.delay;  // 0 without an `actuator` block
     s.push_back({K::delay, up, d0, d0 + opt.max_factor * sc.period, false, sc.sensor.present, true});
@@ -185,8 +202,12 @@ MarginRow margin_of(const scenario::Scenario& sc, const Stress& st, const Nomina
   auto describe = [&](const MarginPoint& p) {
     row.binding_metric = p.binding;
     if (p.binding == "status") row.reason = p.status;
-    else if (p.binding == "rms_pos") row.reason = "rms_pos " + num(p.metrics.rms_pos) + " > " + num(opt.rms_factor) + " x nominal " + num(nominal.metrics.rms_pos);
-    else row.reason = "rms_att " + num(p.metrics.rms_att) + " > " + num(opt.rms_factor) + " x nominal " + num(nominal.metrics.rms_att);
+    else if (p.binding == "rms_pos")
+      row.reason =
+          "rms_pos " + num(p.metrics.rms_pos) + " > " + num(opt.rms_factor) + " x nominal " + num(nominal.metrics.rms_pos);
+    else
+      row.reason =
+          "rms_att " + num(p.metrics.rms_att) + " > " + num(opt.rms_factor) + " x nominal " + num(nominal.metrics.rms_att);
     row.reason += " at " + num(p.value) + " (seed " + std::to_string(p.seed) + ")";
   };
   // The nominal value is evaluated too (its seeds are in the curves), and must meet the bound.
@@ -254,7 +275,8 @@ std::vector<Stress> selected_stresses(const scenario::Scenario& sc, const Nomina
     for (const StressChoice& c : opt.only)
       if (st.kind == c.kind && (!c.direction || st.direction == *c.direction)) {
         if (c.channel < 0) whole = true;
-        else if (std::find(channels.begin(), channels.end(), c.channel) == channels.end()) channels.push_back(c.channel);
+        else if (std::find(channels.begin(), channels.end(), c.channel) == channels.end())
+          channels.push_back(c.channel);
       }
     if (whole) out.push_back(st);
     for (int i : channels) {
@@ -276,8 +298,8 @@ std::vector<MarginRow> margins(const scenario::Scenario& sc, const NominalRun& n
   const std::vector<Stress> list = selected_stresses(sc, nominal, opt);
   std::vector<MarginRow> rows;
   ordered_parallel<MarginRow>(
-      static_cast<long>(list.size()), std::max(1, opt.jobs), stop,
-      [&](long k) { return margin_of(sc, list[k], nominal, opt); }, [&](long, MarginRow& r) { rows.push_back(std::move(r)); });
+      static_cast<long>(list.size()), std::max(1, opt.jobs), stop, [&](long k) { return margin_of(sc, list[k], nominal, opt); },
+      [&](long, MarginRow& r) { rows.push_back(std::move(r)); });
   return rows;
 }
 

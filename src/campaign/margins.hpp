@@ -69,7 +69,7 @@ struct MarginsOptions {
   double rms_factor = 2.0;
   std::vector<std::uint64_t> seeds;  ///< for noise-dependent stresses (empty: the scenario's seed only)
   double resolution = 0.05;
-  double max_factor = 64.0;          ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
+  double max_factor = 64.0;  ///< the far end of a scale stress, and of T and noise (x 1e6 for noise)
   int jobs = 1;
   /// The stresses to evaluate (empty: every applicable one); margins() refuses a choice that does
   /// not apply to the scenario.
@@ -83,13 +83,13 @@ struct MarginsOptions {
 struct Stress {
   StressKind kind = StressKind::model_scale;
   Direction direction = Direction::up;
-  double nominal = 0;     ///< the scenario's value (1 for scale factors)
-  double far = 0;         ///< the other end of the search
+  double nominal = 0;  ///< the scenario's value (1 for scale factors)
+  double far = 0;      ///< the other end of the search
   bool integer = false;
   bool noise_dependent = false;
-  bool linear = false;    ///< bisect on a linear scale to an absolute resolution (the delay)
-  double unit = 1.0;      ///< the knob receives value x unit (limit: the nominal max |command|)
-  int channel = -1;       ///< gain: the one channel stressed (0-based), -1 every channel
+  bool linear = false;  ///< bisect on a linear scale to an absolute resolution (the delay)
+  double unit = 1.0;    ///< the knob receives value x unit (limit: the nominal max |command|)
+  int channel = -1;     ///< gain: the one channel stressed (0-based), -1 every channel
 };
 
 /// The stress's name in outputs: the kind's, with `[i]` for one channel's gain ("gain[1]").
@@ -145,7 +145,8 @@ MarginRow margin_of(const scenario::Scenario& scenario, const Stress& stress, co
 
 /// The stresses margins() evaluates: stresses_for's, restricted to options.only when it is not
 /// empty. Throws InputError(--stress, ...) for a choice that matches no applicable stress.
-std::vector<Stress> selected_stresses(const scenario::Scenario& scenario, const NominalRun& nominal, const MarginsOptions& options);
+std::vector<Stress> selected_stresses(const scenario::Scenario& scenario, const NominalRun& nominal,
+                                      const MarginsOptions& options);
 
 /// Every selected stress's margin, each on its own thread (options.jobs at a time), in
 /// stresses_for's order.

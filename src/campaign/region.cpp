@@ -16,7 +16,9 @@ namespace {
 class LastRow final : public simulation::RowSink {
  public:
   explicit LastRow(std::size_t columns) : row_(columns, 0.0) {}
-  void row(const double* values, std::size_t count) override { std::copy(values, values + std::min(count, row_.size()), row_.begin()); }
+  void row(const double* values, std::size_t count) override {
+    std::copy(values, values + std::min(count, row_.size()), row_.begin());
+  }
   const std::vector<double>& values() const { return row_; }
 
  private:
@@ -32,8 +34,8 @@ std::string num(double v) {
 
 }  // namespace
 
-Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& nominal,
-                           const std::vector<double>& zeta, double tolerance) {
+Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& nominal, const std::vector<double>& zeta,
+                           double tolerance) {
   scenario::Instance in = nominal;
   if (const InitialStateError e = set_initial_zeta(problem, in, zeta); !e.ok()) return {false, e.reason};
   in.options.keep_rows = false;

@@ -28,16 +28,16 @@ struct RegionOptions {
   double min_scale = 1e-3;   ///< smallest scale tried (must converge, else radius 0)
   double max_scale = 10.0;   ///< largest scale tried (a ceiling: `capped` when it converges)
   int jobs = 1;
-  std::function<void()> on_run;           ///< progress: after each run, on a worker thread (must be thread-safe)
-  std::function<void(long)> on_direction; ///< progress: direction k done, on the calling thread, in order
+  std::function<void()> on_run;            ///< progress: after each run, on a worker thread (must be thread-safe)
+  std::function<void(long)> on_direction;  ///< progress: direction k done, on the calling thread, in order
 };
 
 /// One direction's answer.
 struct RegionRadius {
-  double radius = 0;   ///< largest scale found to converge (0: not even min_scale)
-  bool capped = false; ///< the ceiling itself converged (max_scale or |eps~| = 1)
-  std::string reason;  ///< capped: which ceiling; else why the smallest failing scale failed
-  int runs = 0;        ///< simulations made
+  double radius = 0;    ///< largest scale found to converge (0: not even min_scale)
+  bool capped = false;  ///< the ceiling itself converged (max_scale or |eps~| = 1)
+  std::string reason;   ///< capped: which ceiling; else why the smallest failing scale failed
+  int runs = 0;         ///< simulations made
 };
 
 /// Did the run from zeta(0) converge? `reason` says why not (empty when it did).
@@ -46,8 +46,8 @@ struct Convergence {
   std::string reason;
 };
 
-Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& instance,
-                           const std::vector<double>& zeta, double tolerance);
+Convergence converges_from(const scenario::Problem& problem, const scenario::Instance& instance, const std::vector<double>& zeta,
+                           double tolerance);
 
 /// `count` unit vectors of R^K, uniform on the sphere (normalised standard Gaussians from
 /// sensors::GaussianNoise, so the same on every compiler), from `seed`.

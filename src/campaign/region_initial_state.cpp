@@ -76,10 +76,10 @@ InitialStateError set_initial_zeta(const scenario::Problem& problem, scenario::I
   trajectory::DesiredState d;
   problem.motion->evaluate(0.0, d);
   systems::Configuration X, X_e;
-  X.x = d.X_d.x - e_d.head(L.n);                                                                // (12)
+  X.x = d.X_d.x - e_d.head(L.n);                                                                        // (12)
   for (int i = 0; i < L.l; ++i) X.Q[i] = d.X_d.Q[i] * from_eps(e_d.segment<3>(L.n + 3 * i)).inverse();  // (14)
-  X_e.x = X.x + e_e.head(L.n);                                                                  // (13)
-  for (int i = 0; i < L.l; ++i) X_e.Q[i] = X.Q[i] * from_eps(e_e.segment<3>(L.n + 3 * i));      // (15)
+  X_e.x = X.x + e_e.head(L.n);                                                                          // (13)
+  for (int i = 0; i < L.l; ++i) X_e.Q[i] = X.Q[i] * from_eps(e_e.segment<3>(L.n + 3 * i));              // (15)
 
   double y[kMaxState];
   for (int j = 0; j < nc; ++j) y[j] = instance.s0(j);
@@ -98,8 +98,8 @@ InitialStateError set_initial_zeta(const scenario::Problem& problem, scenario::I
   controllers::error_between(X_e, d.X_d, L, e_de);  // (18)-(19)
   Vec v_d, a_d;
   controllers::desired_velocity(d, X, L, v_d, a_d);
-  const Vec v = v_d + instance.gains.Lambda_d.cwiseProduct(e_de.e) - sigma_d;   // (28)
-  const Vec v_e = v + sigma_e - instance.gains.Lambda_e.cwiseProduct(e_e);      // (29)
+  const Vec v = v_d + instance.gains.Lambda_d.cwiseProduct(e_de.e) - sigma_d;  // (28)
+  const Vec v_e = v + sigma_e - instance.gains.Lambda_e.cwiseProduct(e_e);     // (29)
 
   // nu -> v is linear at fixed coordinates: read its matrix column by column.
   StateVec s = StateVec::Zero(ns);

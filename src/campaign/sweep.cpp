@@ -16,9 +16,9 @@ Sweep::Sweep(const SweepSpec& spec, SweepOptions options) : spec_(&spec), option
       knobs_.push_back(scenario::Knob::compile(path, spec.base));
     } catch (const InputError& e) {
       const std::string where = k + 1 == plan_.paths().size() && !spec.seeds.empty() ? "seeds"
-                                : spec.mode == SweepSpec::Mode::grid        ? "grid." + path
-                                : spec.mode == SweepSpec::Mode::list        ? "list"
-                                                                            : "monte_carlo.parameters." + path;
+                                : spec.mode == SweepSpec::Mode::grid                 ? "grid." + path
+                                : spec.mode == SweepSpec::Mode::list                 ? "list"
+                                                                                     : "monte_carlo.parameters." + path;
       throw InputError(spec.file, where, std::string("cannot vary this path: ") + e.what());
     }
     varies_problem_ = varies_problem_ || knobs_.back().touches_problem();
@@ -42,8 +42,9 @@ scenario::Scenario Sweep::with(const std::vector<Override>& values, const std::f
       knobs_[k].apply(sc, values[k].value.value);
     } catch (const InputError& e) {
       const std::string& text = values[k].value.text;
-      throw InputError(spec_->file, where(k), "the value " + (text.empty() ? std::to_string(values[k].value.value.number) : text) +
-                                                  " makes an invalid scenario: " + e.what());
+      throw InputError(spec_->file, where(k),
+                       "the value " + (text.empty() ? std::to_string(values[k].value.value.number) : text) +
+                           " makes an invalid scenario: " + e.what());
     }
   }
   return sc;
@@ -66,7 +67,8 @@ void Sweep::validate() const {
     std::vector<Override> one(paths.size());
     for (std::size_t j = 0; j < paths.size(); ++j) one[j] = {paths[j], {}, false};
     one[k] = {paths[k], v, true};
-    check_values(one, [&](std::size_t) { return where; }, where);
+    check_values(
+        one, [&](std::size_t) { return where; }, where);
   };
   switch (spec_->mode) {
     case SweepSpec::Mode::grid:
@@ -78,7 +80,9 @@ void Sweep::validate() const {
       for (long p = 0; p < plan_.point_count(); ++p) {
         std::vector<Override> point = plan_.overrides(p * plan_.seed_count());
         if (!spec_->seeds.empty()) point.back().set = false;  // any seed is valid
-        check_values(point, [&](std::size_t k) { return "list[" + std::to_string(p) + "]." + paths[k]; }, "list[" + std::to_string(p) + "]");
+        check_values(
+            point, [&](std::size_t k) { return "list[" + std::to_string(p) + "]." + paths[k]; },
+            "list[" + std::to_string(p) + "]");
       }
       break;
     case SweepSpec::Mode::monte_carlo:
@@ -141,8 +145,7 @@ std::vector<std::string> Sweep::columns() const {
   for (const auto& m : simulation::metric_table(actuator_)) c.push_back(m.name);
   c.insert(c.end(), {"status", "rho_max", "binding"});
   if (options_.check) c.push_back("spectral_radius");
-  if (options_.predict)
-    c.insert(c.end(), {"predicted_chatter", "predicted_rms_pos", "predicted_rms_att", "predicted_rms_est"});
+  if (options_.predict) c.insert(c.end(), {"predicted_chatter", "predicted_rms_pos", "predicted_rms_att", "predicted_rms_est"});
   return c;
 }
 

@@ -26,8 +26,8 @@ struct SweepRow {
   simulation::Outcome outcome = simulation::Outcome::ok;
   std::string status = "ok";
   bool output_feedback = false;
-  std::optional<double> rho_max;   ///< when (B11)-(B14) hold for some rho
-  std::string binding;             ///< output feedback: the inequality that binds (or fails)
+  std::optional<double> rho_max;          ///< when (B11)-(B14) hold for some rho
+  std::string binding;                    ///< output feedback: the inequality that binds (or fails)
   std::optional<double> spectral_radius;  ///< with `check`: sampled spectral radius at T
   /// With `predict`: the noise prediction at the end of the motion (docs/model.md §4), absent
   /// when it cannot be made (continuous time, no sensor, not locally stable, an actuator block).

@@ -33,11 +33,15 @@ SweepPlan::SweepPlan(const SweepSpec& spec) : spec_(&spec) {
         for (const auto& [path, d] : spec.mc_parameters) {
           double x = 0;
           switch (d.kind) {
-            case Distribution::Kind::uniform: x = d.a + (d.b - d.a) * rng.uniform(); break;
+            case Distribution::Kind::uniform:
+              x = d.a + (d.b - d.a) * rng.uniform();
+              break;
             case Distribution::Kind::log_uniform:
               x = std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * rng.uniform());
               break;
-            case Distribution::Kind::normal: x = d.a + d.b * rng.next(); break;
+            case Distribution::Kind::normal:
+              x = d.a + d.b * rng.next();
+              break;
           }
           draws_.push_back(x);
         }
@@ -73,7 +77,9 @@ std::vector<Override> SweepPlan::overrides(long run) const {
     case Mode::monte_carlo: {
       const std::size_t m = spec_->mc_parameters.size();
       for (std::size_t k = 0; k < m; ++k)
-        out.push_back({spec_->mc_parameters[k].first, {draws_[static_cast<std::size_t>(p) * m + k], ""}, true});  // text: the CSV formats the number
+        out.push_back({spec_->mc_parameters[k].first,
+                       {draws_[static_cast<std::size_t>(p) * m + k], ""},
+                       true});  // text: the CSV formats the number
       break;
     }
   }
@@ -94,8 +100,10 @@ std::string SweepPlan::source_key(long run, std::size_t k) const {
       for (std::size_t j = spec_->grid.size(); j-- > k + 1;) rest /= static_cast<long>(spec_->grid[j].second.size());
       return "grid." + path + "[" + std::to_string(rest % static_cast<long>(spec_->grid[k].second.size())) + "]";
     }
-    case Mode::list: return "list[" + std::to_string(p) + "]." + path;
-    case Mode::monte_carlo: return "monte_carlo.parameters." + path + " (draw " + std::to_string(p) + ")";
+    case Mode::list:
+      return "list[" + std::to_string(p) + "]." + path;
+    case Mode::monte_carlo:
+      return "monte_carlo.parameters." + path + " (draw " + std::to_string(p) + ")";
   }
   return path;
 }

@@ -39,18 +39,18 @@ struct Distribution {
 };
 
 struct SweepSpec {
-  std::string file;            ///< the sweep file as given
+  std::string file;  ///< the sweep file as given
   std::string name;
   std::string description;
-  scenario::Scenario base;     ///< the base scenario, resolved against the sweep file's folder
+  scenario::Scenario base;  ///< the base scenario, resolved against the sweep file's folder
   enum class Mode { grid, list, monte_carlo } mode = Mode::grid;
   std::vector<std::pair<std::string, std::vector<SweepValue>>> grid;  ///< in the file's key order
   std::vector<std::vector<Override>> list;
   long mc_runs = 0;
   std::uint64_t mc_seed = 0;
   std::vector<std::pair<std::string, Distribution>> mc_parameters;  ///< in the file's key order
-  std::vector<std::uint64_t> seeds;  ///< empty: the base scenario's own seed, once
-  std::string fingerprint;     ///< hex digest of the sweep and base documents: which sweep a file is of
+  std::vector<std::uint64_t> seeds;                                 ///< empty: the base scenario's own seed, once
+  std::string fingerprint;  ///< hex digest of the sweep and base documents: which sweep a file is of
 };
 
 /// The most runs one sweep file may describe (points x seeds), and the most Monte Carlo draws

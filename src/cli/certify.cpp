@@ -17,12 +17,15 @@
 namespace ofc::cli {
 
 void add_certify(CLI::App& app, CertifyOptions& opt) {
-  auto* sub = app.add_subcommand("certify", "Certify the sampled, quantised loop at rest: ultimate bounds of every error coordinate and a region (docs/reference/certify.md)");
+  auto* sub = app.add_subcommand("certify",
+                                 "Certify the sampled, quantised loop at rest: ultimate bounds of every error coordinate and a "
+                                 "region (docs/reference/certify.md)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file (sampled data with a sensor)")->required();
   sub->add_option("--json", opt.json, "Write the certificate as JSON to this file");
   sub->add_option("--noise-sigmas", opt.noise_sigmas, "K: the noise part of the error box is K sigma per channel (default 4)");
-  sub->add_option("--adversarial", opt.adversarial,
-                  "Write the measurement error sequence that attains the largest l1 bound (CSV t,w_1..w_m) for simulate --measurement-error");
+  sub->add_option(
+      "--adversarial", opt.adversarial,
+      "Write the measurement error sequence that attains the largest l1 bound (CSV t,w_1..w_m) for simulate --measurement-error");
   sub->add_flag("--linear-only", opt.linear_only, "Skip the nonlinear certificate (the level set of V)");
 }
 
@@ -38,7 +41,8 @@ void print(const scenario::Scenario& sc, const stability::Certificate& c, std::o
   const auto& M = c.model;
   o << "ofc certify: " << sc.name << " (" << sc.file << ")\n"
     << "Loop at rest after t = " << num(c.rest_time) << " s, sampled at T = " << num(c.period) << " s";
-  if (c.commands_in_flight > 0) o << ", actuator delay " << num(c.delay) << " s (" << c.commands_in_flight << " commands in flight)";
+  if (c.commands_in_flight > 0)
+    o << ", actuator delay " << num(c.delay) << " s (" << c.commands_in_flight << " commands in flight)";
   o << "; " << M.A.rows() << " states\n"
     << "Noise-free fixed point of the one-sample map (" << M.iterations << " Newton steps, residual " << num(M.residual)
     << "): offset from the desired state";
@@ -66,14 +70,14 @@ void print(const scenario::Scenario& sc, const stability::Certificate& c, std::o
   if (c.region) {
     const auto& r = *c.region;
     if (r.exists)
-      o << "Region (nonlinear, the full one-sample map): V = x'Px <= c = " << num(r.level) << ", lambda = " << std::setprecision(10)
-        << r.lambda << ", mu = " << num(r.mu) << "\n  radius in zeta (33): " << num(r.radius) << " (the invariant set c = 1: "
-        << num(r.radius_at_one) << ")";
+      o << "Region (nonlinear, the full one-sample map): V = x'Px <= c = " << num(r.level)
+        << ", lambda = " << std::setprecision(10) << r.lambda << ", mu = " << num(r.mu)
+        << "\n  radius in zeta (33): " << num(r.radius) << " (the invariant set c = 1: " << num(r.radius_at_one) << ")";
     else
       o << "Region: none certified: " << r.reason << "\n  radius in zeta of the linear invariant set: " << num(r.radius_at_one);
     o << (omega ? "; Theorem 1's Omega_rho: " + num(*omega) : std::string("; Theorem 1 gives no Omega_rho")) << "\n";
-    o << "  method: sampled (" << r.points << " map evaluations at the level, " << r.evaluations
-      << " in all, Lipschitz slope " << num(r.lipschitz) << ", margin " << num(r.margin) << "): evidence, not proof\n";
+    o << "  method: sampled (" << r.points << " map evaluations at the level, " << r.evaluations << " in all, Lipschitz slope "
+      << num(r.lipschitz) << ", margin " << num(r.margin) << "): evidence, not proof\n";
   }
   o << "Not certified:";
   if (c.saturation_outside) o << " the actuator's limit / rate limit (a saturated loop is not the map certified);";
@@ -116,8 +120,9 @@ int run_certify(const CertifyOptions& opt) {
     const long first = std::max(rest, K - static_cast<long>(W.rows()));
     const long peak = first + W.rows();
     const auto& b = c.bounds[c.worst];
-    const std::string comment = "attains " + num(W.rows() == b.l1.terms ? b.l1.partial : 0.999 * b.l1.partial) + " of the l1 bound " +
-                                num(b.l1.bound) + " on " + stability::coordinate_name(b) + " at t = " + num(peak * T) + " s";
+    const std::string comment = "attains " + num(W.rows() == b.l1.terms ? b.l1.partial : 0.999 * b.l1.partial) +
+                                " of the l1 bound " + num(b.l1.bound) + " on " + stability::coordinate_name(b) +
+                                " at t = " + num(peak * T) + " s";
     io::write_measurement_error(opt.adversarial, W, first, T, comment);
     std::cout << "Wrote " << opt.adversarial << ": " << W.rows() << " samples from t = " << num(first * T) << " s; the peak of "
               << stability::coordinate_name(b) << " is at t = " << num(peak * T) << " s"

@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "io/scenario.hpp"
 #include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/result_files.hpp"
+#include "io/scenario.hpp"
 #include "io/scenario_edit.hpp"
 #include "scenario/assembly.hpp"
 #include "stability/analysis.hpp"
@@ -19,7 +19,8 @@
 namespace ofc::cli {
 
 void add_check(CLI::App& app, CheckOptions& opt) {
-  auto* sub = app.add_subcommand("check", "Check the gain conditions (B11)-(B14) of Theorem 1 and the local stability of a scenario (docs/model.md §4)");
+  auto* sub = app.add_subcommand(
+      "check", "Check the gain conditions (B11)-(B14) of Theorem 1 and the local stability of a scenario (docs/model.md §4)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file (output_feedback controller)")->required();
   auto* rho = sub->add_option_function<double>(
       "--rho", [&opt](double r) { opt.rho = r, opt.rho_given = true; },
@@ -88,14 +89,18 @@ void print_report(const Report& r, std::ostream& o) {
     << "  M_m = " << num(b.M_m) << ", M_M = " << num(b.M_M) << ", C_M = " << num(b.C_M) << ", v_dM = " << num(b.v_dM)
     << "\n  method: " << b.method << "\n"
     << "Gains: lambda_dM = " << num(g.lambda_dM) << ", k_pm = " << num(g.k_pm) << ", k_pM = " << num(g.k_pM)
-    << ", k_vm = " << num(g.k_vm) << ", k_vM = " << num(g.k_vM) << ", l_pm = " << num(g.l_pm)
-    << ", l_vm = " << num(g.l_vm) << "\n";
+    << ", k_vm = " << num(g.k_vm) << ", k_vM = " << num(g.k_vM) << ", l_pm = " << num(g.l_pm) << ", l_vm = " << num(g.l_vm)
+    << "\n";
   if (r.rho_max.exists)
     o << "Largest rho in (0, 1) with (B11)-(B14): rho_max = " << std::setprecision(10) << r.rho_max.rho << " ("
       << stability::condition_name(r.rho_max.binding) << " binds)\n";
   else
-    o << "No rho in (0, 1) satisfies (B11)-(B14): " << stability::condition_name(r.rho_max.binding) << " fails even as rho -> 0+\n";
-  o << (r.rho_given ? "At the asked rho = " : r.rho_max.exists ? "At rho = rho_max = " : "In the limit rho -> 0+, rho = ") << num(r.conditions.rho) << ":\n"
+    o << "No rho in (0, 1) satisfies (B11)-(B14): " << stability::condition_name(r.rho_max.binding)
+      << " fails even as rho -> 0+\n";
+  o << (r.rho_given        ? "At the asked rho = "
+        : r.rho_max.exists ? "At rho = rho_max = "
+                           : "In the limit rho -> 0+, rho = ")
+    << num(r.conditions.rho) << ":\n"
     << "  cond        lhs            rhs            margin         holds\n";
   for (int i = 0; i < 4; ++i) {
     const auto& B = r.conditions.B[i];
@@ -105,8 +110,9 @@ void print_report(const Report& r, std::ostream& o) {
   o << "Region of attraction estimate (B15)-(B16): c_m = " << num(r.region.c_m) << ", c_M = " << num(r.region.c_M)
     << ", radius of Omega_rho = rho sqrt(c_m/c_M) = " << num(r.region.radius) << "\n"
     << "Initial state: ||zeta(0)|| = " << num(r.initial_norm) << (r.initial_norm < r.region.radius ? " < " : " >= ")
-    << num(r.region.radius) << (r.inside() ? ": inside Omega_rho, Theorem 1 guarantees convergence from it\n"
-                                             : ": Theorem 1 does not guarantee convergence from it\n");
+    << num(r.region.radius)
+    << (r.inside() ? ": inside Omega_rho, Theorem 1 guarantees convergence from it\n"
+                   : ": Theorem 1 does not guarantee convergence from it\n");
   if (!r.departures.empty()) {
     o << "  (Theorem 1 assumes continuous time, exact measurements and an exact model;\n   this scenario has ";
     for (std::size_t i = 0; i < r.departures.size(); ++i) o << (i ? ", " : "") << r.departures[i].what;
@@ -161,7 +167,8 @@ int run_check(const CheckOptions& opt) {
   const std::string out = opt.out.empty() ? "results/" + sc.name + "_synthesized.json" : opt.out;
   io::write_synthesized_scenario(out, opt.scenario, sc, syn.factor, syn.rho, version_string());
   const char* names[4] = {"K_p", "K_v", "L_p", "L_v"};
-  std::cout << "\nSynthesis at rho = " << num(opt.rho) << " (Lambda_d, Lambda_e kept; each of K_p, K_v, L_p, L_v scaled by one factor):\n";
+  std::cout << "\nSynthesis at rho = " << num(opt.rho)
+            << " (Lambda_d, Lambda_e kept; each of K_p, K_v, L_p, L_v scaled by one factor):\n";
   for (int i = 0; i < 4; ++i)
     std::cout << "  " << names[i] << " x " << num(syn.factor[i])
               << (syn.minimal[i] ? "" : " (unconstrained by (B11)-(B14): kept as in the scenario)") << "\n";

@@ -12,13 +12,13 @@ namespace ofc::cli {
 
 struct SimulateOptions {
   std::string scenario;
-  std::string csv;      ///< default results/<name>.csv
-  std::string metrics;  ///< optional JSON file
-  std::string trace;    ///< optional per-sample t, y, u CSV (sampled data)
-  std::string measurement_error;  ///< optional trace t,w_1..w_m added to the measurement (sampled data)
+  std::string csv;                         ///< default results/<name>.csv
+  std::string metrics;                     ///< optional JSON file
+  std::string trace;                       ///< optional per-sample t, y, u CSV (sampled data)
+  std::string measurement_error;           ///< optional trace t,w_1..w_m added to the measurement (sampled data)
   std::string controller_lib;              ///< optional shared object of an exported controller
   std::string controller_prefix = "ofc_";  ///< its --prefix
-  bool stats = false;   ///< print integrator counters and in-process time
+  bool stats = false;                      ///< print integrator counters and in-process time
   bool quiet = false;
 };
 
@@ -27,7 +27,7 @@ int run_simulate(const SimulateOptions& opt);
 
 struct CheckOptions {
   std::string scenario;
-  double rho = 0.0;         ///< the radius to check; not given: the largest admissible one
+  double rho = 0.0;  ///< the radius to check; not given: the largest admissible one
   bool rho_given = false;
   std::string json;         ///< optional JSON report (docs/cli.md)
   bool synthesize = false;  ///< propose the smallest scaled gains satisfying (B11)-(B14) at rho
@@ -39,10 +39,10 @@ int run_check(const CheckOptions& opt);
 
 struct SweepOptions {
   std::string sweep;
-  std::string csv;       ///< default results/<name>.csv
-  std::string summary;   ///< default <csv stem>.summary.csv
-  int jobs = 0;          ///< 0: all cores
-  std::string shard;     ///< "K/N"
+  std::string csv;      ///< default results/<name>.csv
+  std::string summary;  ///< default <csv stem>.summary.csv
+  int jobs = 0;         ///< 0: all cores
+  std::string shard;    ///< "K/N"
   bool resume = false;
   bool check = false;
   bool predict = false;
@@ -63,14 +63,14 @@ int run_merge(const MergeOptions& opt);
 
 struct TuneOptions {
   std::string tune;
-  std::string out;          ///< default results/<name>_tuned.json
-  std::string evaluations;  ///< default results/<name>.evaluations.csv
-  int jobs = 0;             ///< threads per evaluation; 0: all cores
-  int pareto = 0;           ///< K > 0: the front of K tunings over chatter weights
+  std::string out;                     ///< default results/<name>_tuned.json
+  std::string evaluations;             ///< default results/<name>.evaluations.csv
+  int jobs = 0;                        ///< threads per evaluation; 0: all cores
+  int pareto = 0;                      ///< K > 0: the front of K tunings over chatter weights
   std::vector<double> pareto_weights;  ///< {lo, hi}; empty: the file's chatter weight /8 .. x8
-  std::string front;        ///< default results/<name>.front.csv
+  std::string front;                   ///< default results/<name>.front.csv
   bool quiet = false;
-  bool progress = false;    ///< progress lines even when stderr is not a terminal
+  bool progress = false;  ///< progress lines even when stderr is not a terminal
 };
 
 void add_tune(CLI::App& app, TuneOptions& opt);
@@ -105,7 +105,7 @@ struct MarginsOptions {
   std::optional<double> t_final;
   int jobs = 0;
   std::vector<std::string> stresses;  ///< --stress: only these (campaign::parse_stress_choice); empty: all
-  bool progress = false;  ///< progress lines even when stderr is not a terminal
+  bool progress = false;              ///< progress lines even when stderr is not a terminal
 };
 
 void add_margins(CLI::App& app, MarginsOptions& opt);
@@ -135,10 +135,10 @@ int run_export(const ExportOptions& opt);
 
 struct CertifyOptions {
   std::string scenario;
-  std::string json;         ///< optional JSON certificate (docs/reference/certify.md)
+  std::string json;           ///< optional JSON certificate (docs/reference/certify.md)
   double noise_sigmas = 4.0;  ///< K: the noise part of the error box, K sigma
-  std::string adversarial;  ///< optional measurement error trace attaining the largest l1 bound
-  bool linear_only = false; ///< skip the nonlinear certificate (the level set)
+  std::string adversarial;    ///< optional measurement error trace attaining the largest l1 bound
+  bool linear_only = false;   ///< skip the nonlinear certificate (the level set)
 };
 
 void add_certify(CLI::App& app, CertifyOptions& opt);
@@ -146,8 +146,8 @@ int run_certify(const CertifyOptions& opt);
 
 struct DesignOptions {
   std::string design;
-  std::string out;        ///< folder of the design's files (default results/<name>/)
-  int jobs = 0;           ///< threads per candidate; 0: all cores
+  std::string out;  ///< folder of the design's files (default results/<name>/)
+  int jobs = 0;     ///< threads per candidate; 0: all cores
   bool quiet = false;
   bool progress = false;  ///< progress lines even when stderr is not a terminal
 };

@@ -15,9 +15,9 @@
 #include "cli/version.hpp"
 #include "design/feasibility.hpp"
 #include "design/search.hpp"
-#include "io/design_file.hpp"
 #include "design/sil_replay.hpp"
 #include "design/verification.hpp"
+#include "io/design_file.hpp"
 #include "io/design_report.hpp"
 #include "io/design_results.hpp"
 #include "io/output_file.hpp"
@@ -42,11 +42,12 @@ std::string num(double x) {
 }
 
 void print_rows(const std::vector<io::RequirementRow>& rows) {
-  std::cout << "\n  " << std::left << std::setw(44) << "requirement" << std::right << std::setw(12) << "value" << std::setw(12) << "bound"
-            << std::setw(10) << "margin" << "  verdict\n";
+  std::cout << "\n  " << std::left << std::setw(44) << "requirement" << std::right << std::setw(12) << "value" << std::setw(12)
+            << "bound" << std::setw(10) << "margin"
+            << "  verdict\n";
   for (const auto& r : rows)
-    std::cout << "  " << std::left << std::setw(44) << r.requirement << std::right << std::setw(12) << r.value << std::setw(12) << r.bound
-              << std::setw(10) << r.margin << "  " << r.verdict << "\n";
+    std::cout << "  " << std::left << std::setw(44) << r.requirement << std::right << std::setw(12) << r.value << std::setw(12)
+              << r.bound << std::setw(10) << r.margin << "  " << r.verdict << "\n";
 }
 
 }  // namespace
@@ -56,7 +57,8 @@ int run_design(const DesignOptions& opt) {
   const design::DesignSpec& spec = file.spec;
   const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::string dir = (opt.out.empty() ? "results/" + spec.name : opt.out) + "/";
-  for (const char* f : {"design.json", "requirements.csv", "requirements.md", "search.csv", "verify.csv"}) io::check_writable(dir + f);
+  for (const char* f : {"design.json", "requirements.csv", "requirements.md", "search.csv", "verify.csv"})
+    io::check_writable(dir + f);
   for (const std::string& f : io::verification_files()) io::check_writable(dir + f);
   const design::Evaluator evaluator(spec);  // checks every parameter path against the base
   for (const auto& w : spec.base.warnings) std::cerr << "warning: " << w << "\n";
@@ -68,7 +70,8 @@ int run_design(const DesignOptions& opt) {
   const design::FeasibilityReport feasibility = design::check_feasibility(spec);
   for (const auto& n : feasibility.notes) std::cout << "  " << n << "\n";
   if (!feasibility.infeasible.empty()) {
-    for (const auto& f : feasibility.infeasible) std::cout << "infeasible: " << spec.requirements[f.requirement].key << ": " << f.reason << "\n";
+    for (const auto& f : feasibility.infeasible)
+      std::cout << "infeasible: " << spec.requirements[f.requirement].key << ": " << f.reason << "\n";
     const auto rows = io::requirement_rows(spec, nullptr, feasibility);
     io::write_requirements_csv(dir + "requirements.csv", rows);
     io::write_requirements_md(dir + "requirements.md", spec.name + ": infeasible", rows, feasibility.notes);
@@ -94,16 +97,16 @@ int run_design(const DesignOptions& opt) {
   const design::SearchResult r = design::search(evaluator, so);
   progress.finish();
   io::write_search_csv(dir + "search.csv", spec, r);
-  std::cout << "search: " << r.stop_reason << " after " << r.evaluations.size() << " candidates in " << num(r.seconds) << " s -> " << dir
-            << "search.csv\n";
+  std::cout << "search: " << r.stop_reason << " after " << r.evaluations.size() << " candidates in " << num(r.seconds) << " s -> "
+            << dir << "search.csv\n";
   if (!r.best) {
     std::cout << "no candidate evaluated\n";
     return r.interrupted ? interrupt_status() : 1;
   }
   const design::CandidateResult& best = r.evaluations[*r.best];
   for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12) << num(best.p[i]) << "   (base "
-              << num(spec.base_values[i]) << ")\n";
+    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12) << num(best.p[i])
+              << "   (base " << num(spec.base_values[i]) << ")\n";
   std::cout << "  worst g on the search seeds " << num(best.worst_g) << (best.pass ? "" : " (a requirement fails)") << "\n";
 
   // Verification: fresh seeds, every corner, tolerances 10x tighter; the designed scenario's
@@ -112,9 +115,9 @@ int run_design(const DesignOptions& opt) {
   const design::CandidateResult& v = ver.result;
   io::write_verify_csv(dir + "verify.csv", evaluator, v);
   std::ostringstream d;
-  d << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g " << num(best.worst_g) << " on "
-    << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size() << " seeds: " << (v.pass ? "PASS" : "FAIL")
-    << " (ofc " << version_string() << ")";
+  d << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g " << num(best.worst_g)
+    << " on " << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size()
+    << " seeds: " << (v.pass ? "PASS" : "FAIL") << " (ofc " << version_string() << ")";
   io::write_design_json(dir + "design.json", file, best.p, d.str());
   io::write_verification_files(dir, spec.name, ver, version_string());
   design::SilReplay replay;
@@ -129,12 +132,20 @@ int run_design(const DesignOptions& opt) {
   std::cout << "verification on " << spec.verify_seeds.size() << " seeds x " << evaluator.corners().size()
             << " corner(s), integrator tolerances x0.1:";
   print_rows(rows);
-  std::cout << "\n  loop margins: " << (ver.loop ? (ver.loop->stable && ver.loop->all ? "all-channel disk alpha >= " + num(ver.loop->all->alpha_lower)
-                                                                                      : "none (the loop is not stable)")
-                                               : "none: " + ver.loop_error)
-            << "\n  certificate: " << (ver.certificate ? "spectral radius " + num(ver.certificate->model.spectral_radius) : "none: " + ver.certificate_error)
-            << "\n  export: " << (ver.code ? "export/ofc_controller.{h,c}; SIL replay " + std::string(replay.ran ? (replay.passed ? "PASS: " : "FAIL: ") : "") + replay.summary : "none: " + ver.export_error) << "\n";
-  std::cout << "\n-> " << dir << "report.md, design.json, requirements.md, requirements.csv, verify.csv, loop.json, certificate.json, export/\n";
+  std::cout << "\n  loop margins: "
+            << (ver.loop ? (ver.loop->stable && ver.loop->all ? "all-channel disk alpha >= " + num(ver.loop->all->alpha_lower)
+                                                              : "none (the loop is not stable)")
+                         : "none: " + ver.loop_error)
+            << "\n  certificate: "
+            << (ver.certificate ? "spectral radius " + num(ver.certificate->model.spectral_radius)
+                                : "none: " + ver.certificate_error)
+            << "\n  export: "
+            << (ver.code ? "export/ofc_controller.{h,c}; SIL replay " +
+                               std::string(replay.ran ? (replay.passed ? "PASS: " : "FAIL: ") : "") + replay.summary
+                         : "none: " + ver.export_error)
+            << "\n";
+  std::cout << "\n-> " << dir
+            << "report.md, design.json, requirements.md, requirements.csv, verify.csv, loop.json, certificate.json, export/\n";
   if (r.interrupted) {
     std::cout << "interrupted: the best candidate so far is verified and written\n";
     return interrupt_status();

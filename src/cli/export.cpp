@@ -8,7 +8,8 @@
 namespace ofc::cli {
 
 void add_export(CLI::App& app, ExportOptions& opt) {
-  auto* sub = app.add_subcommand("export", "Write the scenario's sampled-data controller as C99 for a target (docs/reference/export.md)");
+  auto* sub =
+      app.add_subcommand("export", "Write the scenario's sampled-data controller as C99 for a target (docs/reference/export.md)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file")->required();
   sub->add_option("--out", opt.out, "Folder for <prefix>controller.h and <prefix>controller.c (created if missing)")->required();
   sub->add_option("--precision", opt.precision, "Arithmetic of the generated code: double or float")

@@ -14,7 +14,8 @@
 namespace ofc::cli {
 
 void add_loop(CLI::App& app, LoopOptions& opt) {
-  auto* sub = app.add_subcommand("loop", "Gain, phase, delay and disk margins of the sampled loop broken at the plant input (docs/reference/loop.md)");
+  auto* sub = app.add_subcommand(
+      "loop", "Gain, phase, delay and disk margins of the sampled loop broken at the plant input (docs/reference/loop.md)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file (sampled data)")->required();
   sub->add_option("--json", opt.json, "Write the margins as JSON to this file");
   sub->add_option("--csv", opt.csv, "Write the frequency responses (Bode, Nyquist, singular values) as CSV to this file");
@@ -35,7 +36,8 @@ std::string db(double k) { return num(20.0 * std::log10(k)) + " dB"; }
 void print_gain(const char* side, const stability::MarginValue& m, std::ostream& o) {
   o << "    gain margin " << side << ": ";
   if (m.value) o << num(*m.value) << " (" << db(*m.value) << ") at " << num(m.frequency) << " rad/s\n";
-  else o << "none: " << m.reason << "\n";
+  else
+    o << "none: " << m.reason << "\n";
 }
 
 void print_report(const scenario::Scenario& sc, const stability::LoopAnalysis& a, std::ostream& o) {
@@ -54,10 +56,12 @@ void print_report(const scenario::Scenario& sc, const stability::LoopAnalysis& a
     print_gain("high", c.gain_high, o);
     o << "    phase margin: ";
     if (c.phase.value) o << num(*c.phase.value) << " deg at " << num(c.phase.frequency) << " rad/s\n";
-    else o << "none: " << c.phase.reason << "\n";
+    else
+      o << "none: " << c.phase.reason << "\n";
     o << "    delay margin (classical, min over crossings of PM/w): ";
     if (c.delay.value) o << num(*c.delay.value) << " s (at " << num(c.delay.frequency) << " rad/s)\n";
-    else o << "none: " << c.delay.reason << "\n";
+    else
+      o << "none: " << c.delay.reason << "\n";
     o << "    disk margin alpha = " << num(c.disk_alpha) << " at " << num(c.disk_frequency) << " rad/s: gains ["
       << num(c.disk.gain_min) << ", " << (c.disk.gain_max ? num(*c.disk.gain_max) : std::string("inf")) << "] ("
       << db(c.disk.gain_min) << ", " << (c.disk.gain_max ? db(*c.disk.gain_max) : std::string("+inf dB")) << "), phase +/- "
@@ -66,16 +70,19 @@ void print_report(const scenario::Scenario& sc, const stability::LoopAnalysis& a
   if (a.all) {
     const auto& d = *a.all;
     o << "  all channels at once (mu of S + (sigma - 1)/2 I, diagonal complex perturbations):\n"
-      << "    disk margin alpha in [" << num(d.alpha_lower) << ", " << num(d.alpha_upper) << "] (lower: D-scaling upper bound of mu; "
+      << "    disk margin alpha in [" << num(d.alpha_lower) << ", " << num(d.alpha_upper)
+      << "] (lower: D-scaling upper bound of mu; "
       << "upper: a destabilising perturbation found) at " << num(d.frequency) << " rad/s\n"
-      << "    guaranteed: gains [" << num(d.disk.gain_min) << ", " << (d.disk.gain_max ? num(*d.disk.gain_max) : std::string("inf"))
-      << "] on every channel at once, phase +/- " << num(d.disk.phase) << " deg\n"
+      << "    guaranteed: gains [" << num(d.disk.gain_min) << ", "
+      << (d.disk.gain_max ? num(*d.disk.gain_max) : std::string("inf")) << "] on every channel at once, phase +/- "
+      << num(d.disk.phase) << " deg\n"
       << "    the perturbation inserted into the linear loop: an eigenvalue at distance " << num(d.check_distance)
       << " from e^{j w T}\n";
   }
   o << "  delay margin (exact: extra input delay at which the spectral radius reaches 1): ";
   if (a.delay_exact.extra) o << num(*a.delay_exact.extra) << " s (" << num(*a.delay_exact.extra / a.period) << " T)\n";
-  else o << "none: " << a.delay_exact.reason << "\n";
+  else
+    o << "none: " << a.delay_exact.reason << "\n";
 }
 
 }  // namespace

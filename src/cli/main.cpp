@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
   }
   CLI::App app{"ofc: output-feedback tracking control of mechanical systems on R^n x SO(3)^l"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ofc " + ofc::version_string(), "Print the version (and the git revision it was built from) and exit");
+  app.set_version_flag("--version", "ofc " + ofc::version_string(),
+                       "Print the version (and the git revision it was built from) and exit");
   ofc::cli::SimulateOptions simulate;
   ofc::cli::add_simulate(app, simulate);
   ofc::cli::CheckOptions check;
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    if (e.get_exit_code() == 0) return app.exit(e);                  // --help
     if (const auto unknown = ofc::cli::unknown_name_message(app)) {  // a typo: name it, and the nearest known name
       std::cerr << "ofc: error: " << *unknown << "\n";
       return 2;

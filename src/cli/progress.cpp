@@ -39,8 +39,7 @@ void ProgressLine::update(const std::string& text, bool now) {
   pending_ = false;
   shown_ = true;
   const double s = std::chrono::duration<double>(t - t0_).count();
-  if (tty_)
-    std::fprintf(stderr, "\r%s: %s, %.0f s\033[K", command_.c_str(), text.c_str(), s);
+  if (tty_) std::fprintf(stderr, "\r%s: %s, %.0f s\033[K", command_.c_str(), text.c_str(), s);
   else
     std::fprintf(stderr, "%s: %s, %.0f s\n", command_.c_str(), text.c_str(), s);
   std::fflush(stderr);

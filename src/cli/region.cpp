@@ -8,36 +8,39 @@
 #include <sstream>
 #include <thread>
 
-
 #include "api/region_study.hpp"
 #include "campaign/region.hpp"
 #include "cli/commands.hpp"
-#include "io/scenario.hpp"
-#include "cli/report_format.hpp"
-#include "io/campaign_results.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
+#include "cli/report_format.hpp"
+#include "io/campaign_results.hpp"
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
+#include "io/scenario.hpp"
 
 namespace ofc::cli {
 
 void add_region(CLI::App& app, RegionOptions& opt) {
-  auto* sub = app.add_subcommand("region", "Largest converging initial error zeta(0) (33) along seeded directions, beside "
-                                           "Theorem 1's region estimate Omega_rho (B15)-(B16)");
+  auto* sub = app.add_subcommand("region",
+                                 "Largest converging initial error zeta(0) (33) along seeded directions, beside "
+                                 "Theorem 1's region estimate Omega_rho (B15)-(B16)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file (output_feedback controller)")->required();
-  sub->add_option("--directions", opt.directions, "Number of directions of zeta(0), uniform on the unit sphere of R^{4p} (default 16)")
+  sub->add_option("--directions", opt.directions,
+                  "Number of directions of zeta(0), uniform on the unit sphere of R^{4p} (default 16)")
       ->check(CLI::PositiveNumber);
-  sub->add_option_function<std::uint64_t>("--seed", [&opt](std::uint64_t v) { opt.seed = v; },
-                                          "Seed of the directions (default: the scenario's sensor.seed)");
+  sub->add_option_function<std::uint64_t>(
+      "--seed", [&opt](std::uint64_t v) { opt.seed = v; }, "Seed of the directions (default: the scenario's sensor.seed)");
   sub->add_option("--tolerance", opt.tolerance,
                   "Converged: status ok and final ||x~_d|| [m], ||eps~_d||, ||e_e|| all below this (default 0.01)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--resolution", opt.resolution, "Relative resolution of each radius: bisection stops at hi/lo <= 1 + this (default 0.05)")
+  sub->add_option("--resolution", opt.resolution,
+                  "Relative resolution of each radius: bisection stops at hi/lo <= 1 + this (default 0.05)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--min-scale", opt.min_scale, "Smallest ||zeta(0)|| tried (default 1e-3)")->check(CLI::PositiveNumber);
   sub->add_option("--max-scale", opt.max_scale, "Largest ||zeta(0)|| tried (default 10)")->check(CLI::PositiveNumber);
-  sub->add_option_function<double>("--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
+  sub->add_option_function<double>(
+      "--t-final", [&opt](double v) { opt.t_final = v; }, "Override simulation.t_final [s] of every run");
   sub->add_option("--csv", opt.csv, "Per-direction CSV (default results/<name>_region.csv)");
   sub->add_option("--json", opt.json, "Summary JSON (default results/<name>_region.json)");
   sub->add_option("--slice", opt.slice, "Two 1-based components I,J of zeta for the 2-D slice (default: e_d[1], sigma_d[1])");
@@ -81,8 +84,8 @@ void print_region(const RegionOptions& opt, const io::RegionReport& r, const io:
             << num(s.median) << ", max " << num(s.max) << "\n";
   if (std::isfinite(r.theorem_radius))
     std::cout << "Theorem 1's Omega_rho radius (rho = " << num(*r.rho) << "): " << num(r.theorem_radius)
-              << "; min / theorem = " << num(s.min / r.theorem_radius) << ", median / theorem = " << num(s.median / r.theorem_radius)
-              << "\n";
+              << "; min / theorem = " << num(s.min / r.theorem_radius)
+              << ", median / theorem = " << num(s.median / r.theorem_radius) << "\n";
   else
     std::cout << "Theorem 1's Omega_rho: none ((B11)-(B14) hold at no rho)\n";
   std::cout << "wrote " << files.csv << ", " << files.json << (r.slice.empty() ? std::string() : ", " + files.slice_csv) << "\n";
@@ -122,8 +125,8 @@ int run_region(const RegionOptions& opt) {
   const campaign::RegionOptions& ro = study.report().options;
   std::cout << "ofc region: " << s.name << " (" << s.file << "), " << opt.directions << " directions of zeta(0) in R^" << K
             << ", seed " << study.report().seed << "\n"
-            << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance) << " at t_final = "
-            << num(study.t_final()) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
+            << "  converged: status ok and final ||x~_d||, ||eps~_d||, ||e_e|| < " << num(ro.tolerance)
+            << " at t_final = " << num(study.t_final()) << " s; scales " << num(ro.min_scale) << " .. " << num(ro.max_scale)
             << " (and |eps~| <= 1), relative resolution " << num(ro.resolution) << "\n";
   ProgressLine line("region", opt.quiet, opt.progress);
   Counter progress(line, "directions", opt.directions);

@@ -1,28 +1,35 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "export/loaded_controller.hpp"
-#include "systems/manipulator.hpp"
-#include "io/scenario.hpp"
 #include "cli/version.hpp"
+#include "export/loaded_controller.hpp"
 #include "io/csv_stream.hpp"
 #include "io/measurement_error_trace.hpp"
 #include "io/output_file.hpp"
 #include "io/result_files.hpp"
+#include "io/scenario.hpp"
 #include "scenario/assembly.hpp"
+#include "systems/manipulator.hpp"
 
 namespace ofc::cli {
 
 void add_simulate(CLI::App& app, SimulateOptions& opt) {
-  auto* sub = app.add_subcommand("simulate", "Run one closed-loop simulation of a scenario (docs/model.md §3, docs/reference/outputs.md)");
+  auto* sub = app.add_subcommand("simulate",
+                                 "Run one closed-loop simulation of a scenario (docs/model.md §3, docs/reference/outputs.md)");
   sub->add_option("scenario", opt.scenario, "Scenario JSON file")->required();
   sub->add_option("--csv", opt.csv, "Time histories (default: results/<name>.csv)");
   sub->add_option("--metrics", opt.metrics, "Write the run's metrics as JSON to this file");
-  sub->add_option("--trace", opt.trace, "Write every control sample's t, the measurement y the controller received and its command u (docs/reference/outputs.md)");
+  sub->add_option(
+      "--trace", opt.trace,
+      "Write every control sample's t, the measurement y the controller received and its command u (docs/reference/outputs.md)");
   sub->add_option("--measurement-error", opt.measurement_error,
-                  "Add this trace (CSV t,w_1..w_m, one row per control sample; `ofc certify --adversarial` writes one) to the sensor's output after quantisation (docs/reference/certify.md)");
-  sub->add_option("--controller-lib", opt.controller_lib, "Run the controller of this shared object (from `ofc export`, compiled with -shared) in place of ofc's own (docs/reference/export.md)");
-  sub->add_option("--controller-prefix", opt.controller_prefix, "The --prefix the shared object was exported with (default ofc_)");
+                  "Add this trace (CSV t,w_1..w_m, one row per control sample; `ofc certify --adversarial` writes one) to the "
+                  "sensor's output after quantisation (docs/reference/certify.md)");
+  sub->add_option("--controller-lib", opt.controller_lib,
+                  "Run the controller of this shared object (from `ofc export`, compiled with -shared) in place of ofc's own "
+                  "(docs/reference/export.md)");
+  sub->add_option("--controller-prefix", opt.controller_prefix,
+                  "The --prefix the shared object was exported with (default ofc_)");
   sub->add_flag("--stats", opt.stats, "Print integrator steps, RHS evaluations and in-process time");
   sub->add_flag("-q,--quiet", opt.quiet, "Print nothing but errors");
 }
@@ -61,7 +68,8 @@ int run_simulate(const SimulateOptions& opt) {
     io::CsvStreamWriter out;
     Sink(const std::string& path, const std::vector<std::string>& columns) : out(path, columns) {}
     void row(const double* v, std::size_t n) override { out.row(v, n); }
-  } sink(csv, simulation::csv_columns(*problem.plant, instance.controller.output_feedback && !lib, instance.options.actuator.has_value()));
+  } sink(csv, simulation::csv_columns(*problem.plant, instance.controller.output_feedback && !lib,
+                                      instance.options.actuator.has_value()));
   // The trace: t, y_1..y_NY, u_1..u_NU per sample (docs/reference/outputs.md).
   struct Trace : simulation::SampleSink {
     io::CsvStreamWriter out;

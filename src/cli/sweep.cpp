@@ -11,8 +11,8 @@
 #include "campaign/ordered_pool.hpp"
 #include "campaign/sweep.hpp"
 #include "cli/commands.hpp"
-#include "cli/version.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/version.hpp"
 #include "io/output_file.hpp"
 #include "io/sweep_csv.hpp"
 #include "io/sweep_file.hpp"
@@ -21,12 +21,14 @@
 namespace ofc::cli {
 
 void add_sweep(CLI::App& app, SweepOptions& opt) {
-  auto* sub = app.add_subcommand("sweep", "Run every point of a sweep file (grid, list or Monte Carlo, times seeds) (docs/reference/sweep.md)");
+  auto* sub = app.add_subcommand(
+      "sweep", "Run every point of a sweep file (grid, list or Monte Carlo, times seeds) (docs/reference/sweep.md)");
   sub->add_option("sweep", opt.sweep, "Sweep JSON file")->required();
   sub->add_option("--csv", opt.csv, "One row per run (default: results/<name>.csv, shards results/<name>.shardKofN.csv)");
   sub->add_option("--summary", opt.summary, "Per parameter set over its seeds: mean, p95, max (default: <csv stem>.summary.csv)");
   sub->add_option("-j,--jobs", opt.jobs, "Threads (default: all cores)")->check(CLI::PositiveNumber);
-  sub->add_option("--shard", opt.shard, "Run only the K-th of N round-robin slices, K in 1..N (for a cluster; join with ofc merge)");
+  sub->add_option("--shard", opt.shard,
+                  "Run only the K-th of N round-robin slices, K in 1..N (for a cluster; join with ofc merge)");
   sub->add_flag("--resume", opt.resume, "Continue an interrupted sweep: run only the rows missing from FILE.partial");
   sub->add_flag("--check", opt.check, "Also linearise each run (sampled spectral radius column; costly)");
   sub->add_flag("--predict", opt.predict,
@@ -106,8 +108,9 @@ int run_sweep(const SweepOptions& opt) {
   header.shards = shards;
   header.columns = sweep.columns();
   const std::string csv = !opt.csv.empty() ? opt.csv
-                          : shards ? "results/" + spec.name + ".shard" + std::to_string(shard) + "of" + std::to_string(shards) + ".csv"
-                                   : "results/" + spec.name + ".csv";
+                          : shards
+                              ? "results/" + spec.name + ".shard" + std::to_string(shard) + "of" + std::to_string(shards) + ".csv"
+                              : "results/" + spec.name + ".csv";
   const std::string summary = opt.summary.empty() ? summary_path(csv) : opt.summary;
   const long mine = io::shard_run_count(header.runs, shard, shards);
 
@@ -133,8 +136,9 @@ int run_sweep(const SweepOptions& opt) {
   const long emitted = campaign::ordered_parallel<campaign::SweepRow>(mine - kept, jobs, stop, work, emit);
   if (kept + emitted < mine) {
     std::cerr << "\nofc: sweep interrupted: " << kept + emitted << " of " << mine << " runs are in " << journal.partial_path()
-              << "; continue with: ofc sweep " << opt.sweep << " --csv " << csv << (opt.shard.empty() ? "" : " --shard " + opt.shard)
-              << (opt.check ? " --check" : "") << (opt.predict ? " --predict" : "") << " --resume\n";
+              << "; continue with: ofc sweep " << opt.sweep << " --csv " << csv
+              << (opt.shard.empty() ? "" : " --shard " + opt.shard) << (opt.check ? " --check" : "")
+              << (opt.predict ? " --predict" : "") << " --resume\n";
     return interrupt_status() ? interrupt_status() : 1;
   }
   journal.commit();

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -31,12 +31,14 @@
 namespace ofc::cli {
 
 void add_tune(CLI::App& app, TuneOptions& opt) {
-  auto* sub = app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (docs/reference/tune.md)");
+  auto* sub =
+      app.add_subcommand("tune", "Tune parameters of a scenario with NLopt over J(p) on search seeds (docs/reference/tune.md)");
   sub->add_option("tune", opt.tune, "Tune JSON file")->required();
   sub->add_option("--out", opt.out, "Tuned scenario (default: results/<name>_tuned.json)");
   sub->add_option("--evaluations", opt.evaluations, "Every evaluation of J (default: results/<name>.evaluations.csv)");
   sub->add_option("-j,--jobs", opt.jobs, "Threads per evaluation (default: all cores)")->check(CLI::PositiveNumber);
-  sub->add_option("--pareto", opt.pareto, "K tunings over chatter weights: the error-vs-chatter front")->check(CLI::Range(1, 1000));
+  sub->add_option("--pareto", opt.pareto, "K tunings over chatter weights: the error-vs-chatter front")
+      ->check(CLI::Range(1, 1000));
   sub->add_option("--pareto-weights", opt.pareto_weights,
                   "LO,HI: the chatter weights of the front, log-spaced (default: the file's weight /8 and x8)")
       ->delimiter(',')
@@ -62,7 +64,8 @@ std::string tuned_description(const tuning::TuneSpec& spec, const tuning::Evalua
 /// A metric's column in the printed table: 12 characters, or its name and two spaces.
 int column_width(const std::string& metric) { return std::max(12, static_cast<int>(metric.size()) + 2); }
 
-void print_metrics_row(std::ostream& o, const std::string& label, const tuning::Evaluation& e, const std::vector<std::string>& shown) {
+void print_metrics_row(std::ostream& o, const std::string& label, const tuning::Evaluation& e,
+                       const std::vector<std::string>& shown) {
   o << "  " << std::left << std::setw(22) << label << std::right;
   for (const auto& m : shown) {
     const std::size_t k = *simulation::metric_index(m, true);  // the actuator's metrics last, only with an actuator
@@ -84,10 +87,13 @@ void print_plan(const tuning::TuneSpec& spec, const tuning::Objective& J) {
 }
 
 std::string verdict(const tuning::Evaluation& e) {
-  return e.rho_max ? "rho_max " + short_num(*e.rho_max) + " (binding " + e.binding + ")" : "(B11)-(B14) hold for no rho (" + e.binding + " fails)";
+  return e.rho_max ? "rho_max " + short_num(*e.rho_max) + " (binding " + e.binding + ")"
+                   : "(B11)-(B14) hold for no rho (" + e.binding + " fails)";
 }
 
-const char* aggregate_name(simulation::Aggregate a) { return a == simulation::Aggregate::mean ? "mean" : a == simulation::Aggregate::p95 ? "p95" : "max"; }
+const char* aggregate_name(simulation::Aggregate a) {
+  return a == simulation::Aggregate::mean ? "mean" : a == simulation::Aggregate::p95 ? "p95" : "max";
+}
 
 /// `path` with "_<k>" before its extension: results/x_tuned.json -> results/x_tuned_3.json.
 std::string numbered(const std::string& path, std::size_t k) {
@@ -104,8 +110,8 @@ class Progress {
   void evaluation(std::size_t k, const tuning::Evaluation& e, bool improved, const std::string& prefix = "") {
     if (improved) best_J_ = e.J;
     char text[160];
-    std::snprintf(text, sizeof text, "%s%zu/%ld evaluations, J %.4g%s, best feasible J %.4g", prefix.c_str(), k + 1, max_evals_, e.J,
-                  e.feasible ? "" : " (infeasible)", best_J_);
+    std::snprintf(text, sizeof text, "%s%zu/%ld evaluations, J %.4g%s, best feasible J %.4g", prefix.c_str(), k + 1, max_evals_,
+                  e.J, e.feasible ? "" : " (infeasible)", best_J_);
     line_.update(text);
   }
   void restart() { best_J_ = HUGE_VAL; }
@@ -141,7 +147,8 @@ void print_comparison(const tuning::Objective& J, const tuning::Evaluation& best
   if (J.has_actuator() && std::find(shown.begin(), shown.end(), "saturated") == shown.end()) shown.push_back("saturated");
   std::cout << "\nmetrics (" << aggregate_name(spec.objective.aggregate) << " over seeds):\n  " << std::setw(22) << "";
   for (const auto& m : shown) std::cout << std::setw(column_width(m)) << m;
-  std::cout << std::setw(12) << "J" << std::setw(8) << "failed" << "\n";
+  std::cout << std::setw(12) << "J" << std::setw(8) << "failed"
+            << "\n";
   const std::string ns = std::to_string(spec.seeds.size()), nh = std::to_string(spec.holdout_seeds.size());
   print_metrics_row(std::cout, "base, " + ns + " search", base_search, shown);
   print_metrics_row(std::cout, "tuned, " + ns + " search", best, shown);
@@ -171,8 +178,8 @@ int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
         progress.evaluation(k, e, improved);
       },
       [&](const tuning::TuneResult& search) {
-        std::cout << (staged ? "predicted search: " : "") << "stopped: " << search.stop_reason << " after " << search.evaluations.size()
-                  << " evaluations in " << short_num(search.seconds) << " s\n";
+        std::cout << (staged ? "predicted search: " : "") << "stopped: " << search.stop_reason << " after "
+                  << search.evaluations.size() << " evaluations in " << short_num(search.seconds) << " s\n";
         progress.restart();
       });
   const tuning::TuneResult& r = stages.final_result();
@@ -196,8 +203,8 @@ int tune_once(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
             << out.scenario << ":\n";
   const std::vector<double>& base = J.base_values();
   for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12) << short_num(best.p[i])
-              << "   (base " << short_num(base[i]) << ", x" << short_num(best.p[i] / base[i]) << ")\n";
+    std::cout << "  " << std::left << std::setw(24) << spec.parameters[i].path << std::right << std::setw(12)
+              << short_num(best.p[i]) << "   (base " << short_num(base[i]) << ", x" << short_num(best.p[i] / base[i]) << ")\n";
   print_comparison(J, best.predicted ? J.evaluate(best.p, spec.seeds) : best);  // the table is simulated throughout
   if (r.interrupted) {
     std::cout << "interrupted: the best feasible point so far is written\n";
@@ -214,7 +221,8 @@ std::vector<double> front_weights(const TuneOptions& opt, const tuning::TuneSpec
   if (!opt.pareto_weights.empty() && !(opt.pareto_weights[0] > 0 && opt.pareto_weights[0] <= opt.pareto_weights[1]))
     throw InputError("command line", "--pareto-weights", "LO,HI with 0 < LO <= HI");
   if (opt.pareto_weights.empty() && !(w_file > 0))
-    throw InputError(spec.file, "objective.weights.chatter", "a positive chatter weight (the front spans it /8 .. x8), or --pareto-weights LO,HI");
+    throw InputError(spec.file, "objective.weights.chatter",
+                     "a positive chatter weight (the front spans it /8 .. x8), or --pareto-weights LO,HI");
   lo = opt.pareto_weights.empty() ? w_file / 8 : opt.pareto_weights[0];
   hi = opt.pareto_weights.empty() ? w_file * 8 : opt.pareto_weights[1];
   return tuning::front_weights(lo, hi, opt.pareto);
@@ -226,9 +234,10 @@ void print_front(const tuning::TuneSpec& spec, const tuning::FrontAnalysis& a, c
             << "  point  chatter_w           E     chatter    rho_max  on front\n";
   for (const tuning::FrontRow& r : a.rows) {
     const bool base = r.label == "base";
-    std::cout << "  " << std::left << std::setw(5) << r.label << std::right << std::setw(11) << (base ? "-" : short_num(r.chatter_weight))
-              << std::setw(12) << short_num(r.E) << std::setw(12) << short_num(r.chatter) << std::setw(11)
-              << (r.search.rho_max ? short_num(*r.search.rho_max) : "none") << std::setw(10) << (r.on_front ? "yes" : "no") << "\n";
+    std::cout << "  " << std::left << std::setw(5) << r.label << std::right << std::setw(11)
+              << (base ? "-" : short_num(r.chatter_weight)) << std::setw(12) << short_num(r.E) << std::setw(12)
+              << short_num(r.chatter) << std::setw(11) << (r.search.rho_max ? short_num(*r.search.rho_max) : "none")
+              << std::setw(10) << (r.on_front ? "yes" : "no") << "\n";
   }
   std::string by;
   for (const auto& label : a.dominating_base) by += (by.empty() ? "" : ", ") + label;
@@ -250,7 +259,8 @@ int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   io::check_writable(out.front);
   for (std::size_t k = 0; k < weights.size(); ++k) io::check_writable(numbered(out.scenario, k));
   print_plan(spec, J);
-  std::cout << "front: " << weights.size() << " tunings, chatter weight " << short_num(lo) << " .. " << short_num(hi) << " (log-spaced)\n";
+  std::cout << "front: " << weights.size() << " tunings, chatter weight " << short_num(lo) << " .. " << short_num(hi)
+            << " (log-spaced)\n";
 
   std::vector<std::string> cols = io::evaluation_columns(J);
   cols.insert(cols.begin(), "point");
@@ -273,7 +283,8 @@ int tune_front(const TuneOptions& opt, const io::TuneFile& file, int jobs) {
   csv.commit();
 
   // The base gains beside the tuned points, on the same seeds.
-  const tuning::FrontAnalysis a = tuning::analyse_front(spec, J.evaluate_base(spec.seeds), J.evaluate_base(spec.holdout_seeds), front);
+  const tuning::FrontAnalysis a =
+      tuning::analyse_front(spec, J.evaluate_base(spec.seeds), J.evaluate_base(spec.holdout_seeds), front);
   for (std::size_t k : a.without_feasible)
     std::cout << "point " << k << " (chatter weight " << short_num(front[k].chatter_weight) << "): no feasible point\n";
   for (std::size_t k = 0; k < front.size(); ++k) {

@@ -2,8 +2,7 @@
 
 namespace ofc::controllers {
 
-void error_between(const systems::Configuration& a, const systems::Configuration& b, const systems::Layout& L,
-                   ErrorTerms& out) {
+void error_between(const systems::Configuration& a, const systems::Configuration& b, const systems::Layout& L, ErrorTerms& out) {
   out.e.resize(L.p());
   out.e.head(L.n) = b.x - a.x;
   for (int i = 0; i < L.l; ++i) {
@@ -12,8 +11,8 @@ void error_between(const systems::Configuration& a, const systems::Configuration
   }
 }
 
-void desired_velocity(const trajectory::DesiredState& d, const systems::Configuration& X, const systems::Layout& L,
-                      Vec& v_d, Vec& a_d) {
+void desired_velocity(const trajectory::DesiredState& d, const systems::Configuration& X, const systems::Layout& L, Vec& v_d,
+                      Vec& a_d) {
   v_d.resize(L.p());
   a_d.resize(L.p());
   v_d.head(L.n) = d.x_dot;

@@ -24,12 +24,11 @@ struct ErrorTerms {
 };
 
 /// e = [x_b - x_a; eps of Q_a^-1 * Q_b] (12)-(15), (18)-(19).
-void error_between(const systems::Configuration& a, const systems::Configuration& b, const systems::Layout& L,
-                   ErrorTerms& out);
+void error_between(const systems::Configuration& a, const systems::Configuration& b, const systems::Layout& L, ErrorTerms& out);
 
 /// v_d = [xdot_d; R^T w_d^0] (6)-(7) and a_d = [xddot_d; R^T wdot_d^0] (8) at the attitude X.
-void desired_velocity(const trajectory::DesiredState& d, const systems::Configuration& X, const systems::Layout& L,
-                      Vec& v_d, Vec& a_d);
+void desired_velocity(const trajectory::DesiredState& d, const systems::Configuration& X, const systems::Layout& L, Vec& v_d,
+                      Vec& a_d);
 
 /// What a controller with a velocity observer (24) lets the loop and the analyses read of it.
 class Observer {
@@ -53,11 +52,9 @@ class Controller {
   /// Initial controller state from the first measurement y0 at t0.
   virtual void init(double t0, const double* y0, double* xc) = 0;
   /// Sampled data: u_k at t_k from y_k, and the state for t_k+1 = t_k + T.
-  virtual void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
-                      double* xc_next) = 0;
+  virtual void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) = 0;
   /// Continuous time: u(t) and xc_dot.
-  virtual void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u,
-                          double* xc_dot) = 0;
+  virtual void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) = 0;
   /// The observer whose state xc carries (the output-feedback controller), or nullptr.
   virtual const Observer* observer() const { return nullptr; }
   bool has_observer() const { return observer() != nullptr; }

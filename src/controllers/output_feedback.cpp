@@ -6,19 +6,17 @@
 
 namespace ofc::controllers {
 
-OutputFeedback::OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion,
-                               Gains gains, Vec v_e0, std::optional<systems::Configuration> X_e0)
+OutputFeedback::OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
+                               Vec v_e0, std::optional<systems::Configuration> X_e0)
     : model_(model), motion_(motion), gains_(std::move(gains)), v_e0_(std::move(v_e0)), X_e0_(std::move(X_e0)),
-      L_(model.layout()),
-      point_(model.make_point()) {
+      L_(model.layout()), point_(model.make_point()) {
   if (v_e0_.size() == 0) v_e0_.setZero(L_.p());
 }
 
 void OutputFeedback::estimated_configuration(const double* xc, systems::Configuration& X_e) const {
   const int p = L_.p();
   X_e.x = Eigen::Map<const Vec>(xc + p, L_.n);
-  for (int i = 0; i < L_.l; ++i)
-    X_e.Q[i] = Quaternion::from_vector(Eigen::Map<const Eigen::Vector4d>(xc + p + L_.n + 4 * i));
+  for (int i = 0; i < L_.l; ++i) X_e.Q[i] = Quaternion::from_vector(Eigen::Map<const Eigen::Vector4d>(xc + p + L_.n + 4 * i));
 }
 
 void OutputFeedback::init(double t0, const double* y0, double* xc) {
@@ -53,9 +51,9 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
   for (int i = 0; i < l; ++i) X_.Q[i] = X_.Q[i].in_hemisphere_of(d_.X_d.Q[i]);
   estimated_configuration(xc, X_e_);
 
-  error_between(X_, d_.X_d, L_, terms_.e_d);    // e_d  (11), (12), (14)
-  error_between(X_, X_e_, L_, terms_.e_e);      // e_e  (13), (15)
-  error_between(X_e_, d_.X_d, L_, terms_.e_de); // e_de (18), (19)
+  error_between(X_, d_.X_d, L_, terms_.e_d);     // e_d  (11), (12), (14)
+  error_between(X_, X_e_, L_, terms_.e_e);       // e_e  (13), (15)
+  error_between(X_e_, d_.X_d, L_, terms_.e_de);  // e_de (18), (19)
   const Vec& e_d = terms_.e_d.e;
   const Vec& e_e = terms_.e_e.e;
   const Vec& e_de = terms_.e_de.e;
@@ -88,7 +86,7 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
       Eigen::Map<Eigen::Vector4d>(xc_dot + p + n + 4 * i) = Q_e_dot.to_vector();
     }
   }
-  const Vec a_r = a_d + G.Lambda_d.cwiseProduct(e_de_dot);  // (23)
+  const Vec a_r = a_d + G.Lambda_d.cwiseProduct(e_de_dot);                                   // (23)
   const Vec A_Lambda_e_e_e = apply_A(terms_.e_e.Q_err, n, l, G.Lambda_e.cwiseProduct(e_e));  // (25)
 
   Mat C_o, C_r;
@@ -101,9 +99,9 @@ void OutputFeedback::compute(double t, const double* y, const double* xc, Vec& u
 
   if (xc_dot) {
     model_.C(*point_, v_r, C_r);
-    Eigen::Map<Vec>(xc_dot, p) = M_a_r - G.Lp.cwiseProduct(e_e) - G.Lv.cwiseProduct(A_Lambda_e_e_e) +
-                                 G.Kp.cwiseProduct(e_d) + C_o_v_r + C_r.transpose() * v_o;  // (24)
-    Eigen::Map<Vec>(xc_dot + p, n) = v_e.head(n);  // xdot_e
+    Eigen::Map<Vec>(xc_dot, p) = M_a_r - G.Lp.cwiseProduct(e_e) - G.Lv.cwiseProduct(A_Lambda_e_e_e) + G.Kp.cwiseProduct(e_d) +
+                                 C_o_v_r + C_r.transpose() * v_o;  // (24)
+    Eigen::Map<Vec>(xc_dot + p, n) = v_e.head(n);                  // xdot_e
   }
 }
 
@@ -117,8 +115,7 @@ void OutputFeedback::sample(double t, double T, const double* y, const Vec& /*v_
   for (int i = 0; i < L_.l; ++i) Eigen::Map<Eigen::Vector4d>(xc_next + L_.p() + L_.n + 4 * i).normalize();
 }
 
-void OutputFeedback::derivative(double t, const double* y, const Vec& /*v_true*/, const double* xc, Vec& u,
-                                double* xc_dot) {
+void OutputFeedback::derivative(double t, const double* y, const Vec& /*v_true*/, const double* xc, Vec& u, double* xc_dot) {
   compute(t, y, xc, u, xc_dot);
 }
 

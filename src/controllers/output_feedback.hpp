@@ -20,8 +20,8 @@ namespace ofc::controllers {
 
 /// Intermediate quantities of one evaluation, kept for logging and for V (B1).
 struct ObserverTerms {
-  Vec v_e;        ///< estimated velocity (24)
-  Vec v_r, v_o;   ///< (20), (21)
+  Vec v_e;       ///< estimated velocity (24)
+  Vec v_r, v_o;  ///< (20), (21)
   ErrorTerms e_d, e_e, e_de;
 };
 
@@ -30,13 +30,12 @@ class OutputFeedback final : public Controller, public Observer {
   /// `model` is the controller's model (it may differ from the plant); `v_e0` the initial
   /// velocity estimate (size p; empty: zero); `X_e0` the initial estimate {x_e(0), Q_e(0)}
   /// (absent: the first measurement, e_e(0) = 0).
-  OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
-                 Vec v_e0 = Vec(), std::optional<systems::Configuration> X_e0 = std::nullopt);
+  OutputFeedback(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains, Vec v_e0 = Vec(),
+                 std::optional<systems::Configuration> X_e0 = std::nullopt);
 
   int state_size() const override { return L_.p() + L_.n + 4 * L_.l; }
   void init(double t0, const double* y0, double* xc) override;
-  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
-              double* xc_next) override;
+  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) override;
   void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) override;
   const Observer* observer() const override { return this; }
 

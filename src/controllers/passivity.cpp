@@ -6,8 +6,8 @@ namespace ofc::controllers {
 
 Passivity::Passivity(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
                      VelocitySource source, double filter_tau)
-    : model_(model), motion_(motion), gains_(std::move(gains)), estimator_(model, source, filter_tau),
-      L_(model.layout()), point_(model.make_point()) {}
+    : model_(model), motion_(motion), gains_(std::move(gains)), estimator_(model, source, filter_tau), L_(model.layout()),
+      point_(model.make_point()) {}
 
 const double* Passivity::prepare(double t, const double* y) {
   motion_.evaluate(t, d_);
@@ -38,7 +38,7 @@ void Passivity::control_law(Vec& u) {
   e_d_dot.head(n) = v_tilde.head(n);
   for (int i = 0; i < l; ++i)
     e_d_dot.segment<3>(n + 3 * i) = propagation(e_d.Q_err[i], v_tilde.segment<3>(n + 3 * i)).eps;  // (A5)
-  const Vec v_r_dot = a_d + apply_S_O(v_tilde, n, l, v_d) + G.Lambda_d.cwiseProduct(e_d_dot);  // (9)
+  const Vec v_r_dot = a_d + apply_S_O(v_tilde, n, l, v_d) + G.Lambda_d.cwiseProduct(e_d_dot);      // (9)
 
   model_.evaluate(y_aligned_, *point_);
   Mat C;
@@ -48,8 +48,7 @@ void Passivity::control_law(Vec& u) {
   u = point_->M * v_r_dot + C * v_r + G.Kv.cwiseProduct(v_r - v_hat_) + G.Kp.cwiseProduct(e_d.e) + point_->g + f;  // (37)/(42)
 }
 
-void Passivity::sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
-                       double* xc_next) {
+void Passivity::sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) {
   estimator_.sample(T, prepare(t, y), v_true, xc, v_hat_, xc_next);
   control_law(u);
 }

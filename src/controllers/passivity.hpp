@@ -13,13 +13,12 @@ namespace ofc::controllers {
 
 class Passivity final : public Controller {
  public:
-  Passivity(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains,
-            VelocitySource source, double filter_tau);
+  Passivity(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, Gains gains, VelocitySource source,
+            double filter_tau);
 
   int state_size() const override { return estimator_.state_size(); }
   void init(double t0, const double* y0, double* xc) override;
-  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
-              double* xc_next) override;
+  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) override;
   void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) override;
 
   /// v^ of the last evaluation.

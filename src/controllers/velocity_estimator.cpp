@@ -9,18 +9,21 @@ VelocityEstimator::VelocityEstimator(const systems::MechanicalSystem& model, Vel
 
 int VelocityEstimator::state_size() const {
   switch (source_) {
-    case VelocitySource::true_velocity: return 0;
-    case VelocitySource::quaternion_filter: return 2 * nc_;  // [y_k-1; y'_k-1] (continuous: xi only, padded)
-    case VelocitySource::difference: return nc_;             // y_k-1
+    case VelocitySource::true_velocity:
+      return 0;
+    case VelocitySource::quaternion_filter:
+      return 2 * nc_;  // [y_k-1; y'_k-1] (continuous: xi only, padded)
+    case VelocitySource::difference:
+      return nc_;  // y_k-1
   }
   return 0;
 }
 
 void VelocityEstimator::init(const double* y0, double* xs) const {
   if (source_ == VelocitySource::true_velocity) return;
-  for (int j = 0; j < nc_; ++j) xs[j] = y0[j];                     // y_-1 = y_0 (continuous: xi(0) = y_0)
+  for (int j = 0; j < nc_; ++j) xs[j] = y0[j];  // y_-1 = y_0 (continuous: xi(0) = y_0)
   if (source_ == VelocitySource::quaternion_filter)
-    for (int j = 0; j < nc_; ++j) xs[nc_ + j] = 0.0;               // y'_-1 = 0
+    for (int j = 0; j < nc_; ++j) xs[nc_ + j] = 0.0;  // y'_-1 = 0
 }
 
 void VelocityEstimator::sample(double T, const double* y, const Vec& v_true, const double* xs, Vec& v_hat,
@@ -47,8 +50,7 @@ void VelocityEstimator::sample(double T, const double* y, const Vec& v_true, con
   model_.velocity_from_rate(y, y_dot, v_hat);
 }
 
-void VelocityEstimator::derivative(const double* y, const Vec& v_true, const double* xs, Vec& v_hat,
-                                   double* xs_dot) const {
+void VelocityEstimator::derivative(const double* y, const Vec& v_true, const double* xs, Vec& v_hat, double* xs_dot) const {
   double y_dot[kMaxState];
   switch (source_) {
     case VelocitySource::true_velocity:

@@ -34,17 +34,17 @@ enum class CertificateBlock { position, attitude, estimate };
 
 struct Requirement {
   RequirementKind kind = RequirementKind::tracking;
-  std::string key;              ///< `requirements[i]`, for messages
+  std::string key;  ///< `requirements[i]`, for messages
   // tracking
   std::string metric;           ///< a metric of docs/reference/outputs.md
   std::optional<double> after;  ///< [s] the metric over t >= after (rms_/max_ metrics only)
   double max = 0.0;             ///< tracking, chatter: the bound on the worst run; certificate: on the l1 bound
   // torque_limit
-  std::vector<double> limit;    ///< 1 or one per command channel, > 0
-  std::string limit_from_model; ///< "model": the URDF the limits were read from (else empty)
-  double saturated_max = 1.0;   ///< bound on `saturated` of every run
+  std::vector<double> limit;     ///< 1 or one per command channel, > 0
+  std::string limit_from_model;  ///< "model": the URDF the limits were read from (else empty)
+  double saturated_max = 1.0;    ///< bound on `saturated` of every run
   // delay
-  double delay = 0.0;           ///< [s] the actuator delay of every run
+  double delay = 0.0;  ///< [s] the actuator delay of every run
   // delay_margin: `min` [s] of extra input delay (linearised loop)
   double min = 0.0;
   // model_error: the controller model's inertias and masses times each factor (and 1)
@@ -61,13 +61,13 @@ struct Requirement {
 };
 
 struct DesignBudget {
-  long evaluations = 200;                ///< candidate evaluations of the search (each: every corner x search seed)
-  std::optional<double> seconds;         ///< wall-time budget of the search
+  long evaluations = 200;         ///< candidate evaluations of the search (each: every corner x search seed)
+  std::optional<double> seconds;  ///< wall-time budget of the search
 };
 
 struct DesignSpec {
-  std::string file;       ///< the design file as given
-  std::string name;       ///< default: the file's stem
+  std::string file;  ///< the design file as given
+  std::string name;  ///< default: the file's stem
   std::string description;
   scenario::Scenario base;  ///< the base scenario as written (before any requirement changes it)
   std::vector<tuning::TuneParameter> parameters;

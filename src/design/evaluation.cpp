@@ -95,14 +95,22 @@ std::string short_number(double x) {
 
 const char* name(RequirementKind kind) {
   switch (kind) {
-    case RequirementKind::tracking: return "tracking";
-    case RequirementKind::torque_limit: return "torque_limit";
-    case RequirementKind::delay: return "delay";
-    case RequirementKind::delay_margin: return "delay_margin";
-    case RequirementKind::disk_margin: return "disk_margin";
-    case RequirementKind::model_error: return "model_error";
-    case RequirementKind::chatter: return "chatter";
-    case RequirementKind::certificate: return "certificate";
+    case RequirementKind::tracking:
+      return "tracking";
+    case RequirementKind::torque_limit:
+      return "torque_limit";
+    case RequirementKind::delay:
+      return "delay";
+    case RequirementKind::delay_margin:
+      return "delay_margin";
+    case RequirementKind::disk_margin:
+      return "disk_margin";
+    case RequirementKind::model_error:
+      return "model_error";
+    case RequirementKind::chatter:
+      return "chatter";
+    case RequirementKind::certificate:
+      return "certificate";
   }
   return "?";
 }
@@ -224,7 +232,9 @@ CandidateResult Evaluator::evaluate(const std::vector<double>& p, const std::vec
       r.windows = windows_ ? sink.result() : std::vector<std::optional<WindowMetrics>>(after.size());
       return r;
     };
-    const std::function<void(long, RunOutcome&)> emit = [&](long k, RunOutcome& r) { out.runs[static_cast<std::size_t>(k)] = std::move(r); };
+    const std::function<void(long, RunOutcome&)> emit = [&](long k, RunOutcome& r) {
+      out.runs[static_cast<std::size_t>(k)] = std::move(r);
+    };
     campaign::ordered_parallel<RunOutcome>(static_cast<long>(out.runs.size()), std::max(1, options.jobs), never, work, emit);
   }
   for (const RunOutcome& r : out.runs) out.failed += !r.ok;
@@ -265,7 +275,8 @@ CandidateResult Evaluator::evaluate(const std::vector<double>& p, const std::vec
       LinearValue v = r.kind == RequirementKind::disk_margin ? disk_margin_value(r, sc) : certificate_value(r, sc);
       if (!v.reason.empty()) v.reason = corners_[c].label + ": " + v.reason;
       const bool worse = !v.value || (c == 0) ||
-                         (linear[k].value && (r.kind == RequirementKind::disk_margin ? *v.value < *linear[k].value : *v.value > *linear[k].value));
+                         (linear[k].value &&
+                          (r.kind == RequirementKind::disk_margin ? *v.value < *linear[k].value : *v.value > *linear[k].value));
       if (worse) linear[k] = v;
       if (!linear[k].value) break;  // no number at one corner: none for the requirement
     }

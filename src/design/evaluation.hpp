@@ -46,22 +46,22 @@ struct RequirementValue {
   double bound = 0.0;           ///< the requirement's bound (the applied value for `delay`, `torque_limit`'s saturated_max, ...)
   double g = 0.0;               ///< normalised: <= 1 passes
   bool pass = false;
-  std::string method;           ///< how the value was obtained (shown in the table)
+  std::string method;  ///< how the value was obtained (shown in the table)
 };
 
 struct Corner {
-  std::string label;         ///< "nominal", "model x0.6", ...
-  double model_scale = 1.0;  ///< the controller model's inertias and masses times this
+  std::string label;            ///< "nominal", "model x0.6", ...
+  double model_scale = 1.0;     ///< the controller model's inertias and masses times this
   scenario::Scenario scenario;  ///< the base with the per-run requirements and the corner applied
 };
 
 struct CandidateResult {
   std::vector<double> p;
-  std::vector<RunOutcome> runs;            ///< corner-major, then seed order
-  std::vector<RequirementValue> values;    ///< one per requirement, in the file's order
+  std::vector<RunOutcome> runs;          ///< corner-major, then seed order
+  std::vector<RequirementValue> values;  ///< one per requirement, in the file's order
   double worst_g = 0.0;
-  long failed = 0;                         ///< runs that did not end ok
-  bool pass = false;                       ///< every requirement passes
+  long failed = 0;    ///< runs that did not end ok
+  bool pass = false;  ///< every requirement passes
 };
 
 struct EvaluationOptions {

@@ -44,8 +44,9 @@ FeasibilityReport check_feasibility(const DesignSpec& spec) {
     const Requirement& r = spec.requirements[k];
     if (r.kind == RequirementKind::torque_limit) limit_req = k;
     if (r.kind == RequirementKind::tracking)
-      report.notes.push_back(r.key + ": no quantisation floor is checked before the search (certify's l1 bound is a worst case, "
-                                     "not a floor: docs/reference/design.md#infeasible)");
+      report.notes.push_back(r.key +
+                             ": no quantisation floor is checked before the search (certify's l1 bound is a worst case, "
+                             "not a floor: docs/reference/design.md#infeasible)");
   }
   if (!limit_req) return report;
   const Requirement& r = spec.requirements[*limit_req];

@@ -12,18 +12,24 @@ namespace {
 
 stability::CoordinateBound::Block block_of(CertificateBlock b) {
   switch (b) {
-    case CertificateBlock::position: return stability::CoordinateBound::Block::position;
-    case CertificateBlock::attitude: return stability::CoordinateBound::Block::attitude;
-    case CertificateBlock::estimate: return stability::CoordinateBound::Block::estimate;
+    case CertificateBlock::position:
+      return stability::CoordinateBound::Block::position;
+    case CertificateBlock::attitude:
+      return stability::CoordinateBound::Block::attitude;
+    case CertificateBlock::estimate:
+      return stability::CoordinateBound::Block::estimate;
   }
   return stability::CoordinateBound::Block::attitude;
 }
 
 const char* block_name(CertificateBlock b) {
   switch (b) {
-    case CertificateBlock::position: return "position";
-    case CertificateBlock::attitude: return "attitude";
-    case CertificateBlock::estimate: return "estimate";
+    case CertificateBlock::position:
+      return "position";
+    case CertificateBlock::attitude:
+      return "attitude";
+    case CertificateBlock::estimate:
+      return "estimate";
   }
   return "?";
 }

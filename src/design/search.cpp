@@ -20,7 +20,7 @@ struct Run {
   long budget = 0;
   std::vector<double> u0, p0;  ///< the start in both coordinates (exact, not a round trip)
   std::exception_ptr failure;
-  bool reached = false;        ///< a candidate met the target
+  bool reached = false;  ///< a candidate met the target
 
   double at(unsigned n, const double* u) {
     const std::vector<TuneParameter>& ps = evaluator->spec().parameters;
@@ -90,7 +90,7 @@ SearchResult search(const Evaluator& evaluator, const SearchOptions& options) {
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(u, f);
-    result.stop_reason = r == nlopt::XTOL_REACHED   ? "xtol_rel reached"
+    result.stop_reason = r == nlopt::XTOL_REACHED      ? "xtol_rel reached"
                          : r == nlopt::MAXTIME_REACHED ? "seconds budget reached"
                          : r == nlopt::MAXEVAL_REACHED ? "evaluations budget reached"
                                                        : "nlopt result " + std::to_string(static_cast<int>(r));

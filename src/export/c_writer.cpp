@@ -11,7 +11,8 @@ std::string c_number(double v, Precision precision) {
   char buf[64];
   const bool is_float = precision == Precision::float_precision;
   if (is_float) std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
-  else std::snprintf(buf, sizeof buf, "%.17g", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.17g", v);
   std::string s(buf);
   if (s.find_first_of(".eE") == std::string::npos) s += ".0";  // a floating constant, not an int
   if (is_float) s += "f";

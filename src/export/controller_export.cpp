@@ -34,17 +34,24 @@ void layout_values(ExportedModel kind, const systems::Layout& L, TemplateValues&
     y.push_back("y[0..5]  joint angles q_1..q_6 [rad] (the joint coordinates of the robot file)");
     u.push_back("u[0..5]  joint torques tau = J^T u (41) [N m]");
   } else if (kind == ExportedModel::arm_joint) {
-    y.push_back("y[" + range(0, n - 1) + "]  joint angles q_1..q_" + std::to_string(n) + " [rad] (the joint coordinates of the robot file)");
+    y.push_back("y[" + range(0, n - 1) + "]  joint angles q_1..q_" + std::to_string(n) +
+                " [rad] (the joint coordinates of the robot file)");
     u.push_back("u[" + range(0, n - 1) + "]  joint torques tau = u [N m]");
   } else {
-    for (int i = 0; i < l && n > 0; ++i) y.push_back("y[" + range(3 * i, 3 * i + 2) + "]  position of body " + std::to_string(i + 1) + " [m], base frame");
-    for (int i = 0; i < l; ++i) y.push_back("y[" + range(n + 4 * i, n + 4 * i + 3) + "]  attitude quaternion {eta, eps} of body " + std::to_string(i + 1));
-    for (int i = 0; i < l && n > 0; ++i) u.push_back("u[" + range(3 * i, 3 * i + 2) + "]  force on body " + std::to_string(i + 1) + " [N], base frame");
-    for (int i = 0; i < l; ++i) u.push_back("u[" + range(n + 3 * i, n + 3 * i + 2) + "]  moment on body " + std::to_string(i + 1) + " [N m], its body frame");
+    for (int i = 0; i < l && n > 0; ++i)
+      y.push_back("y[" + range(3 * i, 3 * i + 2) + "]  position of body " + std::to_string(i + 1) + " [m], base frame");
+    for (int i = 0; i < l; ++i)
+      y.push_back("y[" + range(n + 4 * i, n + 4 * i + 3) + "]  attitude quaternion {eta, eps} of body " + std::to_string(i + 1));
+    for (int i = 0; i < l && n > 0; ++i)
+      u.push_back("u[" + range(3 * i, 3 * i + 2) + "]  force on body " + std::to_string(i + 1) + " [N], base frame");
+    for (int i = 0; i < l; ++i)
+      u.push_back("u[" + range(n + 3 * i, n + 3 * i + 2) + "]  moment on body " + std::to_string(i + 1) +
+                  " [N m], its body frame");
   }
   const std::string what = kind == ExportedModel::arm_joint ? "joint angles" : "positions";
   if (n > 0) {
-    ref.push_back("ref[" + range(0, n - 1) + "]  x_d (" + what + ")" + (kind == ExportedModel::arm_joint ? " [rad]" : " [m], base frame"));
+    ref.push_back("ref[" + range(0, n - 1) + "]  x_d (" + what + ")" +
+                  (kind == ExportedModel::arm_joint ? " [rad]" : " [m], base frame"));
     ref.push_back("ref[" + range(n, 2 * n - 1) + "]  xdot_d");
     ref.push_back("ref[" + range(2 * n, 3 * n - 1) + "]  xddot_d");
   }
@@ -56,9 +63,10 @@ void layout_values(ExportedModel kind, const systems::Layout& L, TemplateValues&
   v["Y_LAYOUT"] = comment_lines(y);
   v["Y_NOTE"] = kind != ExportedModel::free_bodies
                     ? std::string()
-                    : std::string(" *   Quaternions are scalar first {eta, eps}, body frame -> base frame (R(Q) maps body\n"
-                                  " *   coordinates to base coordinates), and are expected normalised (ofc normalises the quantised\n"
-                                  " *   measurement before its controller sees it); their sign does not matter.\n");
+                    : std::string(
+                          " *   Quaternions are scalar first {eta, eps}, body frame -> base frame (R(Q) maps body\n"
+                          " *   coordinates to base coordinates), and are expected normalised (ofc normalises the quantised\n"
+                          " *   measurement before its controller sees it); their sign does not matter.\n");
   v["U_LAYOUT"] = comment_lines(u);
   v["REF_LAYOUT"] = comment_lines(ref);
 }
@@ -100,10 +108,12 @@ bool valid_prefix(const std::string& prefix) {
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
-ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Problem& problem,
-                               const scenario::Instance& in, const ExportOptions& opt) {
+ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Problem& problem, const scenario::Instance& in,
+                               const ExportOptions& opt) {
   if (!valid_prefix(opt.prefix))
-    throw InputError(sc.file, "", "--prefix `" + opt.prefix + "`: expected a C identifier prefix ([A-Za-z][A-Za-z0-9_]*, at most 32 characters)");
+    throw InputError(
+        sc.file, "",
+        "--prefix `" + opt.prefix + "`: expected a C identifier prefix ([A-Za-z][A-Za-z0-9_]*, at most 32 characters)");
   const systems::MechanicalSystem& model = *problem.model;
   ExportedModel kind{};
   try {
@@ -112,10 +122,13 @@ ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Pro
     throw InputError(sc.file, "system", std::string("not exportable: ") + e.what());
   }
   if (!(in.options.T > 0.0))
-    throw InputError(sc.file, "sampling.period", "expected a sampling period > 0: the exported controller is the sampled-data one");
+    throw InputError(sc.file, "sampling.period",
+                     "expected a sampling period > 0: the exported controller is the sampled-data one");
   const scenario::ControllerChoice& choice = in.controller;
   if (!choice.output_feedback && choice.velocity == controllers::VelocitySource::true_velocity)
-    throw InputError(sc.file, "controller.velocity", "`true` is the plant's own velocity, which a target cannot measure: export `quaternion_filter` or `difference`");
+    throw InputError(
+        sc.file, "controller.velocity",
+        "`true` is the plant's own velocity, which a target cannot measure: export `quaternion_filter` or `difference`");
   if (choice.X_e0)
     throw InputError(sc.file, "controller", "an initial estimate other than the first measurement is not exportable");
 
@@ -138,10 +151,12 @@ ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Pro
   v["GUARD"] = PM + "CONTROLLER_H";
   v["NAME"] = sc.name;
   v["SYSTEM"] = part.description;
-  v["CONTROLLER"] = choice.output_feedback ? "output-feedback controller (22) + observer (24)"
-                                           : std::string("passivity baseline (37)/(42) with the ") +
-                                                 (choice.velocity == controllers::VelocitySource::quaternion_filter ? "quaternion_filter" : "difference") +
-                                                 " velocity estimate";
+  v["CONTROLLER"] =
+      choice.output_feedback
+          ? "output-feedback controller (22) + observer (24)"
+          : std::string("passivity baseline (37)/(42) with the ") +
+                (choice.velocity == controllers::VelocitySource::quaternion_filter ? "quaternion_filter" : "difference") +
+                " velocity estimate";
   v["P"] = P;
   v["PM"] = PM;
   precision_values(pr, v);
@@ -164,17 +179,17 @@ ExportedCode export_controller(const scenario::Scenario& sc, const scenario::Pro
   std::vector<std::string> source = {"common.c.in"};
   source.insert(source.end(), part.templates.begin(), part.templates.end());
   if (choice.output_feedback) {
-    v["STATE_FIELDS"] = "  " + R + " z[" + std::to_string(p) + "];      /* observer state z (24) */\n" +
-                        "  " + R + " xe[" + std::to_string(nxa) + "];     /* x_e" + (n ? "" : " (unused: n = 0)") + " */\n" +
-                        "  " + R + " qe[" + std::to_string(nla) + "][4];  /* Q_e of each body" + (l ? "" : " (unused: l = 0)") + " */\n";
+    v["STATE_FIELDS"] = "  " + R + " z[" + std::to_string(p) + "];      /* observer state z (24) */\n" + "  " + R + " xe[" +
+                        std::to_string(nxa) + "];     /* x_e" + (n ? "" : " (unused: n = 0)") + " */\n" + "  " + R + " qe[" +
+                        std::to_string(nla) + "][4];  /* Q_e of each body" + (l ? "" : " (unused: l = 0)") + " */\n";
     v["LP"] = c_array(to_vector(in.gains.Lp), pr);
     v["LV"] = c_array(to_vector(in.gains.Lv), pr);
     v["LE"] = c_array(to_vector(in.gains.Lambda_e), pr);
     v["VE0"] = c_array(to_vector(choice.v_e0.size() ? choice.v_e0 : Vec(Vec::Zero(p))), pr);
     source.push_back("output_feedback.c.in");
   } else {
-    v["STATE_FIELDS"] = "  " + R + " yp[" + std::to_string(ny) + "];   /* the previous (aligned) measurement y_k-1 */\n" +
-                        "  " + R + " ydp[" + std::to_string(ny) + "];  /* the previous filtered rate y'_k-1 */\n";
+    v["STATE_FIELDS"] = "  " + R + " yp[" + std::to_string(ny) + "];   /* the previous (aligned) measurement y_k-1 */\n" + "  " +
+                        R + " ydp[" + std::to_string(ny) + "];  /* the previous filtered rate y'_k-1 */\n";
     const bool filter = choice.velocity == controllers::VelocitySource::quaternion_filter;
     v["VELOCITY_FILTER"] = filter ? "1" : "0";
     v["FILTER_TAU"] = c_number(filter ? choice.filter_tau : 0.0, pr);  // in an #if 0 block for the difference

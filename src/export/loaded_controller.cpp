@@ -65,8 +65,8 @@ void LoadedController::init(double /*t0*/, const double* y0, double* /*xc*/) {
   }
 }
 
-void LoadedController::sample(double t, double /*T*/, const double* y, const Vec& /*v_true*/, const double* /*xc*/,
-                              Vec& u, double* /*xc_next*/) {
+void LoadedController::sample(double t, double /*T*/, const double* y, const Vec& /*v_true*/, const double* /*xc*/, Vec& u,
+                              double* /*xc_next*/) {
   u.resize(nu_);
   int rc = 0;
   if (single_precision()) {

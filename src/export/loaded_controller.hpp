@@ -40,8 +40,7 @@ class LoadedController final : public controllers::Controller {
 
   int state_size() const override { return 0; }
   void init(double t0, const double* y0, double* xc) override;
-  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u,
-              double* xc_next) override;
+  void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) override;
   /// Continuous time has no exported controller: throws std::logic_error.
   void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) override;
 

@@ -41,8 +41,10 @@ ModelPart free_bodies_part(const systems::MechanicalSystem& model, Precision pr)
     const Vector3d h = point->M.block<3, 3>(o, o) * a.segment<3>(o);
     expected.block<3, 3>(o, o) << 0.0, h(2), -h(1), -h(2), 0.0, h(0), h(1), -h(0), 0.0;
   }
-  if ((C - expected).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()) || point->g.cwiseAbs().maxCoeff() != 0.0)
-    throw std::invalid_argument("the system's C(X, a) or g is not that of free rigid bodies, which is all the exported C implements");
+  if ((C - expected).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()) ||
+      point->g.cwiseAbs().maxCoeff() != 0.0)
+    throw std::invalid_argument(
+        "the system's C(X, a) or g is not that of free rigid bodies, which is all the exported C implements");
   ModelPart part;
   part.templates = {"free_bodies.c.in"};
   part.rates_template = "free_bodies_rates.c.in";
@@ -108,8 +110,9 @@ ExportedModel exported_model(const systems::MechanicalSystem& model) {
   if (model.joint_space()) return ExportedModel::arm_joint;
   const systems::Layout L = model.layout();
   if (L.n == 3 && L.l == 1 && model.joint_chain()->n() == 6) return ExportedModel::arm_operational;
-  throw std::invalid_argument("an arm with " + std::to_string(model.joint_chain()->n()) + " joints and " + std::to_string(L.l) +
-                              " bodies in SO(3): the exported C implements the 6-joint arm in operational space and arms in joint space");
+  throw std::invalid_argument(
+      "an arm with " + std::to_string(model.joint_chain()->n()) + " joints and " + std::to_string(L.l) +
+      " bodies in SO(3): the exported C implements the 6-joint arm in operational space and arms in joint space");
 }
 
 ModelPart model_part(const systems::MechanicalSystem& model, ExportedModel kind, Precision precision) {

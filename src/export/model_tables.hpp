@@ -21,10 +21,10 @@ ExportedModel exported_model(const systems::MechanicalSystem& model);
 
 /// Template names and values of the model part (after common.c.in, before the law).
 struct ModelPart {
-  std::vector<std::string> templates;      ///< e.g. {"chain.c.in", "friction.c.in", "arm_operational.c.in"}
-  std::string rates_template;              ///< the baseline's velocity_from_rate and align
+  std::vector<std::string> templates;  ///< e.g. {"chain.c.in", "friction.c.in", "arm_operational.c.in"}
+  std::string rates_template;          ///< the baseline's velocity_from_rate and align
   TemplateValues values;
-  std::string description;                 ///< the system, for the header comment
+  std::string description;  ///< the system, for the header comment
 };
 
 /// The model part of `model` of the given kind. Throws std::invalid_argument with the reason when

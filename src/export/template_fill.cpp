@@ -30,8 +30,7 @@ std::string fill_one(const std::string& name, const std::string& text, const Tem
     }
     const std::string key = text.substr(open + 1, close - open - 1);
     const auto it = values.find(key);
-    if (it == values.end())
-      throw std::logic_error("export template " + name + ": placeholder @" + key + "@ has no value");
+    if (it == values.end()) throw std::logic_error("export template " + name + ": placeholder @" + key + "@ has no value");
     used.insert(key);
     out.append(text, at, open - at);
     out += it->second;
@@ -42,8 +41,7 @@ std::string fill_one(const std::string& name, const std::string& text, const Tem
 
 }  // namespace
 
-std::vector<std::string> fill_texts(const std::vector<std::pair<std::string, std::string>>& texts,
-                                    const TemplateValues& values) {
+std::vector<std::string> fill_texts(const std::vector<std::pair<std::string, std::string>>& texts, const TemplateValues& values) {
   std::set<std::string> used;
   std::vector<std::string> out;
   std::string names;
@@ -52,8 +50,7 @@ std::vector<std::string> fill_texts(const std::vector<std::pair<std::string, std
     names += (names.empty() ? "" : ", ") + name;
   }
   for (const auto& [key, value] : values)
-    if (!used.count(key))
-      throw std::logic_error("export: the value of @" + key + "@ is used by none of the templates " + names);
+    if (!used.count(key)) throw std::logic_error("export: the value of @" + key + "@ is used by none of the templates " + names);
   return out;
 }
 

@@ -25,7 +25,6 @@ using TemplateValues = std::map<std::string, std::string>;
 std::vector<std::string> fill(const std::vector<std::string>& names, const TemplateValues& values);
 
 /// The same for texts given directly (the tests' templates): (name, text) pairs.
-std::vector<std::string> fill_texts(const std::vector<std::pair<std::string, std::string>>& texts,
-                                    const TemplateValues& values);
+std::vector<std::string> fill_texts(const std::vector<std::pair<std::string, std::string>>& texts, const TemplateValues& values);
 
 }  // namespace ofc::exporter

@@ -45,7 +45,8 @@ RegionTexts region_texts(const RegionFiles& files, const RegionReport& r) {
     for (std::size_t k = 1; k <= K; ++k) o << ",d_" << k;
     o << "\n";
     for (std::size_t k = 0; k < r.radii.size(); ++k) {
-      o << k + 1 << "," << format_double(r.radii[k].radius) << "," << (r.radii[k].capped ? 1 : 0) << "," << csv_text(r.radii[k].reason);
+      o << k + 1 << "," << format_double(r.radii[k].radius) << "," << (r.radii[k].capped ? 1 : 0) << ","
+        << csv_text(r.radii[k].reason);
       for (double x : r.direction_vectors[k]) o << "," << format_double(x);
       o << "\n";
     }
@@ -106,8 +107,9 @@ MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
     std::ostringstream o;
     o << "stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n";
     for (const auto& m : r.rows)
-      o << campaign::stress_name(m.stress) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal) << "," << format_double(m.limit) << ","
-        << (m.bound_hit ? 1 : 0) << "," << m.binding_metric << "," << csv_text(m.reason) << "," << format_double(m.resolution) << "\n";
+      o << campaign::stress_name(m.stress) << "," << campaign::name(m.stress.direction) << "," << format_double(m.stress.nominal)
+        << "," << format_double(m.limit) << "," << (m.bound_hit ? 1 : 0) << "," << m.binding_metric << "," << csv_text(m.reason)
+        << "," << format_double(m.resolution) << "\n";
     t.csv = o.str();
   }
   {
@@ -134,12 +136,19 @@ MarginsTexts margins_texts(const MarginsFiles& files, const MarginsReport& r) {
   if (!files.curves.empty()) j["curves_csv"] = file_name(files.curves);
   json table = json::array();
   for (const auto& m : r.rows)
-    table.push_back({{"stress", campaign::stress_name(m.stress)}, {"direction", campaign::name(m.stress.direction)}, {"nominal", m.stress.nominal},
-                     {"limit", number_or_null(m.limit)}, {"bound_hit", m.bound_hit}, {"binding_metric", m.binding_metric},
-                     {"reason", m.reason}, {"resolution", m.resolution}});
+    table.push_back({{"stress", campaign::stress_name(m.stress)},
+                     {"direction", campaign::name(m.stress.direction)},
+                     {"nominal", m.stress.nominal},
+                     {"limit", number_or_null(m.limit)},
+                     {"bound_hit", m.bound_hit},
+                     {"binding_metric", m.binding_metric},
+                     {"reason", m.reason},
+                     {"resolution", m.resolution}});
   j["table"] = table;
   if (r.lin)
-    j["spectral_radius_period_limit"] = {{"lo", r.lin->lo}, {"hi", r.lin->hi}, {"period", 0.5 * (r.lin->lo + r.lin->hi)},
+    j["spectral_radius_period_limit"] = {{"lo", r.lin->lo},
+                                         {"hi", r.lin->hi},
+                                         {"period", 0.5 * (r.lin->lo + r.lin->hi)},
                                          {"spectral_radius_at_nominal", r.lin->spectral_radius_nominal}};
   else
     j["spectral_radius_period_limit"] = nullptr;

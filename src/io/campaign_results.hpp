@@ -21,8 +21,8 @@ struct RegionReport {
   std::optional<double> rho;
   std::vector<std::vector<double>> direction_vectors;
   std::vector<campaign::RegionRadius> radii;
-  std::vector<std::string> labels;  ///< of the components of zeta
-  int slice_i = 0, slice_j = 0;     ///< 0-based components of the slice
+  std::vector<std::string> labels;            ///< of the components of zeta
+  int slice_i = 0, slice_j = 0;               ///< 0-based components of the slice
   std::vector<campaign::RegionRadius> slice;  ///< empty: no slice
 };
 

@@ -40,7 +40,7 @@ json certificate_json(const stability::Certificate& c, std::optional<double> ome
   j["fixed_point_offset"] = off;
   // e_j* per coordinate, in the bounds' layout (the bounds are on |e_j - e_j*|).
   j["fixed_point_errors"] = blocks(c, [&](const auto& b) {
-    const int index = b.block == Block::position ? b.component
+    const int index = b.block == Block::position   ? b.component
                       : b.block == Block::attitude ? M.n_pos + 3 * b.body + b.component
                                                    : M.n_pos + M.n_att + b.component;
     return M.e(index);
@@ -66,14 +66,18 @@ json certificate_json(const stability::Certificate& c, std::optional<double> ome
   el["exact_vertices"] = c.ellipsoid.exact_vertices;
   j["ultimate_bound"] = {{"l1", l1}, {"ellipsoid", el}};
   const auto& w = c.bounds[c.worst];
-  j["adversarial"] = {{"block", w.block == Block::position ? "pos" : w.block == Block::attitude ? "att" : "est"},
-                      {"body", w.body}, {"component", w.component}, {"bound", w.l1.bound}};
+  j["adversarial"] = {{"block", w.block == Block::position   ? "pos"
+                                : w.block == Block::attitude ? "att"
+                                                             : "est"},
+                      {"body", w.body},
+                      {"component", w.component},
+                      {"bound", w.l1.bound}};
   if (c.region) {
     const auto& r = *c.region;
     if (r.exists) {
-      j["region"] = {{"level", r.level},         {"radius", r.radius},       {"radius_level_one", r.radius_at_one},
-                     {"method", r.method},       {"points", r.points},       {"evaluations", r.evaluations},
-                     {"lipschitz", r.lipschitz}, {"margin", r.margin},       {"remainder", r.remainder}};
+      j["region"] = {{"level", r.level},         {"radius", r.radius}, {"radius_level_one", r.radius_at_one},
+                     {"method", r.method},       {"points", r.points}, {"evaluations", r.evaluations},
+                     {"lipschitz", r.lipschitz}, {"margin", r.margin}, {"remainder", r.remainder}};
       j["lambda"] = r.lambda;
       j["mu"] = r.mu;
     } else {

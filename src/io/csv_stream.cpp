@@ -35,7 +35,8 @@ void CsvStreamWriter::row(const double* v, std::size_t n) {
 }
 
 void CsvStreamWriter::line(const std::string& text) {
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0) throw OutputError(path_ + ": write failed");
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0)
+    throw OutputError(path_ + ": write failed");
 }
 
 void CsvStreamWriter::commit() {

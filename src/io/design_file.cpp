@@ -33,15 +33,16 @@ Requirement requirement(const JsonNode& node, const scenario::Scenario& base) {
   Requirement r;
   r.key = node.path();
   if (!node.is_object()) node.fail("a requirement object {\"kind\": ..., ...}");
-  const std::string kind = node["kind"].one_of({"tracking", "torque_limit", "delay", "delay_margin", "disk_margin", "model_error",
-                                                "chatter", "certificate"});
+  const std::string kind = node["kind"].one_of(
+      {"tracking", "torque_limit", "delay", "delay_margin", "disk_margin", "model_error", "chatter", "certificate"});
   if (kind == "tracking") {
     r.kind = RequirementKind::tracking;
     node.only_keys({"kind", "metric", "after", "max"});
     r.metric = node["metric"].string();
     const std::optional<std::size_t> k = simulation::metric_index(r.metric, true);
     if (!k)
-      node["metric"].fail("a metric: rms_pos, max_pos, rms_att, max_att, final_pos, final_att, chatter, saturated, chatter_applied");
+      node["metric"].fail(
+          "a metric: rms_pos, max_pos, rms_att, max_att, final_pos, final_att, chatter, saturated, chatter_applied");
     if (!has_position && simulation::metric_table(true)[*k].position_only())
       node["metric"].fail("an attitude metric: the base scenario has no position coordinates");
     if (const auto a = node.get("after")) {
@@ -66,7 +67,8 @@ Requirement requirement(const JsonNode& node, const scenario::Scenario& base) {
       r.limit = load_urdf(model).effort;
       r.limit_from_model = model;
       for (std::size_t i = 0; i < r.limit.size(); ++i)
-        if (!(r.limit[i] > 0)) L.fail("numbers: " + model + " gives joint " + std::to_string(i + 1) + " no positive <limit effort>");
+        if (!(r.limit[i] > 0))
+          L.fail("numbers: " + model + " gives joint " + std::to_string(i + 1) + " no positive <limit effort>");
     } else {
       r.limit = L.is_array() ? L.numbers() : std::vector<double>{L.number()};
     }
@@ -113,7 +115,7 @@ Requirement requirement(const JsonNode& node, const scenario::Scenario& base) {
           "both `coordinates` and `max` (a bound on their l1 ultimate bound), or neither (the certificate exists)");
     if (const auto c = node.get("coordinates")) {
       const std::string b = c->one_of({"position", "attitude", "estimate"});
-      r.certificate_block = b == "position" ? design::CertificateBlock::position
+      r.certificate_block = b == "position"   ? design::CertificateBlock::position
                             : b == "attitude" ? design::CertificateBlock::attitude
                                               : design::CertificateBlock::estimate;
       if (b == "position" && !has_position) c->fail("attitude or estimate: the base scenario has no position coordinates");
@@ -166,8 +168,9 @@ DesignFile parse_design(const std::string& text, const std::string& path) {
       reqs[i]["kind"].fail(std::string("a kind for a continuous-time base: `") + design::name(r.kind) +
                            "` needs a sampled-data base scenario (sampling.period > 0)");
     if (r.kind == RequirementKind::certificate && !s.base.sensor.given)
-      reqs[i]["kind"].fail("a kind for this base: `certificate` bounds the error of the sensor's quantiser and noise, and the base "
-                           "scenario has no `sensor` block");
+      reqs[i]["kind"].fail(
+          "a kind for this base: `certificate` bounds the error of the sensor's quantiser and noise, and the base "
+          "scenario has no `sensor` block");
     s.requirements.push_back(std::move(r));
   }
 

@@ -19,13 +19,18 @@ std::string num(double x) {
   return o.str();
 }
 
-std::string opt_num(const std::optional<double>& x, const std::string& unit = "") { return x ? num(*x) + unit : std::string("none"); }
+std::string opt_num(const std::optional<double>& x, const std::string& unit = "") {
+  return x ? num(*x) + unit : std::string("none");
+}
 
 const char* block_name(stability::CoordinateBound::Block b) {
   switch (b) {
-    case stability::CoordinateBound::Block::position: return "position x~_d";
-    case stability::CoordinateBound::Block::attitude: return "attitude eps~_d";
-    case stability::CoordinateBound::Block::estimate: return "estimate e_e";
+    case stability::CoordinateBound::Block::position:
+      return "position x~_d";
+    case stability::CoordinateBound::Block::attitude:
+      return "attitude eps~_d";
+    case stability::CoordinateBound::Block::estimate:
+      return "estimate e_e";
   }
   return "?";
 }
@@ -33,11 +38,12 @@ const char* block_name(stability::CoordinateBound::Block b) {
 }  // namespace
 
 std::vector<std::string> verification_files() {
-  return {"loop.json", "certificate.json", "export/ofc_controller.h", "export/ofc_controller.c", "export/trace.csv", "export/replay.c",
-          "report.md"};
+  return {"loop.json",       "certificate.json", "export/ofc_controller.h", "export/ofc_controller.c", "export/trace.csv",
+          "export/replay.c", "report.md"};
 }
 
-void write_verification_files(const std::string& dir, const std::string& name, const design::Verification& v, const std::string& version) {
+void write_verification_files(const std::string& dir, const std::string& name, const design::Verification& v,
+                              const std::string& version) {
   if (v.loop) write_loop_json(dir + "loop.json", name, *v.loop, version);
   if (v.certificate) write_certificate_json(dir + "certificate.json", name, *v.certificate, v.omega, version);
   if (v.code) {
@@ -51,7 +57,8 @@ void write_verification_files(const std::string& dir, const std::string& name, c
   }
 }
 
-void write_design_report(const std::string& path, const design::Evaluator& ev, const design::Verification& v, const DesignReport& r) {
+void write_design_report(const std::string& path, const design::Evaluator& ev, const design::Verification& v,
+                         const DesignReport& r) {
   const design::DesignSpec& spec = ev.spec();
   auto cell = [](const std::string& s) {
     std::string out;
@@ -64,17 +71,19 @@ void write_design_report(const std::string& path, const design::Evaluator& ev, c
       << " model corner(s), integrator tolerances x0.1), not from the search.\n\n"
       << "| requirement | kind | value | bound | margin | method | verdict |\n|---|---|---|---|---|---|---|\n";
     for (const auto& row : r.rows)
-      o << "| " << cell(row.requirement) << " | " << row.kind << " | " << row.value << " | " << row.bound << " | " << row.margin << " | "
-        << cell(row.method) << " | **" << row.verdict << "** |\n";
+      o << "| " << cell(row.requirement) << " | " << row.kind << " | " << row.value << " | " << row.bound << " | " << row.margin
+        << " | " << cell(row.method) << " | **" << row.verdict << "** |\n";
     for (const auto& n : r.notes) o << "\n- " << n;
-    o << "\n\n## Design\n\n" << r.candidates << " candidates (" << r.stop_reason
+    o << "\n\n## Design\n\n"
+      << r.candidates << " candidates (" << r.stop_reason
       << "); the designed scenario is design.json.\n\n| parameter | designed | base | range |\n|---|---|---|---|\n";
     for (std::size_t i = 0; i < spec.parameters.size(); ++i)
-      o << "| " << spec.parameters[i].path << " | " << num(r.p[i]) << " | " << num(spec.base_values[i]) << " | [" << num(spec.parameters[i].min)
-        << ", " << num(spec.parameters[i].max) << "] |\n";
+      o << "| " << spec.parameters[i].path << " | " << num(r.p[i]) << " | " << num(spec.base_values[i]) << " | ["
+        << num(spec.parameters[i].min) << ", " << num(spec.parameters[i].max) << "] |\n";
     o << "\n## Verification runs\n\n" << v.result.runs.size() << " runs, " << v.result.failed << " failed (verify.csv).\n";
 
-    o << "\n## Loop margins (`ofc loop design.json`, loop.json)\n\nOf the designed scenario (the nominal model; a requirement reads the "
+    o << "\n## Loop margins (`ofc loop design.json`, loop.json)\n\nOf the designed scenario (the nominal model; a requirement "
+         "reads the "
          "worst model corner).\n\n";
     if (!v.loop) {
       o << "none: " << v.loop_error << "\n";
@@ -83,16 +92,18 @@ void write_design_report(const std::string& path, const design::Evaluator& ev, c
     } else {
       const auto& a = *v.loop;
       o << "Linearised about the end of the motion, broken at the plant input; spectral radius " << num(a.spectral_radius)
-        << ".\n\n| channel | gain margin low | gain margin high | phase margin [deg] | delay margin [s] | disk alpha |\n|---|---|---|---|---|---|\n";
+        << ".\n\n| channel | gain margin low | gain margin high | phase margin [deg] | delay margin [s] | disk alpha "
+           "|\n|---|---|---|---|---|---|\n";
       for (std::size_t i = 0; i < a.per_channel.size(); ++i) {
         const auto& c = a.per_channel[i];
-        o << "| " << i + 1 << " | " << opt_num(c.gain_low.value) << " | " << opt_num(c.gain_high.value) << " | " << opt_num(c.phase.value)
-          << " | " << opt_num(c.delay.value) << " | " << num(c.disk_alpha) << " |\n";
+        o << "| " << i + 1 << " | " << opt_num(c.gain_low.value) << " | " << opt_num(c.gain_high.value) << " | "
+          << opt_num(c.phase.value) << " | " << opt_num(c.delay.value) << " | " << num(c.disk_alpha) << " |\n";
       }
       if (a.all)
         o << "\nAll channels at once: disk margin alpha in [" << num(a.all->alpha_lower) << ", " << num(a.all->alpha_upper)
           << "] (lower: guaranteed by mu's D-scaling bound).";
-      o << " Exact delay margin: " << (a.delay_exact.extra ? num(*a.delay_exact.extra) + " s" : "none: " + a.delay_exact.reason) << ".\n";
+      o << " Exact delay margin: " << (a.delay_exact.extra ? num(*a.delay_exact.extra) + " s" : "none: " + a.delay_exact.reason)
+        << ".\n";
     }
 
     o << "\n## Certificate (`ofc certify design.json`, certificate.json)\n\nOf the designed scenario (the nominal model).\n\n";
@@ -111,8 +122,10 @@ void write_design_report(const std::string& path, const design::Evaluator& ev, c
         if (l1 >= 0) o << "| " << block_name(b) << " | " << num(l1) << " | " << num(el) << " |\n";
       }
       if (c.region)
-        o << "\nRegion: " << (c.region->exists ? "{V <= " + num(c.region->level) + "}, radius " + num(c.region->radius) + " in zeta (sampled evidence)"
-                                                : "none certified: " + c.region->reason)
+        o << "\nRegion: "
+          << (c.region->exists
+                  ? "{V <= " + num(c.region->level) + "}, radius " + num(c.region->radius) + " in zeta (sampled evidence)"
+                  : "none certified: " + c.region->reason)
           << ".";
       if (c.saturation_outside) o << " Not certified: the actuator's limit (a saturated loop is not the map certified).";
       o << "\n";
@@ -125,8 +138,9 @@ void write_design_report(const std::string& path, const design::Evaluator& ev, c
       o << "`ofc export design.json` (double): export/" << v.code->header_name << ", export/" << v.code->source_name
         << ". The trace of ofc's own run on verify seed " << v.trace_seed << " (" << v.trace_status << "): export/trace.csv, "
         << v.trace.size() / std::max<std::size_t>(1, v.trace_columns.size()) << " samples.\n\n"
-        << "Replay (export/replay.c with the exported C; every command within 1e-12 relative + " << r.replay.abs_tolerance << "): "
-        << (v.code && r.replay.ran ? (r.replay.passed ? "**PASS**, " : "**FAIL**, ") : std::string()) << r.replay.summary << "\n";
+        << "Replay (export/replay.c with the exported C; every command within 1e-12 relative + " << r.replay.abs_tolerance
+        << "): " << (v.code && r.replay.ran ? (r.replay.passed ? "**PASS**, " : "**FAIL**, ") : std::string()) << r.replay.summary
+        << "\n";
     }
   });
 }

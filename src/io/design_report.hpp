@@ -16,7 +16,8 @@ namespace ofc::io {
 
 /// The files of the verification that exist for `v`, under `dir` (ending in '/'), named as
 /// verification_files returns them. `version`: ofc's, for the JSON files.
-void write_verification_files(const std::string& dir, const std::string& name, const design::Verification& v, const std::string& version);
+void write_verification_files(const std::string& dir, const std::string& name, const design::Verification& v,
+                              const std::string& version);
 
 /// What write_verification_files may write (relative to DIR), for checking before a long run.
 std::vector<std::string> verification_files();
@@ -31,6 +32,7 @@ struct DesignReport {
   design::SilReplay replay;
 };
 
-void write_design_report(const std::string& path, const design::Evaluator& ev, const design::Verification& v, const DesignReport& r);
+void write_design_report(const std::string& path, const design::Evaluator& ev, const design::Verification& v,
+                         const DesignReport& r);
 
 }  // namespace ofc::io

@@ -45,15 +45,21 @@ std::string requirement_text(const design::Requirement& r) {
       return r.metric + (r.after ? " after " + num(*r.after) + " s" : "") + " <= " + num(r.max);
     case RequirementKind::torque_limit:
       return "|command_i| <= " + limits(r.limit) +
-             (r.limit_from_model.empty() ? "" : " (<limit effort> of " + std::filesystem::path(r.limit_from_model).filename().string() + ")") +
+             (r.limit_from_model.empty()
+                  ? ""
+                  : " (<limit effort> of " + std::filesystem::path(r.limit_from_model).filename().string() + ")") +
              ", saturated <= " + num(r.saturated_max);
-    case RequirementKind::delay: return "actuator delay " + num(r.delay) + " s in every run";
-    case RequirementKind::delay_margin: return "extra input delay tolerated >= " + num(r.min) + " s";
+    case RequirementKind::delay:
+      return "actuator delay " + num(r.delay) + " s in every run";
+    case RequirementKind::delay_margin:
+      return "extra input delay tolerated >= " + num(r.min) + " s";
     case RequirementKind::disk_margin:
-      return std::string(r.disk_all_channels ? "disk margin, all channels at once" : "disk margin, each channel") + " alpha >= " +
-             num(r.min_alpha) + (r.skew != 0.0 ? " (skew " + num(r.skew) + ")" : "");
-    case RequirementKind::model_error: return "controller model x" + num(r.scale_low) + " .. x" + num(r.scale_high);
-    case RequirementKind::chatter: return "chatter <= " + num(r.max);
+      return std::string(r.disk_all_channels ? "disk margin, all channels at once" : "disk margin, each channel") +
+             " alpha >= " + num(r.min_alpha) + (r.skew != 0.0 ? " (skew " + num(r.skew) + ")" : "");
+    case RequirementKind::model_error:
+      return "controller model x" + num(r.scale_low) + " .. x" + num(r.scale_high);
+    case RequirementKind::chatter:
+      return "chatter <= " + num(r.max);
     case RequirementKind::certificate:
       if (!r.certificate_block) return "certificate exists (spectral radius < 1)";
       return std::string("certified l1 ultimate bound of ") +
@@ -73,7 +79,8 @@ json designed_document(const DesignFile& file, const std::vector<double>& p, con
   as_tune.base = spec.base;
   json doc = with_tuned_values(file.base_document, as_tune, p);
   for (const design::Requirement& r : spec.requirements) {
-    if (r.kind == RequirementKind::torque_limit) doc["actuator"]["limit"] = r.limit.size() == 1 ? json(r.limit[0]) : json(r.limit);
+    if (r.kind == RequirementKind::torque_limit)
+      doc["actuator"]["limit"] = r.limit.size() == 1 ? json(r.limit[0]) : json(r.limit);
     if (r.kind == RequirementKind::delay) doc["actuator"]["delay"] = r.delay;
   }
   doc["name"] = spec.name;
@@ -81,12 +88,14 @@ json designed_document(const DesignFile& file, const std::vector<double>& p, con
   return doc;
 }
 
-void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description) {
+void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p,
+                       const std::string& description) {
   const std::string text = design_json_text(path, file, p, description);
   write_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
-std::string design_json_text(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description) {
+std::string design_json_text(const std::string& path, const DesignFile& file, const std::vector<double>& p,
+                             const std::string& description) {
   json doc = designed_document(file, p, description);
   // Robot files are named relative to the scenario file: re-anchor them at DIR (knobs vary no
   // model path, so the base's resolved paths are the design's).
@@ -135,8 +144,8 @@ std::string requirements_csv_text(const std::vector<RequirementRow>& rows) {
   std::ostringstream o;
   o << "kind,requirement,value,bound,margin,method,verdict\n";
   for (const auto& r : rows)
-    o << field(r.kind) << "," << field(r.requirement) << "," << field(r.value) << "," << field(r.bound) << "," << field(r.margin) << ","
-      << field(r.method) << "," << field(r.verdict) << "\n";
+    o << field(r.kind) << "," << field(r.requirement) << "," << field(r.value) << "," << field(r.bound) << "," << field(r.margin)
+      << "," << field(r.method) << "," << field(r.verdict) << "\n";
   return o.str();
 }
 
@@ -148,7 +157,8 @@ void write_requirements_md(const std::string& path, const std::string& title, co
     return out;
   };
   write_atomically(path, [&](std::ostream& o) {
-    o << "# " << title << "\n\n| requirement | kind | value | bound | margin | method | verdict |\n|---|---|---|---|---|---|---|\n";
+    o << "# " << title
+      << "\n\n| requirement | kind | value | bound | margin | method | verdict |\n|---|---|---|---|---|---|---|\n";
     for (const auto& r : rows)
       o << "| " << cell(r.requirement) << " | " << r.kind << " | " << r.value << " | " << r.bound << " | " << r.margin << " | "
         << cell(r.method) << " | **" << r.verdict << "** |\n";
@@ -169,7 +179,8 @@ std::string search_csv_text(const design::DesignSpec& spec, const design::Search
   o << "candidate";
   for (const auto& p : spec.parameters) o << "," << field(p.path);
   o << ",worst_g";
-  for (std::size_t k = 0; k < spec.requirements.size(); ++k) o << ",g_" << k + 1 << "_" << design::name(spec.requirements[k].kind);
+  for (std::size_t k = 0; k < spec.requirements.size(); ++k)
+    o << ",g_" << k + 1 << "_" << design::name(spec.requirements[k].kind);
   o << ",failed,pass\n";
   for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
     const design::CandidateResult& c = r.evaluations[i];

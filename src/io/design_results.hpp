@@ -19,9 +19,11 @@ std::string requirement_text(const design::Requirement& r);
 
 /// The designed scenario's document.
 json designed_document(const DesignFile& file, const std::vector<double>& p, const std::string& description);
-void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description);
+void write_design_json(const std::string& path, const DesignFile& file, const std::vector<double>& p,
+                       const std::string& description);
 /// The text write_design_json writes to `path` (its robot paths relative to `path`'s folder).
-std::string design_json_text(const std::string& path, const DesignFile& file, const std::vector<double>& p, const std::string& description);
+std::string design_json_text(const std::string& path, const DesignFile& file, const std::vector<double>& p,
+                             const std::string& description);
 
 /// The requirement table from the verification `v`, or (no verification) INFEASIBLE rows from
 /// `feasibility` for the requirements it refuses and "not verified" for the others.

@@ -84,8 +84,8 @@ class CheckedSax {
     if (ex.id == 406) {  // out_of_range.406: a number beyond double's range, `position` is just after it
       const std::size_t start = position >= last_token.size() ? position - last_token.size() : 0;
       throw InputError(file_, path(true),
-                       "expected a number within double's range (about 1.8e308), got " + printable(last_token) +
-                           " at " + line_column(text_, start));
+                       "expected a number within double's range (about 1.8e308), got " + printable(last_token) + " at " +
+                           line_column(text_, start));
     }
     if (text_.find_first_not_of(" \t\r\n") == std::string::npos)
       throw InputError(file_, "", "the file is empty (expected a JSON document)");
@@ -232,8 +232,7 @@ void JsonNode::only_keys(std::initializer_list<const char*> known) const {
     if (!ok) {
       std::string list;
       for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
-      throw InputError(file_, path_.empty() ? item.key() : path_ + "." + item.key(),
-                       "unknown key (known here: " + list + ")");
+      throw InputError(file_, path_.empty() ? item.key() : path_ + "." + item.key(), "unknown key (known here: " + list + ")");
     }
   }
 }
@@ -265,7 +264,8 @@ double JsonNode::non_negative() const {
 long JsonNode::integer() const {
   constexpr double kExact = 9007199254740992.0;  // 2^53: beyond it a double is no exact integer (and may not fit a long)
   if (j_->is_number_unsigned()) {
-    if (j_->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long>::max())) fail("an integer that fits 64 bits");
+    if (j_->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long>::max()))
+      fail("an integer that fits 64 bits");
     return static_cast<long>(j_->get<std::uint64_t>());
   }
   if (j_->is_number_integer()) return j_->get<long>();

@@ -45,7 +45,7 @@ class JsonNode {
 
   bool has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
   JsonNode operator[](const std::string& key) const;  ///< required key
-  JsonNode operator[](std::size_t index) const;        ///< array element
+  JsonNode operator[](std::size_t index) const;       ///< array element
   std::optional<JsonNode> get(const std::string& key) const;
   /// Every key of this object must be among `known` (docs/reference/scenario.md: an unknown key is an error).
   void only_keys(std::initializer_list<const char*> known) const;
@@ -63,7 +63,7 @@ class JsonNode {
   bool boolean() const;
   std::string string() const;
   std::string one_of(std::initializer_list<const char*> choices) const;
-  std::vector<double> numbers() const;  ///< array of numbers
+  std::vector<double> numbers() const;               ///< array of numbers
   std::vector<double> numbers(std::size_t n) const;  ///< array of exactly n numbers
   Vector3d vector3() const;
   Matrix3d matrix3() const;  ///< 3x3 array of arrays

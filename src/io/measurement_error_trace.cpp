@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "io/input_error.hpp"
-#include "io/text_bytes.hpp"
 #include "io/output_file.hpp"
+#include "io/text_bytes.hpp"
 
 namespace ofc::io {
 
@@ -80,7 +80,8 @@ simulation::MeasurementErrorTrace read_measurement_error(const std::string& path
     const double kr = std::round(t / period);
     if (kr > kMaxSample) {  // beyond any run's length, and beyond what a `long` holds exactly
       std::ostringstream os;
-      os << std::setprecision(17) << "expected a time of at most " << kMaxSample << " samples (T = " << period << " s), got " << t;
+      os << std::setprecision(17) << "expected a time of at most " << kMaxSample << " samples (T = " << period << " s), got "
+         << t;
       throw InputError(path, where + ", column t", os.str());
     }
     if (t < 0 || std::abs(t / period - kr) > 1e-6) {

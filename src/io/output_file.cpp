@@ -1,5 +1,7 @@
 #include "io/output_file.hpp"
 
+#include <signal.h>
+#include <unistd.h>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <signal.h>
-#include <unistd.h>
 
 namespace ofc::io {
 

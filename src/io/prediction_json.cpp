@@ -19,14 +19,16 @@ nlohmann::json prediction_json(const stability::NoisePrediction& p) {
   nlohmann::json j;
   j["end"] = predicted_json(p.end);
   if (p.motion) j["motion"] = predicted_json(*p.motion);
-  else if (!p.motion_error.empty()) j["motion"] = {{"error", p.motion_error}};
+  else if (!p.motion_error.empty())
+    j["motion"] = {{"error", p.motion_error}};
   j["levels_per_sample"] = p.levels_per_sample ? nlohmann::json(*p.levels_per_sample) : nlohmann::json(nullptr);
   return j;
 }
 
 void add_prediction(nlohmann::json& report, const stability::Analysis& a) {
   if (a.prediction) report["predicted"] = prediction_json(*a.prediction);
-  else if (!a.prediction_error.empty()) report["predicted"] = {{"error", a.prediction_error}};
+  else if (!a.prediction_error.empty())
+    report["predicted"] = {{"error", a.prediction_error}};
 }
 
 }  // namespace ofc::io

@@ -62,15 +62,20 @@ std::string check_json_text(const std::string& scenario_name, const stability::A
   j["bounds"] = {{"M_m", b.M_m}, {"M_M", b.M_M}, {"C_M", b.C_M}, {"v_dM", b.v_dM}, {"poses", b.poses}, {"method", b.method}};
   const auto& g = r.eig;
   j["gain_eigenvalues"] = {{"lambda_dM", g.lambda_dM}, {"k_pm", g.k_pm}, {"k_pM", g.k_pM}, {"k_vm", g.k_vm},
-                           {"k_vM", g.k_vM}, {"l_pm", g.l_pm}, {"l_vm", g.l_vm}};
+                           {"k_vM", g.k_vM},           {"l_pm", g.l_pm}, {"l_vm", g.l_vm}};
   if (r.lin) {
     const auto& L = *r.lin;
-    j["linearisation"] = {{"t_eq", L.t_eq}, {"dimension", L.dimension}, {"equilibrium_residual", L.residual},
-                          {"max_real_part", L.max_real_part}, {"continuous_stable", L.max_real_part < 0}};
+    j["linearisation"] = {{"t_eq", L.t_eq},
+                          {"dimension", L.dimension},
+                          {"equilibrium_residual", L.residual},
+                          {"max_real_part", L.max_real_part},
+                          {"continuous_stable", L.max_real_part < 0}};
     if (L.sampled)
-      j["linearisation"]["sampled"] = {{"period", L.period}, {"spectral_radius", L.spectral_radius}, {"stable", L.spectral_radius < 1}};
+      j["linearisation"]["sampled"] = {
+          {"period", L.period}, {"spectral_radius", L.spectral_radius}, {"stable", L.spectral_radius < 1}};
     if (L.has_actuator)
-      j["linearisation"]["actuator"] = {{"delay", L.delay}, {"commands_in_flight", L.delayed_commands},
+      j["linearisation"]["actuator"] = {{"delay", L.delay},
+                                        {"commands_in_flight", L.delayed_commands},
                                         {"delay_limit", L.delay_limit ? json(*L.delay_limit) : json(nullptr)},
                                         {"delay_limit_searched_to", L.delay_limit_bound}};
   } else {

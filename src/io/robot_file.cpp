@@ -28,13 +28,9 @@ using systems::RobotModel;
 // `dh_convention` (if given, it must say "standard") and `dh[i].i` (if given, it must be i + 1).
 namespace {
 
-std::string member(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+std::string member(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
-std::string element(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
+std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 /// A short rendering of an offending value for messages.
 std::string shown(const json& j) {
@@ -53,9 +49,7 @@ std::string number_text(double x) {
 /// Names the file in every error the helpers below raise.
 struct Ctx {
   const std::string& file;
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw InputError(file, path, what);
-  }
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const { throw InputError(file, path, what); }
 };
 
 void expect_object(const Ctx& ctx, const json& j, const std::string& path) {
@@ -76,11 +70,10 @@ double number(const Ctx& ctx, const json& j, const std::string& path) {
   return x;
 }
 
-const json& array_of(const Ctx& ctx, const json& j, const std::string& path, std::size_t n,
-                     const char* what) {
+const json& array_of(const Ctx& ctx, const json& j, const std::string& path, std::size_t n, const char* what) {
   if (!j.is_array() || j.size() != n) {
-    ctx.fail(path, std::string("expected ") + what + ", got " +
-                       (j.is_array() ? std::to_string(j.size()) + " elements" : shown(j)));
+    ctx.fail(path,
+             std::string("expected ") + what + ", got " + (j.is_array() ? std::to_string(j.size()) + " elements" : shown(j)));
   }
   return j;
 }
@@ -101,14 +94,12 @@ Vector6d per_joint(const Ctx& ctx, const json& j, const std::string& path) {
   return vector_of<kArmJoints>(ctx, j, path);
 }
 
-void check_each(const Ctx& ctx, const Vector6d& v, const std::string& path, bool scalar,
-                bool strictly_positive) {
+void check_each(const Ctx& ctx, const Vector6d& v, const std::string& path, bool scalar, bool strictly_positive) {
   for (int i = 0; i < kArmJoints; ++i) {
     const bool ok = strictly_positive ? v[i] > 0.0 : v[i] >= 0.0;
     if (!ok) {
       ctx.fail(scalar ? path : element(path, i),
-               std::string(strictly_positive ? "expected a positive number, got "
-                                             : "expected a non-negative number, got ") +
+               std::string(strictly_positive ? "expected a positive number, got " : "expected a non-negative number, got ") +
                    number_text(v[i]));
     }
   }
@@ -124,10 +115,9 @@ Matrix3d inertia_about_com(const Ctx& ctx, const json& j, const std::string& pat
   for (int r = 0; r < 3; ++r) {
     for (int c = r + 1; c < 3; ++c) {
       if (std::abs(I(r, c) - I(c, r)) > 1e-9 * scale) {
-        ctx.fail(path, "expected a symmetric matrix, got [" + std::to_string(r) + "][" +
-                           std::to_string(c) + "] = " + number_text(I(r, c)) + " but [" +
-                           std::to_string(c) + "][" + std::to_string(r) + "] = " +
-                           number_text(I(c, r)));
+        ctx.fail(path, "expected a symmetric matrix, got [" + std::to_string(r) + "][" + std::to_string(c) +
+                           "] = " + number_text(I(r, c)) + " but [" + std::to_string(c) + "][" + std::to_string(r) +
+                           "] = " + number_text(I(c, r)));
       }
     }
   }
@@ -144,8 +134,7 @@ bool mentions_standard(std::string s) {
   return s.find("standard") != std::string::npos;
 }
 
-Friction friction_from(const Ctx& ctx, const json& j, const Friction& defaults,
-                       const std::string& path, bool file_form) {
+Friction friction_from(const Ctx& ctx, const json& j, const Friction& defaults, const std::string& path, bool file_form) {
   if (j.is_string()) {
     if (j.get<std::string>() != "none") ctx.fail(path, "expected \"none\" or an object, got " + shown(j));
     Friction none = defaults;
@@ -159,8 +148,7 @@ Friction friction_from(const Ctx& ctx, const json& j, const Friction& defaults,
   if (!file_form) {
     // In a scenario every key is part of the interface, so a misspelt one must not pass silently.
     for (const auto& item : j.items()) {
-      if (std::find_if(std::begin(kKeys), std::end(kKeys),
-                       [&](const char* k) { return item.key() == k; }) == std::end(kKeys)) {
+      if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return item.key() == k; }) == std::end(kKeys)) {
         ctx.fail(member(path, item.key()), "unknown key (expected one of Fv, Fc, Fs, vs, eps)");
       }
     }
@@ -186,8 +174,7 @@ Friction friction_from(const Ctx& ctx, const json& j, const Friction& defaults,
 
 }  // namespace
 
-Friction parse_friction(const json& j, const Friction& defaults, const std::string& file,
-                        const std::string& key_path) {
+Friction parse_friction(const json& j, const Friction& defaults, const std::string& file, const std::string& key_path) {
   return friction_from(Ctx{file}, j, defaults, key_path, false);
 }
 
@@ -238,9 +225,9 @@ RobotModel parse_robot_model(const json& j, const std::string& file) {
   model.limits.upper = vector_of<kArmJoints>(ctx, required(ctx, limits, "joint_limits", "upper"), "joint_limits.upper");
   for (int i = 0; i < kArmJoints; ++i) {
     if (!(model.limits.lower[i] < model.limits.upper[i])) {
-      ctx.fail(element("joint_limits.lower", i),
-               "expected a value below joint_limits.upper[" + std::to_string(i) + "] = " +
-                   number_text(model.limits.upper[i]) + ", got " + number_text(model.limits.lower[i]));
+      ctx.fail(element("joint_limits.lower", i), "expected a value below joint_limits.upper[" + std::to_string(i) +
+                                                     "] = " + number_text(model.limits.upper[i]) + ", got " +
+                                                     number_text(model.limits.lower[i]));
     }
   }
 
@@ -256,10 +243,8 @@ RobotModel parse_robot_model(const json& j, const std::string& file) {
   model.q_rest = vector_of<kArmJoints>(ctx, rest, rest_path);
   for (int i = 0; i < kArmJoints; ++i) {
     if (model.q_rest[i] < model.limits.lower[i] || model.q_rest[i] > model.limits.upper[i]) {
-      ctx.fail(element(rest_path, i), "expected a value within the joint limits [" +
-                                          number_text(model.limits.lower[i]) + ", " +
-                                          number_text(model.limits.upper[i]) + "], got " +
-                                          number_text(model.q_rest[i]));
+      ctx.fail(element(rest_path, i), "expected a value within the joint limits [" + number_text(model.limits.lower[i]) + ", " +
+                                          number_text(model.limits.upper[i]) + "], got " + number_text(model.q_rest[i]));
     }
   }
   // The DH table is a file format: the arm every algorithm reads is its joint list.

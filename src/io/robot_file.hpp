@@ -29,7 +29,7 @@ systems::RobotModel parse_robot_model(const nlohmann::json& j, const std::string
 /// `defaults`, except that a missing `Fs` means the resulting `Fc` (no Stribeck peak). Fv, Fc,
 /// Fs >= 0; vs, eps > 0. Unknown keys are errors. `key_path` is where `j` sits in `file`
 /// (e.g. `system.friction`) and prefixes every error's key path.
-systems::Friction parse_friction(const nlohmann::json& j, const systems::Friction& defaults,
-                                 const std::string& file, const std::string& key_path);
+systems::Friction parse_friction(const nlohmann::json& j, const systems::Friction& defaults, const std::string& file,
+                                 const std::string& key_path);
 
 }  // namespace ofc::io

@@ -35,7 +35,8 @@ systems::RobotModel model_from_urdf(const std::string& path) {
 std::shared_ptr<const systems::RobotModel> RobotLibrary::get(const std::string& path) {
   const std::lock_guard<std::mutex> lock(mutex_);
   auto& slot = models_[path];
-  if (!slot) slot = std::make_shared<const systems::RobotModel>(is_urdf_path(path) ? model_from_urdf(path) : load_robot_model(path));
+  if (!slot)
+    slot = std::make_shared<const systems::RobotModel>(is_urdf_path(path) ? model_from_urdf(path) : load_robot_model(path));
   return slot;
 }
 

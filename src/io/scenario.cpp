@@ -28,8 +28,7 @@ Matrix3d inertia(const JsonNode& node) {
   } else {
     node.fail("a diagonal [Ixx, Iyy, Izz] or a 3x3 array");
   }
-  if (!symmetric_positive_definite(I))
-    node.fail("a symmetric positive-definite inertia");
+  if (!symmetric_positive_definite(I)) node.fail("a symmetric positive-definite inertia");
   return I;
 }
 
@@ -61,8 +60,11 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, const Syst
     s.type = plant->type;
   } else {
     const std::string t = node["type"].one_of({"rigid_body", "rigid_bodies", "manipulator"});
-    s.type = t == "rigid_body" ? SystemType::rigid_body : t == "rigid_bodies" ? SystemType::rigid_bodies : SystemType::manipulator;
-    if (is_controller_model && s.type != plant->type) node["type"].fail(std::string("the plant's type \"") + name(plant->type) + "\"");
+    s.type = t == "rigid_body"     ? SystemType::rigid_body
+             : t == "rigid_bodies" ? SystemType::rigid_bodies
+                                   : SystemType::manipulator;
+    if (is_controller_model && s.type != plant->type)
+      node["type"].fail(std::string("the plant's type \"") + name(plant->type) + "\"");
   }
   if (s.type == SystemType::rigid_body) {
     node.only_keys({"type", "inertia"});
@@ -71,7 +73,8 @@ SystemSpec parse_system(const JsonNode& node, const std::string& dir, const Syst
     node.only_keys({"type", "bodies", "translation"});
     // A controller model may leave out `translation` and the masses: they are the plant's then.
     if (const auto t = node.get("translation")) s.translation = t->boolean();
-    else if (is_controller_model) s.translation_inherited = true;
+    else if (is_controller_model)
+      s.translation_inherited = true;
     const JsonNode bodies = node["bodies"];
     if (bodies.size() == 0) bodies.fail("a non-empty array of bodies");
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -148,11 +151,12 @@ ControllerSpec parse_controller(const JsonNode& node) {
   } else {
     node.only_keys({"type", "velocity", "filter_tau", "Kp", "Kv", "Lambda_d"});
     const std::string v = node["velocity"].one_of({"true", "quaternion_filter", "difference"});
-    c.velocity = v == "true" ? controllers::VelocitySource::true_velocity
+    c.velocity = v == "true"         ? controllers::VelocitySource::true_velocity
                  : v == "difference" ? controllers::VelocitySource::difference
                                      : controllers::VelocitySource::quaternion_filter;
     if (c.velocity == controllers::VelocitySource::quaternion_filter) c.filter_tau = node["filter_tau"].positive();
-    else if (node.has("filter_tau")) node["filter_tau"].positive();
+    else if (node.has("filter_tau"))
+      node["filter_tau"].positive();
   }
   c.Kp = parse_gain(node["Kp"]);
   c.Kv = parse_gain(node["Kv"]);
@@ -224,7 +228,8 @@ SensorSpec parse_sensor(const JsonNode& node) {
   if (const auto p = node.get("noise_power")) s.noise_power = p->non_negative();
   if (const auto sd = node.get("noise_std")) {
     if (sd->is_number()) s.noise_std = {sd->non_negative()};
-    else for (std::size_t i = 0; i < sd->size(); ++i) s.noise_std.push_back((*sd)[i].non_negative());
+    else
+      for (std::size_t i = 0; i < sd->size(); ++i) s.noise_std.push_back((*sd)[i].non_negative());
   }
   if (const auto b = node.get("bits")) {
     // One number: every channel is quantised, 1..52 bits (no quantiser: leave `bits` out). In a
@@ -237,7 +242,8 @@ SensorSpec parse_sensor(const JsonNode& node) {
       return v;
     };
     if (b->is_number()) s.bits = {one(*b, 1)};
-    else for (std::size_t i = 0; i < b->size(); ++i) s.bits.push_back(one((*b)[i], 0));
+    else
+      for (std::size_t i = 0; i < b->size(); ++i) s.bits.push_back(one((*b)[i], 0));
   }
   if (const auto r = node.get("range")) {
     auto one = [](const JsonNode& n) {
@@ -246,7 +252,8 @@ SensorSpec parse_sensor(const JsonNode& node) {
       return std::make_pair(v[0], v[1]);
     };
     if (r->size() > 0 && (*r)[0].is_number()) s.ranges = {one(*r)};
-    else for (std::size_t i = 0; i < r->size(); ++i) s.ranges.push_back(one((*r)[i]));
+    else
+      for (std::size_t i = 0; i < r->size(); ++i) s.ranges.push_back(one((*r)[i]));
   }
   if (const auto seed = node.get("seed")) {
     const long v = seed->integer();
@@ -296,11 +303,11 @@ SimulationSpec parse_simulation(const JsonNode& node) {
   // embedding for adaptive steps); the integrator checks the same list.
   if (const auto v = node.get("table")) {
     if (s.integrator != simulation::Method::arkode_erk) v->fail("no table: it applies to \"integrator\": \"arkode_erk\" only");
-    s.table = v->one_of({"ARKODE_HEUN_EULER_2_1_2", "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
-                         "ARKODE_ZONNEVELD_5_3_4", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_SAYFY_ABURUB_6_3_4",
-                         "ARKODE_CASH_KARP_6_4_5", "ARKODE_FEHLBERG_6_4_5", "ARKODE_DORMAND_PRINCE_7_4_5",
-                         "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6", "ARKODE_FEHLBERG_13_7_8",
-                         "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK548L2SAb_ERK_8_4_5"});
+    s.table =
+        v->one_of({"ARKODE_HEUN_EULER_2_1_2", "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+                   "ARKODE_ZONNEVELD_5_3_4", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_SAYFY_ABURUB_6_3_4", "ARKODE_CASH_KARP_6_4_5",
+                   "ARKODE_FEHLBERG_6_4_5", "ARKODE_DORMAND_PRINCE_7_4_5", "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",
+                   "ARKODE_FEHLBERG_13_7_8", "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK548L2SAb_ERK_8_4_5"});
   }
   if (const auto v = node.get("t_final")) s.t_final = v->positive();
   if (const auto v = node.get("rtol")) s.rtol = v->positive();
@@ -330,8 +337,8 @@ Scenario parse_scenario(const json& document, const std::string& file, RobotLibr
   sc.file = file;
   sc.dir = std::filesystem::path(file).parent_path().string();
   const JsonNode root(document, file);
-  root.only_keys({"name", "description", "system", "controller_model", "trajectory", "initial", "controller",
-                  "sampling", "sensor", "actuator", "simulation"});
+  root.only_keys({"name", "description", "system", "controller_model", "trajectory", "initial", "controller", "sampling",
+                  "sensor", "actuator", "simulation"});
   sc.name = root["name"].string();
   if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) sc.description = d->string();
@@ -356,7 +363,8 @@ Scenario parse_scenario(const json& document, const std::string& file, RobotLibr
   if (const auto act = root.get("actuator")) sc.actuator = parse_actuator(*act);
   if (const auto sim = root.get("simulation")) sc.simulation = parse_simulation(*sim);
   if (sc.controller.velocity == controllers::VelocitySource::difference && sc.period == 0.0)
-    root["controller"]["velocity"].fail("`true` or `quaternion_filter` in continuous time (`difference` needs sampling.period > 0)");
+    root["controller"]["velocity"].fail(
+        "`true` or `quaternion_filter` in continuous time (`difference` needs sampling.period > 0)");
   return sc;
 }
 

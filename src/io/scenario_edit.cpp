@@ -50,8 +50,8 @@ void write_synthesized_scenario(const std::string& out, const std::string& sourc
   write_atomically(out, [&](std::ostream& o) { o << doc.dump(2) << "\n"; });
 }
 
-void write_tuned_scenario(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec, const std::vector<double>& p,
-                          const std::string& suffix, const std::string& description) {
+void write_tuned_scenario(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec,
+                          const std::vector<double>& p, const std::string& suffix, const std::string& description) {
   const std::string text = tuned_scenario_text(out, file, spec, p, suffix, description);
   write_atomically(out, [&](std::ostream& o) { o << text; });
 }

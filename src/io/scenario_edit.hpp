@@ -28,8 +28,8 @@ void write_synthesized_scenario(const std::string& out, const std::string& sourc
 /// `tune`: the base document of `file` with `p` at the parameter paths of `spec` (and ties),
 /// named <base name><suffix>, `description` as given, robot paths rewritten relative to `out`;
 /// written atomically.
-void write_tuned_scenario(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec, const std::vector<double>& p,
-                          const std::string& suffix, const std::string& description);
+void write_tuned_scenario(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec,
+                          const std::vector<double>& p, const std::string& suffix, const std::string& description);
 /// The text write_tuned_scenario writes (the Python module's ofc.tune parses it).
 std::string tuned_scenario_text(const std::string& out, const TuneFile& file, const tuning::TuneSpec& spec,
                                 const std::vector<double>& p, const std::string& suffix, const std::string& description);

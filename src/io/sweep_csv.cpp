@@ -2,12 +2,12 @@
 
 #include "simulation/metric_table.hpp"
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include "io/input_error.hpp"
 #include "io/output_file.hpp"
@@ -20,7 +20,8 @@ std::vector<std::string> sweep_row_fields(const campaign::SweepRow& r, const cam
     f.push_back(!v.set ? "" : v.value.text.empty() ? format_double(v.value.value.number) : v.value.text);
   for (const auto& m : simulation::metric_table(actuator))
     f.push_back((m.position_only() && !r.metrics.has_position) || (m.actuator_only() && !r.metrics.has_actuator)
-                    ? "" : format_double(m.value(r.metrics)));
+                    ? ""
+                    : format_double(m.value(r.metrics)));
   f.push_back(r.status);
   f.push_back(r.rho_max ? format_double(*r.rho_max) : "");
   f.push_back(r.output_feedback ? r.binding : "");
@@ -36,11 +37,11 @@ std::vector<std::string> sweep_row_fields(const campaign::SweepRow& r, const cam
   return f;
 }
 
-
 namespace fs = std::filesystem;
 
 std::string SweepFileHeader::identity_line() const {
-  std::string s = "# ofc " + version + " sweep " + fingerprint + " runs " + std::to_string(runs) + " per_point " + std::to_string(per_point);
+  std::string s =
+      "# ofc " + version + " sweep " + fingerprint + " runs " + std::to_string(runs) + " per_point " + std::to_string(per_point);
   if (shards > 0) s += " shard " + std::to_string(shard) + "/" + std::to_string(shards);
   return s + "\n";
 }
@@ -79,8 +80,10 @@ std::vector<std::string> split_csv_line(const std::string& line) {
     const char c = line[i];
     if (quoted) {
       if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
+      else if (c == '"')
+        quoted = false;
+      else
+        out.back() += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -127,7 +130,8 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
   std::string hash, ofc, sweep, runs_word, per_word;
   is >> hash >> ofc >> h.version >> sweep >> h.fingerprint >> runs_word >> h.runs >> per_word >> h.per_point;
   if (hash != "#" || ofc != "ofc" || sweep != "sweep" || runs_word != "runs" || per_word != "per_point" || !is)
-    throw InputError(path, "line 1", "expected `# ofc VERSION sweep FINGERPRINT runs M per_point S [shard K/N]` (not an ofc sweep file)");
+    throw InputError(path, "line 1",
+                     "expected `# ofc VERSION sweep FINGERPRINT runs M per_point S [shard K/N]` (not an ofc sweep file)");
   std::string word, value;
   if (is >> word >> value && word == "shard") {
     const std::size_t slash = value.find('/');
@@ -143,7 +147,8 @@ SweepFileHeader parse_first_line(const std::string& path, const std::string& lin
     if (!(is >> word >> value)) return h;
   }
   if (!word.empty()) {
-    if (word != "git" || value.empty()) throw InputError(path, "line 1", "expected ` shard K/N` or ` git REVISION` after the run count");
+    if (word != "git" || value.empty())
+      throw InputError(path, "line 1", "expected ` shard K/N` or ` git REVISION` after the run count");
     h.revision = value;
   }
   return h;
@@ -177,7 +182,8 @@ SweepJournal::SweepJournal(const std::string& final_path, const SweepFileHeader&
         ++kept_;
       }
     } else {
-      throw InputError(partial_, "line 1", "a partial file of another sweep (or of another shard, or corrupt): remove it or run without --resume");
+      throw InputError(partial_, "line 1",
+                       "a partial file of another sweep (or of another shard, or corrupt): remove it or run without --resume");
     }
   }
   if (keep_bytes > 0) {
@@ -226,10 +232,12 @@ SweepFileHeader read_sweep_file(const std::string& path,
   long n = 2;
   while (r.next(line, complete)) {
     ++n;
-    if (!complete) throw InputError(path, "line " + std::to_string(n), "a cut last line (an interrupted write): not a complete sweep file");
+    if (!complete)
+      throw InputError(path, "line " + std::to_string(n), "a cut last line (an interrupted write): not a complete sweep file");
     const std::vector<std::string> f = split_csv_line(line);
     if (f.size() != h.columns.size() || parse_index(line) < 0)
-      throw InputError(path, "line " + std::to_string(n), "expected " + std::to_string(h.columns.size()) + " fields starting with the run index");
+      throw InputError(path, "line " + std::to_string(n),
+                       "expected " + std::to_string(h.columns.size()) + " fields starting with the run index");
     row(f, line);
   }
   return h;
@@ -255,23 +263,28 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
   std::map<int, std::string> seen;
   for (const std::string& path : shards) {
     const SweepFileHeader h = read_sweep_file(path, [](const std::vector<std::string>&, const std::string&) {});
-    if (h.shards == 0) throw InputError(path, "line 1", "expected a shard file (`shard K/N` in its first line), got a whole sweep");
+    if (h.shards == 0)
+      throw InputError(path, "line 1", "expected a shard file (`shard K/N` in its first line), got a whole sweep");
     if (seen.empty()) first = h;
     if (h.fingerprint != first.fingerprint || h.runs != first.runs)
-      throw InputError(path, "line 1", "a shard of another sweep (fingerprint " + h.fingerprint + ", " + std::to_string(h.runs) +
-                                           " runs) than " + seen.begin()->second + " (fingerprint " + first.fingerprint + ", " +
-                                           std::to_string(first.runs) + " runs)");
+      throw InputError(path, "line 1",
+                       "a shard of another sweep (fingerprint " + h.fingerprint + ", " + std::to_string(h.runs) + " runs) than " +
+                           seen.begin()->second + " (fingerprint " + first.fingerprint + ", " + std::to_string(first.runs) +
+                           " runs)");
     if (h.shards != first.shards)
-      throw InputError(path, "line 1", "a shard of " + std::to_string(h.shards) + " where " + seen.begin()->second + " is one of " +
-                                           std::to_string(first.shards));
+      throw InputError(path, "line 1",
+                       "a shard of " + std::to_string(h.shards) + " where " + seen.begin()->second + " is one of " +
+                           std::to_string(first.shards));
     if (h.columns != first.columns) throw InputError(path, "line 2", "other columns than " + seen.begin()->second);
     if (!seen.emplace(h.shard, path).second)
-      throw InputError(path, "line 1", "shard " + std::to_string(h.shard) + "/" + std::to_string(h.shards) + " given twice (also " +
-                                           seen[h.shard] + ")");
+      throw InputError(
+          path, "line 1",
+          "shard " + std::to_string(h.shard) + "/" + std::to_string(h.shards) + " given twice (also " + seen[h.shard] + ")");
   }
   for (int k = 1; k <= first.shards; ++k)
     if (!seen.count(k))
-      throw InputError(shards.front(), "line 1", "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing");
+      throw InputError(shards.front(), "line 1",
+                       "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing");
   // Every index exactly once, each from the shard that owns it, in the order a shard is written
   // (its c-th row is run c N + K - 1): then the merge below needs one row of each shard at a time.
   for (const auto& [k, path] : seen) {
@@ -280,17 +293,21 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
     read_sweep_file(path, [&, k = k, path = path](const std::vector<std::string>& f, const std::string&) {
       const long idx = std::stol(f[0]);
       if (idx % first.shards != k - 1)
-        throw InputError(path, "index " + f[0], "a run of another shard (shard " + std::to_string(k) + "/" + std::to_string(first.shards) + ")");
+        throw InputError(path, "index " + f[0],
+                         "a run of another shard (shard " + std::to_string(k) + "/" + std::to_string(first.shards) + ")");
       if (disorder.empty() && idx != shard_run_index(count, k, first.shards))
         disorder = "index " + f[0] + ": expected run " + std::to_string(shard_run_index(count, k, first.shards)) + " here";
       ++count;
     });
     if (count != shard_run_count(first.runs, k, first.shards))
-      throw InputError(path, "", "holds " + std::to_string(count) + " of its " + std::to_string(shard_run_count(first.runs, k, first.shards)) +
-                                     " runs: an unfinished shard (resume it with --resume)");
+      throw InputError(path, "",
+                       "holds " + std::to_string(count) + " of its " +
+                           std::to_string(shard_run_count(first.runs, k, first.shards)) +
+                           " runs: an unfinished shard (resume it with --resume)");
     if (!disorder.empty())
-      throw InputError(path, disorder.substr(0, disorder.find(':')),
-                       disorder.substr(disorder.find(':') + 2) + ": rows out of run order or given twice (not a shard as ofc writes it)");
+      throw InputError(
+          path, disorder.substr(0, disorder.find(':')),
+          disorder.substr(disorder.find(':') + 2) + ": rows out of run order or given twice (not a shard as ofc writes it)");
   }
   SweepFileHeader whole = first;
   whole.shard = whole.shards = 0;
@@ -307,7 +324,8 @@ SweepFileHeader merge_sweep_shards(const std::vector<std::string>& shards, const
     for (long i = 0; i < whole.runs; ++i) {
       LineReader& r = *readers[static_cast<std::size_t>(i % first.shards)];
       if (!r.next(line, complete) || !complete || parse_index(line) != i)
-        throw InputError(seen[static_cast<int>(i % first.shards) + 1], "index " + std::to_string(i), "changed while being merged");
+        throw InputError(seen[static_cast<int>(i % first.shards) + 1], "index " + std::to_string(i),
+                         "changed while being merged");
       o << line << '\n';
     }
   });

@@ -2,13 +2,12 @@
 /// The sweep CSV (one row per run, in run-index order) and its in-progress journal.
 ///
 /// File layout: a first line `# ofc VERSION sweep FINGERPRINT runs M per_point S` (shards add
-/// ` shard K/N`; a build from a git checkout ends it with ` git REVISION`), then the header row, then one row per run. While a sweep runs, its rows
-/// stream into FILE.partial (flushed row by row); only a complete sweep is renamed to FILE, so
-/// FILE is either the previous file or the complete new one. A partial file whose last line was
-/// cut by a kill is resumed from its last complete row. The fingerprint says which sweep (sweep
-/// and base documents) a file is of: resume and merge refuse a file of another sweep. The
-/// revision is provenance only: a file started by another build of the same VERSION resumes and
-/// merges (and keeps the first line, so the revision that started it), another VERSION does not.
+/// ` shard K/N`; a build from a git checkout ends it with ` git REVISION`), then the header row, then one row per run. While a
+/// sweep runs, its rows stream into FILE.partial (flushed row by row); only a complete sweep is renamed to FILE, so FILE is
+/// either the previous file or the complete new one. A partial file whose last line was cut by a kill is resumed from its last
+/// complete row. The fingerprint says which sweep (sweep and base documents) a file is of: resume and merge refuse a file of
+/// another sweep. The revision is provenance only: a file started by another build of the same VERSION resumes and merges (and
+/// keeps the first line, so the revision that started it), another VERSION does not.
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -36,7 +35,8 @@ struct SweepFileHeader {
 /// sweep file wrote them (a Monte Carlo draw as its shortest round-trip text), the metrics (empty
 /// where the system has no such part), status, rho_max, binding [, spectral_radius]; with
 /// `actuator` (campaign::Sweep::has_actuator) the metrics include saturated and chatter_applied.
-std::vector<std::string> sweep_row_fields(const campaign::SweepRow& row, const campaign::SweepOptions& options, bool actuator = false);
+std::vector<std::string> sweep_row_fields(const campaign::SweepRow& row, const campaign::SweepOptions& options,
+                                          bool actuator = false);
 
 /// Joins fields into one CSV line (with '\n'); a field with a comma, a quote or a newline is
 /// quoted, quotes doubled (RFC 4180).

@@ -18,7 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 /// The path's parts (scenario/dotted_path.hpp), or InputError(file, key).
 std::vector<scenario::PathPart> split_path(const std::string& path, const std::string& file, const std::string& key) {
   try {
@@ -88,8 +87,9 @@ std::pair<std::string, json> read_base_scenario(const std::string& campaign_file
   const std::string file = bp.is_absolute() ? base : (fs::path(campaign_file).parent_path() / bp).lexically_normal().string();
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
-    throw InputError(campaign_file, "base", "expected an existing scenario file, got \"" + base + "\" (" + file + " " +
-                                                (fs::exists(file, ec) ? "is not a regular file" : "does not exist") + ")");
+    throw InputError(campaign_file, "base",
+                     "expected an existing scenario file, got \"" + base + "\" (" + file + " " +
+                         (fs::exists(file, ec) ? "is not a regular file" : "does not exist") + ")");
   json doc = read_json_file(file);
   if (!doc.is_object()) throw InputError(file, "", "expected a scenario object");
   return {file, std::move(doc)};
@@ -99,7 +99,9 @@ campaign::SweepValue sweep_value(const json& v, const std::string& file, const s
   auto numbers = [&](const json& a) {
     std::vector<double> out;
     for (const auto& x : a) {
-      if (!x.is_number()) throw InputError(file, key, "expected a number, an array of numbers, an array of such arrays or a string, got " + v.dump());
+      if (!x.is_number())
+        throw InputError(file, key,
+                         "expected a number, an array of numbers, an array of such arrays or a string, got " + v.dump());
       out.push_back(x.get<double>());
     }
     return out;
@@ -136,8 +138,9 @@ void apply_override(json& doc, const std::string& path, const json& value, bool 
     if (parts[i].element()) {
       const std::size_t idx = static_cast<std::size_t>(parts[i].index);
       if (!node->is_array() || idx >= node->size())
-        throw InputError(file, key, "cannot apply \"" + path + "\": " + (at.empty() ? "the scenario" : at) +
-                                        " is not an array with an element " + std::to_string(idx) + " in the base scenario");
+        throw InputError(file, key,
+                         "cannot apply \"" + path + "\": " + (at.empty() ? "the scenario" : at) +
+                             " is not an array with an element " + std::to_string(idx) + " in the base scenario");
       node = &(*node)[idx];
     } else {
       if (node->is_number() && (p == "position" || p == "attitude")) {
@@ -228,11 +231,15 @@ campaign::SweepSpec parse_sweep(const std::string& text, const std::string& path
                                                      : 1;
   for (const auto& [key, values] : s.grid) {
     if (static_cast<long>(values.size()) > campaign::kMaxSweepRuns / runs)
-      throw InputError(path, "grid", "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
+      throw InputError(
+          path, "grid",
+          "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (the grid's product is larger)");
     runs *= static_cast<long>(values.size());
   }
   if (!s.seeds.empty() && static_cast<long>(s.seeds.size()) > campaign::kMaxSweepRuns / runs)
-    throw InputError(path, "seeds", "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
+    throw InputError(
+        path, "seeds",
+        "expected at most " + std::to_string(campaign::kMaxSweepRuns) + " runs in one sweep (parameter sets x seeds)");
   s.fingerprint = fingerprint(doc.dump() + "\n" + base_document.dump());
   s.base = parse_scenario(base_document, base_file);  // after the sweep's own keys, so theirs are reported first
   return s;

@@ -13,8 +13,11 @@ SummaryBuilder::SummaryBuilder(const std::vector<std::string>& columns, long see
     : in_columns_(columns), per_point_(std::max(1L, seeds_per_point)), emit_(std::move(emit)) {
   for (std::size_t j = 1; j < columns.size(); ++j) {
     if (simulation::metric_index(columns[j], true)) metrics_.push_back(j);
-    else if (columns[j] == "status") { status_ = j; break; }
-    else if (columns[j] != "sensor.seed" || per_point_ == 1) varied_.push_back(j);
+    else if (columns[j] == "status") {
+      status_ = j;
+      break;
+    } else if (columns[j] != "sensor.seed" || per_point_ == 1)
+      varied_.push_back(j);
   }
   values_.resize(metrics_.size());
 }
@@ -62,7 +65,8 @@ void SummaryBuilder::close_group() {
   }
   runs_ = failed_ = 0;
   if (emit_) emit_(row);
-  else rows_.push_back(std::move(row));
+  else
+    rows_.push_back(std::move(row));
 }
 
 std::vector<std::vector<std::string>> SummaryBuilder::finish() {
@@ -76,7 +80,8 @@ void write_sweep_summary(const std::string& csv, const std::string& out, long se
   // Streamed: each parameter set's row is written when its last seed has been read.
   write_atomically(out, [&](std::ostream& o) {
     SummaryBuilder builder(h.columns, seeds_per_point, [&](const std::vector<std::string>& r) { o << csv_line(r); });
-    o << "# ofc " << h.version << " sweep summary " << h.fingerprint << " runs " << h.runs << " per_point " << seeds_per_point << "\n"
+    o << "# ofc " << h.version << " sweep summary " << h.fingerprint << " runs " << h.runs << " per_point " << seeds_per_point
+      << "\n"
       << csv_line(builder.columns());
     read_sweep_file(csv, [&](const std::vector<std::string>& f, const std::string&) { builder.add(f); });
     builder.finish();

@@ -33,7 +33,8 @@ TuneParameter tune_parameter(const std::string& path, const JsonNode& node, cons
   node.only_keys({"min", "max", "log", "start", "tie"});
   p.min = node["min"].number();
   p.max = node["max"].number();
-  if (!(p.min < p.max)) node["max"].fail("a number greater than min = " + node["min"].raw().dump() + " (bounds reversed or empty)");
+  if (!(p.min < p.max))
+    node["max"].fail("a number greater than min = " + node["min"].raw().dump() + " (bounds reversed or empty)");
   if (const auto l = node.get("log")) p.log = l->boolean();
   if (p.log && !(p.min > 0)) node["min"].fail("a positive number (log-scale parameter)");
   if (const auto s = node.get("start")) {
@@ -45,8 +46,8 @@ TuneParameter tune_parameter(const std::string& path, const JsonNode& node, cons
   }
   if (p.start < p.min || p.start > p.max) {
     JsonNode at = node.has("start") ? node["start"] : node;
-    at.fail("a start value within [min, max] = [" + node["min"].raw().dump() + ", " + node["max"].raw().dump() +
-            "], got " + json(p.start).dump() + (node.has("start") ? "" : " (the base scenario's value)"));
+    at.fail("a start value within [min, max] = [" + node["min"].raw().dump() + ", " + node["max"].raw().dump() + "], got " +
+            json(p.start).dump() + (node.has("start") ? "" : " (the base scenario's value)"));
   }
   if (const auto t = node.get("tie")) {
     if (!t->is_array()) t->fail("an array of dotted paths");
@@ -98,8 +99,8 @@ TuneFile parse_tune(const std::string& text, const std::string& path) {
   const JsonNode root(doc, path);
   if (!root.is_object()) root.fail("a tune object");
   root.only_keys({"name", "description", "base", "parameters", "algorithm", "local_algorithm", "max_evals", "max_seconds",
-                  "xtol_rel", "ftol_rel", "seed", "objective", "seeds", "holdout_seeds", "constraints",
-                  "constraint_method", "fidelity"});
+                  "xtol_rel", "ftol_rel", "seed", "objective", "seeds", "holdout_seeds", "constraints", "constraint_method",
+                  "fidelity"});
   s.name = root.has("name") ? root["name"].string() : fs::path(path).stem().string();
   if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos) root["name"].fail("a non-empty name without slashes");
   if (const auto d = root.get("description")) s.description = d->string();
@@ -108,7 +109,8 @@ TuneFile parse_tune(const std::string& text, const std::string& path) {
 
   const JsonNode params = root["parameters"];
   if (!params.is_object() || params.raw().empty()) params.fail("an object {path: {\"min\": a, \"max\": b, ...}}");
-  for (const std::string& k : ordered_keys(text, {"parameters"})) s.parameters.push_back(tune_parameter(k, params[k], base_document));
+  for (const std::string& k : ordered_keys(text, {"parameters"}))
+    s.parameters.push_back(tune_parameter(k, params[k], base_document));
 
   s.algorithm = root["algorithm"].string();
   if (const auto l = root.get("local_algorithm")) s.local_algorithm = l->string();
@@ -137,7 +139,9 @@ TuneFile parse_tune(const std::string& text, const std::string& path) {
   }
   if (const auto a = obj.get("aggregate")) {
     const std::string v = a->one_of({"mean", "p95", "max"});
-    s.objective.aggregate = v == "mean" ? simulation::Aggregate::mean : v == "p95" ? simulation::Aggregate::p95 : simulation::Aggregate::max;
+    s.objective.aggregate = v == "mean"  ? simulation::Aggregate::mean
+                            : v == "p95" ? simulation::Aggregate::p95
+                                         : simulation::Aggregate::max;
   }
 
   if (const auto sd = root.get("seeds")) {
@@ -175,14 +179,16 @@ TuneFile parse_tune(const std::string& text, const std::string& path) {
   }
   if (const auto m = root.get("constraint_method")) {
     const std::string v = m->one_of({"auto", "native", "auglag", "penalty"});
-    s.constraint_method = v == "native"   ? tuning::ConstraintMethod::native
-                          : v == "auglag" ? tuning::ConstraintMethod::auglag
+    s.constraint_method = v == "native"    ? tuning::ConstraintMethod::native
+                          : v == "auglag"  ? tuning::ConstraintMethod::auglag
                           : v == "penalty" ? tuning::ConstraintMethod::penalty
                                            : tuning::ConstraintMethod::automatic;
   }
   if (const auto f = root.get("fidelity")) {
     const std::string v = f->one_of({"simulated", "predicted", "two_stage"});
-    s.fidelity = v == "predicted" ? tuning::Fidelity::predicted : v == "two_stage" ? tuning::Fidelity::two_stage : tuning::Fidelity::simulated;
+    s.fidelity = v == "predicted"   ? tuning::Fidelity::predicted
+                 : v == "two_stage" ? tuning::Fidelity::two_stage
+                                    : tuning::Fidelity::simulated;
   }
   for (const auto& p : s.parameters) s.base_values.push_back(number_at_path(base_document, p.path).value_or(p.start));
   s.base = parse_scenario(base_document, base_file);  // after the tune file's own keys, so theirs are reported first

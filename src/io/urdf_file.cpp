@@ -7,14 +7,14 @@
 #include <set>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 #include "io/input_error.hpp"
-#include "io/text_bytes.hpp"
 #include "io/json_reader.hpp"
+#include "io/text_bytes.hpp"
 
 namespace ofc::io {
 
@@ -168,9 +168,7 @@ JointVec per_joint(const JsonNode& node, int n, bool positive) {
 
 }  // namespace
 
-bool is_urdf_path(const std::string& path) {
-  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".urdf") == 0;
-}
+bool is_urdf_path(const std::string& path) { return path.size() >= 5 && path.compare(path.size() - 5, 5, ".urdf") == 0; }
 
 std::string urdf_side_path(const std::string& urdf_path) {
   std::filesystem::path p(urdf_path);
@@ -194,8 +192,9 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
   // on a lead byte whose continuation bytes are missing (found by fuzz/urdf_fuzz.cpp, ASan
   // heap-buffer-overflow in TiXmlBase::ReadName), and tinyxml2 accepts such bytes.
   if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos)
-    throw InputError(file, "(URDF)", "UTF-8 text; the byte " + printable(xml.substr(bad, 1)) + " at " +
-                                         line_and_column(xml, bad) + " does not start a valid UTF-8 sequence");
+    throw InputError(file, "(URDF)",
+                     "UTF-8 text; the byte " + printable(xml.substr(bad, 1)) + " at " + line_and_column(xml, bad) +
+                         " does not start a valid UTF-8 sequence");
   const Lines lines = scan(xml, file, warnings);
   std::string errors;
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, errors);
@@ -208,8 +207,7 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
     side_doc = parse_json_text(side_json, side_file);
     const JsonNode root(side_doc, side_file);
     if (!root.is_object()) root.fail("a JSON object");
-    root.only_keys({"name", "notes", "sources", "provenance", "tip_link", "gravity", "drives", "friction",
-                    "rest_configuration"});
+    root.only_keys({"name", "notes", "sources", "provenance", "tip_link", "gravity", "drives", "friction", "rest_configuration"});
     if (const auto t = root.get("tip_link")) side.tip_link = t->string();
     if (const auto g = root.get("gravity")) side.gravity = g->vector3();
     if (const auto nm = root.get("name")) side.name = nm->string();
@@ -230,8 +228,9 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
     if (leaves.size() != 1) {
       std::string list;
       for (const auto& l : leaves) list += (list.empty() ? "" : ", ") + l;
-      throw InputError(file, "tip_link", "a serial chain with one leaf link, or `tip_link` in " + urdf_side_path(file) +
-                                             " (leaf links: " + list + ")");
+      throw InputError(
+          file, "tip_link",
+          "a serial chain with one leaf link, or `tip_link` in " + urdf_side_path(file) + " (leaf links: " + list + ")");
     }
     tip = leaves.front();
   }
@@ -252,13 +251,14 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
   // moving joint starts a new body, into which links fixed to it merge.
   auto& chain = out.chain;
   chain.name = side.name.empty() ? model->getName() : side.name;
-  Frame pending;         // from the current body's frame to the next joint's origin
-  int body = -1;         // index of the current moving body (-1: the base)
+  Frame pending;  // from the current body's frame to the next joint's origin
+  int body = -1;  // index of the current moving body (-1: the base)
   auto add_inertial = [&](const urdf::LinkConstSharedPtr& link, const Frame& in_body, bool required) {
     const std::string at = where(file, lines.link, link->name);
     if (!link->inertial) {
-      if (required) throw InputError(at, "link '" + link->name + "'", "an <inertial> (the link is moved by joint '" +
-                                                                         link->parent_joint->name + "')");
+      if (required)
+        throw InputError(at, "link '" + link->name + "'",
+                         "an <inertial> (the link is moved by joint '" + link->parent_joint->name + "')");
       return;
     }
     LinkInertial li = moved(inertial_of(*link->inertial, at, link->name), in_body);
@@ -276,8 +276,8 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
         add_inertial(child, f, false);
         merge_off_chain(child, f);
       } else if (body >= 0) {
-        warnings.push_back(where(file, lines.joint, cj->name) + ": joint '" + cj->name + "' and link '" +
-                           child->name + "' are off the chain to '" + tip + "': ignored (their mass does not act)");
+        warnings.push_back(where(file, lines.joint, cj->name) + ": joint '" + cj->name + "' and link '" + child->name +
+                           "' are off the chain to '" + tip + "': ignored (their mass does not act)");
       }
     }
   };
@@ -330,7 +330,7 @@ UrdfRobot parse_urdf(const std::string& xml, const std::string& file, const std:
   // Friction from <dynamics>, then the side file.
   const int n = chain.n();
   chain.friction = systems::ChainFriction::none(n);
-  chain.friction.vs.setConstant(0.01);   // the Coulomb sign's smoothing when the URDF gives friction
+  chain.friction.vs.setConstant(0.01);  // the Coulomb sign's smoothing when the URDF gives friction
   chain.friction.eps.setConstant(0.01);
   for (int j = 0; j < n; ++j) {
     const urdf::JointConstSharedPtr jt = path.empty() ? nullptr : model->getJoint(chain.joints[j].name);

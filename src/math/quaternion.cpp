@@ -19,8 +19,7 @@ Quaternion Quaternion::normalized() const {
 }
 
 Matrix3d Quaternion::rotation_matrix() const {
-  return (eta * eta - eps.squaredNorm()) * Matrix3d::Identity() + 2.0 * eps * eps.transpose() +
-         2.0 * eta * skew(eps);
+  return (eta * eta - eps.squaredNorm()) * Matrix3d::Identity() + 2.0 * eps * eps.transpose() + 2.0 * eta * skew(eps);
 }
 
 Quaternion operator*(const Quaternion& a, const Quaternion& b) {

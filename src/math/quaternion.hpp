@@ -10,7 +10,7 @@
 namespace ofc {
 
 struct Quaternion {
-  double eta = 1.0;               ///< scalar part
+  double eta = 1.0;                 ///< scalar part
   Vector3d eps = Vector3d::Zero();  ///< vector part
 
   Quaternion() = default;

@@ -10,9 +10,9 @@
 
 namespace ofc {
 
-inline constexpr int kMaxP = 24;     ///< largest p = n + 3l supported
-inline constexpr int kMaxL = 8;      ///< largest number of attitude bodies l
-inline constexpr int kMaxState = 64; ///< largest plant-state size (coordinates + velocities)
+inline constexpr int kMaxP = 24;      ///< largest p = n + 3l supported
+inline constexpr int kMaxL = 8;       ///< largest number of attitude bodies l
+inline constexpr int kMaxState = 64;  ///< largest plant-state size (coordinates + velocities)
 
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxP, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxP, kMaxP>;

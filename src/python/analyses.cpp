@@ -81,7 +81,8 @@ py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py
 py::dict loop(py::handle arg, double skew, int points, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
   if (!(skew >= -1.0 && skew <= 1.0)) argument_error("skew", "expected a number in [-1, 1], got " + num(skew, 6));
-  if (points < 16 || points > 1000000) argument_error("points", "expected an integer in [16, 1000000], got " + std::to_string(points));
+  if (points < 16 || points > 1000000)
+    argument_error("points", "expected an integer in [16, 1000000], got " + std::to_string(points));
   const scenario::Scenario sc = without_gil(d.file, [&] { return load_scenario(d); });
   warn(sc.warnings);
   std::vector<std::string> names;
@@ -99,7 +100,7 @@ py::dict loop(py::handle arg, double skew, int points, const py::object& base_di
     } catch (const InputError&) {
       throw;
     } catch (const io::JsonError&) {
-      throw;  // without_gil's: the input's fault
+      throw;                             // without_gil's: the input's fault
     } catch (const std::exception& e) {  // what main reports as "the run failed" (exit 1)
       failed = e.what();
       return {};
@@ -124,7 +125,8 @@ py::dict design(py::handle arg, int jobs, const py::object& base_dir, const py::
   const Document d = document_of(arg, base_dir);
   const int threads = jobs_of(jobs);
   Progress progress(progress_cb);
-  const io::DesignFile file = without_gil(d.file, [&] { return d.from_dict() ? io::parse_design(d.text, d.file) : io::load_design(d.path); });
+  const io::DesignFile file =
+      without_gil(d.file, [&] { return d.from_dict() ? io::parse_design(d.text, d.file) : io::load_design(d.path); });
   const design::DesignSpec& spec = file.spec;
   std::optional<design::Evaluator> evaluator;
   without_gil(d.file, [&] { evaluator.emplace(spec); });  // checks every parameter path against the base
@@ -142,7 +144,8 @@ py::dict design(py::handle arg, int jobs, const py::object& base_dir, const py::
   }
   out["infeasible"] = infeasible;
   out["pass"] = false;
-  for (const char* k : {"stop_reason", "search", "best", "parameters", "verify", "scenario", "loop", "certificate", "export"}) out[k] = py::none();
+  for (const char* k : {"stop_reason", "search", "best", "parameters", "verify", "scenario", "loop", "certificate", "export"})
+    out[k] = py::none();
   if (!feasibility.infeasible.empty()) {  // refused before any search, as the CLI does (exit 1)
     out["requirements"] = columns_of_csv(io::requirements_csv_text(io::requirement_rows(spec, nullptr, feasibility)));
     return out;
@@ -167,9 +170,9 @@ py::dict design(py::handle arg, int jobs, const py::object& base_dir, const py::
   const design::CandidateResult& v = ver.result;
   // design.json's description, as the CLI writes it (num: 4 significant digits there)
   std::ostringstream desc;
-  desc << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g " << num(best.worst_g, 4) << " on "
-       << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size() << " seeds: " << (v.pass ? "PASS" : "FAIL")
-       << " (ofc " << version_string() << ")";
+  desc << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g "
+       << num(best.worst_g, 4) << " on " << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size()
+       << " seeds: " << (v.pass ? "PASS" : "FAIL") << " (ofc " << version_string() << ")";
   py::dict p;
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) p[py::str(spec.parameters[i].path)] = best.p[i];
   out["best"] = *r.best;
@@ -182,8 +185,9 @@ py::dict design(py::handle arg, int jobs, const py::object& base_dir, const py::
   // The verification files of DIR: loop.json, certificate.json, export/ (without the SIL replay)
   out["loop"] = ver.loop ? from_json(io::loop_json_text(spec.name, *ver.loop, version_string())) : py::object(py::none());
   out["loop_error"] = ver.loop_error;
-  out["certificate"] =
-      ver.certificate ? from_json(io::certificate_json_text(spec.name, *ver.certificate, ver.omega, version_string())) : py::object(py::none());
+  out["certificate"] = ver.certificate
+                           ? from_json(io::certificate_json_text(spec.name, *ver.certificate, ver.omega, version_string()))
+                           : py::object(py::none());
   out["certificate_error"] = ver.certificate_error;
   if (ver.code) {
     py::dict code;

@@ -3,12 +3,12 @@
 // api::MarginsStudy, api::tune_stages), their files' texts from the same io/ writers.
 #include <cmath>
 
+#include <pybind11/stl.h>
 #include "api/margins_study.hpp"
 #include "api/region_study.hpp"
 #include "api/tune_stages.hpp"
 #include "campaign/ordered_pool.hpp"
 #include "campaign/sweep.hpp"
-#include <pybind11/stl.h>
 
 #include "cli/version.hpp"
 #include "io/scenario.hpp"
@@ -56,7 +56,8 @@ py::dict sweep(py::handle arg, int jobs, const std::optional<std::string>& shard
   const int threads = jobs_of(jobs);
   const auto [k, n] = shard ? shard_of(*shard) : std::pair<int, int>{0, 0};
   Progress progress(progress_cb);
-  const campaign::SweepSpec spec = without_gil(d.file, [&] { return d.from_dict() ? io::parse_sweep(d.text, d.file) : io::load_sweep(d.path); });
+  const campaign::SweepSpec spec =
+      without_gil(d.file, [&] { return d.from_dict() ? io::parse_sweep(d.text, d.file) : io::load_sweep(d.path); });
   const campaign::Sweep sw(spec, {check, predict});
   warn(sw.warnings());
   const long mine = io::shard_run_count(sw.plan().run_count(), k, n);
@@ -91,7 +92,8 @@ py::dict region(py::handle arg, int directions, std::optional<std::uint64_t> see
   positive("max_scale", max_scale);
   if (!(min_scale < max_scale)) argument_error("min_scale", "expected less than max_scale (" + std::to_string(max_scale) + ")");
   if (t_final) positive("t_final", *t_final);
-  if (slice_directions < 0) argument_error("slice_directions", "expected 0 (no slice) or a positive number, got " + std::to_string(slice_directions));
+  if (slice_directions < 0)
+    argument_error("slice_directions", "expected 0 (no slice) or a positive number, got " + std::to_string(slice_directions));
   api::RegionRequest q;
   q.directions = directions;
   q.seed = seed;
@@ -131,13 +133,14 @@ py::dict region(py::handle arg, int directions, std::optional<std::uint64_t> see
   return out;
 }
 
-py::dict margins(py::handle arg, double rms_factor, int seeds, double resolution, double max_factor, std::optional<double> t_final,
-                 int jobs, const py::object& base_dir, const py::object& progress_cb) {
+py::dict margins(py::handle arg, double rms_factor, int seeds, double resolution, double max_factor,
+                 std::optional<double> t_final, int jobs, const py::object& base_dir, const py::object& progress_cb) {
   const Document d = document_of(arg, base_dir);
   positive("rms_factor", rms_factor);
   if (seeds < 1) argument_error("seeds", "expected a positive number of seeds, got " + std::to_string(seeds));
   positive("resolution", resolution);
-  if (!(max_factor > 1.0 + 1e-9 && max_factor <= 1e6)) argument_error("max_factor", "expected a number in (1, 1e6], got " + std::to_string(max_factor));
+  if (!(max_factor > 1.0 + 1e-9 && max_factor <= 1e6))
+    argument_error("max_factor", "expected a number in (1, 1e6], got " + std::to_string(max_factor));
   if (t_final) positive("t_final", *t_final);
   api::MarginsRequest q;
   q.rms_factor = rms_factor;
@@ -169,7 +172,8 @@ py::dict tune(py::handle arg, int jobs, const py::object& base_dir, const py::ob
   const Document d = document_of(arg, base_dir);
   const int threads = jobs_of(jobs);
   Progress progress(progress_cb);
-  const io::TuneFile file = without_gil(d.file, [&] { return d.from_dict() ? io::parse_tune(d.text, d.file) : io::load_tune(d.path); });
+  const io::TuneFile file =
+      without_gil(d.file, [&] { return d.from_dict() ? io::parse_tune(d.text, d.file) : io::load_tune(d.path); });
   const tuning::TuneSpec& spec = file.spec;
   const bool staged = spec.fidelity != tuning::Fidelity::simulated;
   std::optional<tuning::Objective> J;
@@ -214,8 +218,8 @@ py::dict tune(py::handle arg, int jobs, const py::object& base_dir, const py::ob
 }  // namespace
 
 void bind_campaigns(py::module_& m) {
-  m.def("sweep", &sweep, py::arg("sweep"), py::kw_only(), py::arg("jobs") = 0, py::arg("shard") = py::none(), py::arg("check") = false,
-        py::arg("predict") = false, py::arg("base_dir") = py::none(), py::arg("progress") = py::none(),
+  m.def("sweep", &sweep, py::arg("sweep"), py::kw_only(), py::arg("jobs") = 0, py::arg("shard") = py::none(),
+        py::arg("check") = false, py::arg("predict") = false, py::arg("base_dir") = py::none(), py::arg("progress") = py::none(),
         R"(Every run of a sweep file (`ofc sweep`): grid, list or Monte Carlo, times seeds.
 
 sweep: a sweep file or a dict (its `base` resolves against the file's folder, or base_dir, or the

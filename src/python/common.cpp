@@ -18,7 +18,8 @@ namespace {
 /// The first value of a dict that JSON cannot hold, as (key path, what it is), in the key path
 /// notation of io/json_reader.hpp (`controller.Kp.position`, `initial.q[2]`).
 std::optional<std::pair<std::string, std::string>> first_non_json(py::handle v, const std::string& path) {
-  if (v.is_none() || py::isinstance<py::bool_>(v) || py::isinstance<py::int_>(v) || py::isinstance<py::str>(v)) return std::nullopt;
+  if (v.is_none() || py::isinstance<py::bool_>(v) || py::isinstance<py::int_>(v) || py::isinstance<py::str>(v))
+    return std::nullopt;
   if (py::isinstance<py::float_>(v)) {
     const double x = v.cast<double>();
     if (std::isfinite(x)) return std::nullopt;
@@ -88,7 +89,8 @@ Document document_of(py::handle arg, const py::object& base_dir) {
     d.file = d.path;
     return d;
   }
-  throw py::type_error("expected a path (str or os.PathLike) or a dict, got " + py::str(py::type::of(arg).attr("__name__")).cast<std::string>());
+  throw py::type_error("expected a path (str or os.PathLike) or a dict, got " +
+                       py::str(py::type::of(arg).attr("__name__")).cast<std::string>());
 }
 
 void argument_error(const std::string& key, const std::string& what) { throw InputError("arguments", key, what); }
@@ -173,7 +175,8 @@ py::dict columns_of_csv(const std::string& text) {
 
 Progress::Progress(py::object callback, double interval)
     : callback_(std::move(callback)), enabled_(!callback_.is_none()), interval_(interval) {
-  if (enabled_ && !PyCallable_Check(callback_.ptr())) argument_error("progress", "expected None or a callable progress(done, total)");
+  if (enabled_ && !PyCallable_Check(callback_.ptr()))
+    argument_error("progress", "expected None or a callable progress(done, total)");
 }
 
 Progress::~Progress() = default;

@@ -46,7 +46,8 @@ py::dict column_views(std::vector<double>&& data, const std::vector<std::string>
       out[py::str(names[k])] = py::array_t<double>(0);
       continue;
     }
-    out[py::str(names[k])] = py::array_t<double>({rows}, {static_cast<py::ssize_t>(n * sizeof(double))}, buffer->data() + k, owner);
+    out[py::str(names[k])] =
+        py::array_t<double>({rows}, {static_cast<py::ssize_t>(n * sizeof(double))}, buffer->data() + k, owner);
   }
   return out;
 }
@@ -108,7 +109,8 @@ py::dict simulate(py::handle arg, const py::object& base_dir, bool trace, const 
 
 py::object check(py::handle arg, const std::optional<double>& rho, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
-  if (rho && !(*rho > 0.0 && *rho < 1.0)) argument_error("rho", "expected None or a number in (0, 1), got " + std::to_string(*rho));
+  if (rho && !(*rho > 0.0 && *rho < 1.0))
+    argument_error("rho", "expected None or a number in (0, 1), got " + std::to_string(*rho));
   const scenario::Scenario sc = without_gil(d.file, [&] { return load_scenario(d); });
   warn(sc.warnings);
   const std::string text = without_gil(d.file, [&] {
@@ -119,7 +121,8 @@ py::object check(py::handle arg, const std::optional<double>& rho, const py::obj
 
 py::dict export_controller(py::handle arg, const std::string& precision, const std::string& prefix, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
-  if (precision != "double" && precision != "float") argument_error("precision", "expected \"double\" or \"float\", got \"" + precision + "\"");
+  if (precision != "double" && precision != "float")
+    argument_error("precision", "expected \"double\" or \"float\", got \"" + precision + "\"");
   const scenario::Scenario sc = without_gil(d.file, [&] { return load_scenario(d); });
   warn(sc.warnings);
   const exporter::ExportedCode code = without_gil(d.file, [&] {

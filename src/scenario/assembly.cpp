@@ -4,8 +4,8 @@
 
 #include "controllers/output_feedback.hpp"
 #include "controllers/passivity.hpp"
-#include "systems/rigid_bodies.hpp"
 #include "scenario/system_factory.hpp"
+#include "systems/rigid_bodies.hpp"
 
 namespace ofc::scenario {
 
@@ -17,15 +17,15 @@ Vec resolve_gain(const GainSpec& g, const systems::Layout& L, const std::string&
   }
   if (L.n > 0) {
     if (g.position.size() != 1 && g.position.size() != static_cast<std::size_t>(L.n))
-      throw InputError(file, g.key + ".position", "expected 1 or " + std::to_string(L.n) + " positive numbers (n = " + std::to_string(L.n) + ")");
+      throw InputError(file, g.key + ".position",
+                       "expected 1 or " + std::to_string(L.n) + " positive numbers (n = " + std::to_string(L.n) + ")");
     for (int j = 0; j < L.n; ++j) d(j) = g.position.size() == 1 ? g.position[0] : g.position[j];
   } else if (!g.position.empty()) {
     throw InputError(file, g.key + ".position", "not expected: this system has no position coordinates (n = 0)");
   }
   if (g.attitude.size() != 1 && g.attitude.size() != static_cast<std::size_t>(L.l))
     throw InputError(file, g.key + ".attitude", "expected 1 or " + std::to_string(L.l) + " positive numbers (one per body)");
-  for (int i = 0; i < L.l; ++i)
-    d.segment<3>(L.n + 3 * i).setConstant(g.attitude.size() == 1 ? g.attitude[0] : g.attitude[i]);
+  for (int i = 0; i < L.l; ++i) d.segment<3>(L.n + 3 * i).setConstant(g.attitude.size() == 1 ? g.attitude[0] : g.attitude[i]);
   return d;
 }
 
@@ -46,14 +46,16 @@ std::vector<sensors::ChannelSpec> sensor_channels(const Scenario& sc, const syst
   for (int i = 0; i < nc; ++i) {
     auto pick = [i](const auto& v) { return v.size() == 1 ? v[0] : v[i]; };
     if (s.noise_power) ch[i].noise_std = std::sqrt(*s.noise_power / sc.period);  // PSD P: variance P / T
-    else if (!s.noise_std.empty()) ch[i].noise_std = pick(s.noise_std);
+    else if (!s.noise_std.empty())
+      ch[i].noise_std = pick(s.noise_std);
     ch[i].bits = s.bits.empty() ? 0 : static_cast<int>(pick(s.bits));
     // A quantised position needs its own full scale: there is no default, and a single [lo, hi]
     // would be the quaternions' [-1, 1] in practice, silently clamping positions beyond 1 m.
     const systems::ChannelRange r = plant.default_range(i);
     if (!r.has_default && ch[i].bits > 0 && s.ranges.size() != static_cast<std::size_t>(nc))
-      throw InputError(sc.file, "sensor.range", "expected one range per channel (" + channels + "): channel " + std::to_string(i + 1) +
-                                                    " (a position) is quantised and has no default full scale");
+      throw InputError(sc.file, "sensor.range",
+                       "expected one range per channel (" + channels + "): channel " + std::to_string(i + 1) +
+                           " (a position) is quantised and has no default full scale");
     if (!s.ranges.empty()) {
       std::tie(ch[i].lo, ch[i].hi) = pick(s.ranges);
     } else {
@@ -73,8 +75,9 @@ simulation::Actuator actuator(const Scenario& sc, const systems::MechanicalSyste
     std::vector<double> out(static_cast<std::size_t>(na), none);  // +inf (a gain: 1): no such effect
     if (v.empty()) return out;
     if (v.size() != 1 && v.size() != out.size())
-      throw InputError(sc.file, std::string("actuator.") + key,
-                       "expected a number or one per channel (" + std::to_string(na) + what + "), got " + std::to_string(v.size()));
+      throw InputError(
+          sc.file, std::string("actuator.") + key,
+          "expected a number or one per channel (" + std::to_string(na) + what + "), got " + std::to_string(v.size()));
     for (std::size_t j = 0; j < out.size(); ++j) out[j] = v.size() == 1 ? v[0] : v[j];
     return out;
   };
@@ -142,7 +145,8 @@ Instance build_instance(const Scenario& sc, const Problem& p) {
     in.gains.Lambda_e = resolve_gain(c.Lambda_e, L, sc.file);
     if (!c.initial_velocity_estimate.empty()) {
       if (c.initial_velocity_estimate.size() != static_cast<std::size_t>(L.p()))
-        throw InputError(sc.file, "controller.initial_velocity_estimate", "expected " + std::to_string(L.p()) + " numbers (p = n + 3l)");
+        throw InputError(sc.file, "controller.initial_velocity_estimate",
+                         "expected " + std::to_string(L.p()) + " numbers (p = n + 3l)");
       in.controller.v_e0 = Eigen::Map<const Eigen::VectorXd>(c.initial_velocity_estimate.data(), L.p());
     }
   } else {
@@ -182,11 +186,11 @@ Setup make_setup(const Problem& p, const Instance& in) {
   st.s0 = in.s0;
   st.options = in.options;
   if (in.controller.output_feedback)
-    st.controller = std::make_unique<controllers::OutputFeedback>(*p.model, *p.motion, in.gains, in.controller.v_e0,
-                                                                  in.controller.X_e0);
+    st.controller =
+        std::make_unique<controllers::OutputFeedback>(*p.model, *p.motion, in.gains, in.controller.v_e0, in.controller.X_e0);
   else
-    st.controller = std::make_unique<controllers::Passivity>(*p.model, *p.motion, in.gains, in.controller.velocity,
-                                                             in.controller.filter_tau);
+    st.controller =
+        std::make_unique<controllers::Passivity>(*p.model, *p.motion, in.gains, in.controller.velocity, in.controller.filter_tau);
   if (in.has_sensor) st.sensor = std::make_unique<sensors::Sensor>(in.channels, in.seed);
   return st;
 }
@@ -205,16 +209,19 @@ std::string invalid_run_reason(const Problem& p, const Instance& in) {
     if (observer_gain && !in.controller.output_feedback) continue;  // the passivity law has no observer
     for (Eigen::Index i = 0; i < v->size(); ++i)
       if (!(std::isfinite((*v)(i)) && (*v)(i) > 0.0))
-        return std::string("gain ") + name + " entry " + std::to_string(i + 1) + " is " + std::to_string((*v)(i)) + ", expected a finite positive number";
+        return std::string("gain ") + name + " entry " + std::to_string(i + 1) + " is " + std::to_string((*v)(i)) +
+               ", expected a finite positive number";
   }
   if (!in.s0.allFinite()) return "the initial state is not finite";
   const LoopOptions& o = in.options;
   if (!(std::isfinite(o.T) && o.T >= 0.0)) return "sampling period " + std::to_string(o.T) + ", expected a finite number >= 0";
-  if (!(std::isfinite(o.t_final) && o.t_final > 0.0)) return "t_final " + std::to_string(o.t_final) + ", expected a finite positive number";
+  if (!(std::isfinite(o.t_final) && o.t_final > 0.0))
+    return "t_final " + std::to_string(o.t_final) + ", expected a finite positive number";
   if (o.actuator) {
     if (o.T <= 0.0) return "an actuator needs sampled data (a sampling period T > 0)";
     for (std::size_t j = 0; j < o.actuator->limit.size(); ++j)
-      if (!(o.actuator->limit[j] > 0.0)) return "actuator limit " + std::to_string(o.actuator->limit[j]) + ", expected a positive number";
+      if (!(o.actuator->limit[j] > 0.0))
+        return "actuator limit " + std::to_string(o.actuator->limit[j]) + ", expected a positive number";
     for (std::size_t j = 0; j < o.actuator->rate_limit.size(); ++j)
       if (!(o.actuator->rate_limit[j] > 0.0))
         return "actuator rate_limit " + std::to_string(o.actuator->rate_limit[j]) + ", expected a positive number";

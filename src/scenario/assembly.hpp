@@ -33,8 +33,8 @@ struct Problem {
 struct ControllerChoice {
   bool output_feedback = true;
   controllers::VelocitySource velocity = controllers::VelocitySource::true_velocity;  ///< passivity only
-  double filter_tau = 0.0;  ///< [s] passivity with quaternion_filter
-  Vec v_e0;                 ///< output feedback: v_e(0) (empty: zero)
+  double filter_tau = 0.0;                                                            ///< [s] passivity with quaternion_filter
+  Vec v_e0;                                                                           ///< output feedback: v_e(0) (empty: zero)
   /// output feedback: the observer's initial estimate {x_e(0), Q_e(0)} (absent: the first
   /// measurement, so that e_e(0) = 0); set with v_e0 by campaign::set_initial_zeta (33).
   std::optional<systems::Configuration> X_e0;

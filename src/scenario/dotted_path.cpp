@@ -3,7 +3,8 @@
 namespace ofc::scenario {
 
 std::vector<PathPart> parse_dotted_path(const std::string& path) {
-  const std::invalid_argument malformed("expected a dotted path like controller.Kp or controller_model.inertia[1], got \"" + path + "\"");
+  const std::invalid_argument malformed("expected a dotted path like controller.Kp or controller_model.inertia[1], got \"" +
+                                        path + "\"");
   std::vector<PathPart> parts;
   std::string cur;
   auto flush = [&] {

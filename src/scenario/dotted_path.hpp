@@ -9,8 +9,8 @@
 namespace ofc::scenario {
 
 struct PathPart {
-  std::string key;   ///< empty for an element
-  long index = -1;   ///< >= 0 for an element `[i]`
+  std::string key;  ///< empty for an element
+  long index = -1;  ///< >= 0 for an element `[i]`
   bool element() const { return index >= 0; }
 };
 

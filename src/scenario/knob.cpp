@@ -105,8 +105,8 @@ std::vector<std::string> choices(const std::string& wildcard) {
   if (wildcard == "block") return {"position", "attitude"};
   if (wildcard == "limit") return {"limit", "rate_limit", "gain"};
   if (wildcard == "simulation")
-    return {"t_final", "rtol", "atol", "log_period", "min_singular_value", "max_step", "max_seconds", "max_steps",
-            "log_every", "order", "integrator", "method"};
+    return {"t_final",     "rtol",      "atol",      "log_period", "min_singular_value", "max_step",
+            "max_seconds", "max_steps", "log_every", "order",      "integrator",         "method"};
   if (wildcard == "position") return {"start", "displacement"};
   if (wildcard == "joints") return {"q", "qdot"};
   if (wildcard == "body") return {"attitude", "attitude_error", "velocity", "linear_velocity"};
@@ -161,7 +161,8 @@ std::string not_a_setting(const Scenario& base, const std::string& root) {
   if (root == "simulation") return "not a simulation setting that a knob may vary";
   if (root == "trajectory") return "not a trajectory setting that a knob may vary";
   if (root == "initial") return "not an initial-state entry";
-  if (root == "system" || root == "controller_model") return std::string("not a setting of the ") + name(base.system.type) + " that a knob may vary";
+  if (root == "system" || root == "controller_model")
+    return std::string("not a setting of the ") + name(base.system.type) + " that a knob may vary";
   return "not a scenario block a knob may vary";
 }
 
@@ -187,8 +188,8 @@ Knob Knob::compile(const std::string& path, const Scenario& base, const systems:
   Match m{base, sizes, path, {}, {}};
   for (const Rule& rule : kRules) {
     if (!matches(rule.pattern, p, m)) continue;
-    const bool problem = rule.touches == Touches::problem ||
-                         (rule.touches == Touches::motion_start && !base.trajectory.position_start);
+    const bool problem =
+        rule.touches == Touches::problem || (rule.touches == Touches::motion_start && !base.trajectory.position_start);
     return Knob(path, problem, rule.make(m));
   }
   knobs::not_a_knob(m, not_a_setting(base, p[0].key));

@@ -56,7 +56,8 @@ Setter gain_block(const Match& m) {
     std::vector<double>& b = pos ? g.position : g.attitude;
     const Reader r(s, path, v);
     if (element >= 0) set_element(b, element, count, r.positive(), r);
-    else b = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or a non-empty array of positive numbers");
+    else
+      b = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or a non-empty array of positive numbers");
     g.given = true;
   };
 }
@@ -71,7 +72,7 @@ Setter velocity_source(const Match& m) {
   return [](Scenario& s, const KnobValue& v) {
     const Reader r(s, "controller.velocity", v);
     const std::string& w = r.word({"true", "quaternion_filter", "difference"});
-    s.controller.velocity = w == "true" ? controllers::VelocitySource::true_velocity
+    s.controller.velocity = w == "true"         ? controllers::VelocitySource::true_velocity
                             : w == "difference" ? controllers::VelocitySource::difference
                                                 : controllers::VelocitySource::quaternion_filter;
     if (s.controller.velocity == controllers::VelocitySource::quaternion_filter && !(s.controller.filter_tau > 0))
@@ -90,8 +91,10 @@ Setter initial_velocity_estimate(const Match& m) {
     const Reader r(s, path, v);
     auto& e = s.controller.initial_velocity_estimate;
     if (i < 0) e = r.numbers();
-    else if (i < static_cast<long>(e.size())) e[static_cast<std::size_t>(i)] = r.number();
-    else r.fail("a base scenario that writes controller.initial_velocity_estimate");
+    else if (i < static_cast<long>(e.size()))
+      e[static_cast<std::size_t>(i)] = r.number();
+    else
+      r.fail("a base scenario that writes controller.initial_velocity_estimate");
   };
 }
 

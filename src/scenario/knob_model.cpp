@@ -38,7 +38,8 @@ bool of_controller(const Match& m) { return m.words[0] == "controller_model"; }
 
 /// `<model>.inertia` and its diagonal element `[i]` (rigid_body).
 Setter body_inertia(const Match& m) {
-  if (m.base.system.type != SystemType::rigid_body) not_a_knob(m, std::string("not a setting of the ") + name(m.base.system.type) + " that a knob may vary");
+  if (m.base.system.type != SystemType::rigid_body)
+    not_a_knob(m, std::string("not a setting of the ") + name(m.base.system.type) + " that a knob may vary");
   const bool controller = of_controller(m);
   const long i = m.indices.empty() ? -1 : m.indices[0];
   check_index(m, i, 3, "a diagonal element of the 3x3 inertia");
@@ -58,14 +59,18 @@ Setter body_inertia(const Match& m) {
 
 /// `<model>.bodies[i].inertia`, `.mass` (rigid_bodies).
 Setter bodies_entry(const Match& m) {
-  if (m.base.system.type != SystemType::rigid_bodies) not_a_knob(m, std::string("not a setting of the ") + name(m.base.system.type) + " that a knob may vary");
+  if (m.base.system.type != SystemType::rigid_bodies)
+    not_a_knob(m, std::string("not a setting of the ") + name(m.base.system.type) + " that a knob may vary");
   const bool controller = of_controller(m);
   const SystemSpec* model = controller ? (m.base.controller_model ? &*m.base.controller_model : nullptr) : &m.base.system;
   const std::size_t i = static_cast<std::size_t>(m.indices[0]);
   check_index(m, m.indices[0], m.sizes.bodies, std::to_string(m.sizes.bodies) + " bodies");
-  if (!model || i >= model->bodies.size()) not_a_knob(m, "the base scenario has no " + m.words[0] + ".bodies[" + std::to_string(i) + "]");
+  if (!model || i >= model->bodies.size())
+    not_a_knob(m, "the base scenario has no " + m.words[0] + ".bodies[" + std::to_string(i) + "]");
   if (m.words[1] == "inertia")
-    return [controller, i, path = m.path](Scenario& s, const KnobValue& v) { model_of(s, controller).bodies[i].inertia = Reader(s, path, v).inertia(); };
+    return [controller, i, path = m.path](Scenario& s, const KnobValue& v) {
+      model_of(s, controller).bodies[i].inertia = Reader(s, path, v).inertia();
+    };
   return [controller, i, path = m.path](Scenario& s, const KnobValue& v) {
     BodySpec& b = model_of(s, controller).bodies[i];
     b.mass = Reader(s, path, v).positive();
@@ -80,7 +85,8 @@ Setter friction(const Match& m) {
   const int joints = m.sizes.joints;
   if (joints == 0) not_a_knob(m, std::string("not a setting of the ") + name(m.base.system.type) + " that a knob may vary");
   if (joints != 6)
-    not_a_knob(m, "no friction override for a " + std::to_string(joints) + "-joint robot (not supported yet: its friction is in its robot files)");
+    not_a_knob(m, "no friction override for a " + std::to_string(joints) +
+                      "-joint robot (not supported yet: its friction is in its robot files)");
   const bool controller = of_controller(m);
   const std::string key = m.words[1];
   const long j = m.indices.empty() ? -1 : m.indices[0];

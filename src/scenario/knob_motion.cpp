@@ -33,14 +33,16 @@ Setter trajectory_axis(const Match& m) {
     const Reader r(s, path, v);
     Vector3d& axis = s.trajectory.attitude[i].axis;
     if (j >= 0) axis[j] = r.number();
-    else axis = r.vector3();
+    else
+      axis = r.vector3();
     if (!(axis.norm() > 1e-12)) r.fail("a non-zero axis");
   };
 }
 
 Setter trajectory_start(const Match& m) {
   const std::size_t i = attitude_entry(m);
-  return [i, path = m.path](Scenario& s, const KnobValue& v) { s.trajectory.attitude[i].start = Reader(s, path, v).quaternion(); };
+  return
+      [i, path = m.path](Scenario& s, const KnobValue& v) { s.trajectory.attitude[i].start = Reader(s, path, v).quaternion(); };
 }
 
 /// `trajectory.position.start`, `.displacement` and their elements: n numbers (3 per body).
@@ -58,15 +60,19 @@ Setter trajectory_position(const Match& m) {
       target = &*s.trajectory.position_start;
     }
     if (j < 0) *target = r.numbers();
-    else if (j < static_cast<long>(target->size())) (*target)[static_cast<std::size_t>(j)] = r.number();
-    else r.fail("a base scenario with an element " + std::to_string(j) + " there");
+    else if (j < static_cast<long>(target->size()))
+      (*target)[static_cast<std::size_t>(j)] = r.number();
+    else
+      r.fail("a base scenario with an element " + std::to_string(j) + " there");
   };
 }
 
 /// `initial.q`, `initial.qdot` and their elements: one number per joint of the arm.
 Setter initial_joints(const Match& m) {
   const int joints = m.sizes.joints;
-  if (joints == 0) not_a_knob(m, "not an initial state of free bodies (initial.attitude, .attitude_error, .velocity, .position, .linear_velocity)");
+  if (joints == 0)
+    not_a_knob(m,
+               "not an initial state of free bodies (initial.attitude, .attitude_error, .velocity, .position, .linear_velocity)");
   const bool q = m.words[0] == "q";
   const long i = m.indices.empty() ? -1 : m.indices[0];
   check_index(m, i, joints, std::to_string(joints) + " joints");
@@ -74,8 +80,10 @@ Setter initial_joints(const Match& m) {
     const Reader r(s, path, v);
     auto& target = q ? s.initial.q : s.initial.qdot;
     if (i < 0) target = r.numbers(static_cast<std::size_t>(joints));
-    else if (target) (*target)[static_cast<std::size_t>(i)] = r.number();
-    else r.fail("a base scenario that writes initial." + std::string(q ? "q" : "qdot") + " (" + std::to_string(joints) + " joints)");
+    else if (target)
+      (*target)[static_cast<std::size_t>(i)] = r.number();
+    else
+      r.fail("a base scenario that writes initial." + std::string(q ? "q" : "qdot") + " (" + std::to_string(joints) + " joints)");
   };
 }
 
@@ -98,19 +106,23 @@ Setter per_body(std::vector<T> InitialSpec::*field, const Match& m, Read read) {
       list.clear();
       if (v.kind == KnobValue::Kind::rows)
         for (const auto& row : v.rows) list.push_back(read(Reader(s, path, KnobValue::of_numbers(row))));
-      else list.push_back(read(r));  // one body's entry, bare
+      else
+        list.push_back(read(r));  // one body's entry, bare
       return;
     }
     if (static_cast<std::size_t>(i) >= list.size())
-      r.fail("a base scenario whose " + path.substr(0, path.find('[')) + " has an entry " + std::to_string(i) + " (of " + std::to_string(bodies) + ")");
+      r.fail("a base scenario whose " + path.substr(0, path.find('[')) + " has an entry " + std::to_string(i) + " (of " +
+             std::to_string(bodies) + ")");
     if (j < 0) {
       list[static_cast<std::size_t>(i)] = read(r);
     } else {
       Eigen::Matrix<double, Eigen::Dynamic, 1> c(components);
       if constexpr (std::is_same_v<T, Quaternion>) c = list[static_cast<std::size_t>(i)].to_vector();
-      else c = list[static_cast<std::size_t>(i)];
+      else
+        c = list[static_cast<std::size_t>(i)];
       c[j] = r.number();
-      list[static_cast<std::size_t>(i)] = read(Reader(s, path, KnobValue::of_numbers(std::vector<double>(c.data(), c.data() + c.size()))));
+      list[static_cast<std::size_t>(i)] =
+          read(Reader(s, path, KnobValue::of_numbers(std::vector<double>(c.data(), c.data() + c.size()))));
     }
   };
 }
@@ -124,12 +136,14 @@ Setter initial_per_body(const Match& m) {
   auto vec3 = [](const Reader& r) { return r.vector3(); };
   if (k == "attitude")
     return per_body<Quaternion>(&InitialSpec::attitude, m, [](const Reader& r) {
-      if (!r.scenario().initial.attitude_error.empty()) r.fail("either `attitude` or `attitude_error`, not both (the base has attitude_error)");
+      if (!r.scenario().initial.attitude_error.empty())
+        r.fail("either `attitude` or `attitude_error`, not both (the base has attitude_error)");
       return r.quaternion();
     });
   if (k == "attitude_error")
     return per_body<Vector3d>(&InitialSpec::attitude_error, m, [](const Reader& r) {
-      if (!r.scenario().initial.attitude.empty()) r.fail("either `attitude` or `attitude_error`, not both (the base has attitude)");
+      if (!r.scenario().initial.attitude.empty())
+        r.fail("either `attitude` or `attitude_error`, not both (the base has attitude)");
       const Vector3d e = r.vector3();
       if (!(e.norm() < 1.0)) r.fail("a quaternion vector part with norm below 1 (eta~_d(0) > 0)");
       return e;

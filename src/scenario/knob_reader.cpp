@@ -25,8 +25,12 @@ std::string shown(const KnobValue& v) {
     os << ']';
   };
   switch (v.kind) {
-    case KnobValue::Kind::number: os << shown(v.number); break;
-    case KnobValue::Kind::numbers: list(v.numbers); break;
+    case KnobValue::Kind::number:
+      os << shown(v.number);
+      break;
+    case KnobValue::Kind::numbers:
+      list(v.numbers);
+      break;
     case KnobValue::Kind::rows:
       os << '[';
       for (std::size_t i = 0; i < v.rows.size(); ++i) {
@@ -35,7 +39,9 @@ std::string shown(const KnobValue& v) {
       }
       os << ']';
       break;
-    case KnobValue::Kind::word: os << '"' << v.word << '"'; break;
+    case KnobValue::Kind::word:
+      os << '"' << v.word << '"';
+      break;
   }
   return os.str();
 }

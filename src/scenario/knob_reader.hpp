@@ -36,7 +36,7 @@ class Reader {
   /// A number or a non-empty array of numbers, each finite and satisfying `ok`.
   std::vector<double> number_or_numbers(const std::function<bool(double)>& ok, const std::string& expected) const;
   const std::string& word(std::initializer_list<const char*> allowed) const;
-  Matrix3d inertia() const;  ///< a diagonal [Ixx, Iyy, Izz] or a 3x3 array, symmetric positive definite
+  Matrix3d inertia() const;       ///< a diagonal [Ixx, Iyy, Izz] or a 3x3 array, symmetric positive definite
   Quaternion quaternion() const;  ///< [eta, e1, e2, e3], norm within 1e-3 of 1, normalised
   Vector3d vector3() const;
   const Scenario& scenario() const { return s_; }
@@ -84,7 +84,8 @@ void check_index(const Match& m, long index, long count, const std::string& what
 template <class T>
 void set_element(std::vector<T>& v, long i, int count, const T& x, const Reader& r) {
   if (v.size() == 1 && count > 1) v.assign(static_cast<std::size_t>(count), v[0]);
-  if (v.size() != static_cast<std::size_t>(count)) r.fail("a base scenario with " + std::to_string(count) + " values to set one of");
+  if (v.size() != static_cast<std::size_t>(count))
+    r.fail("a base scenario with " + std::to_string(count) + " values to set one of");
   v[static_cast<std::size_t>(i)] = x;
 }
 

@@ -35,7 +35,8 @@ Setter sensor_noise_std(const Match& m) {
     if (s.sensor.noise_power) r.fail("either `noise_power` or `noise_std`, not both (the base has noise_power)");
     auto& sd = sensor_of(s).noise_std;
     if (i >= 0) set_element(sd, i, channels, r.non_negative(), r);
-    else sd = r.number_or_numbers([](double x) { return x >= 0; }, "a non-negative number or an array of them");
+    else
+      sd = r.number_or_numbers([](double x) { return x >= 0; }, "a non-negative number or an array of them");
   };
 }
 
@@ -61,10 +62,12 @@ Setter sensor_bits(const Match& m) {
 Setter sensor_range(const Match&) {
   return [](Scenario& s, const KnobValue& v) {
     const Reader r(s, "sensor.range", v);
-    std::vector<std::vector<double>> rows = v.kind == KnobValue::Kind::rows ? v.rows : std::vector<std::vector<double>>{r.numbers(2)};
+    std::vector<std::vector<double>> rows =
+        v.kind == KnobValue::Kind::rows ? v.rows : std::vector<std::vector<double>>{r.numbers(2)};
     std::vector<std::pair<double, double>> ranges;
     for (const auto& row : rows) {
-      if (row.size() != 2 || !(row[1] > row[0]) || !std::isfinite(row[0]) || !std::isfinite(row[1])) r.fail("a range [lo, hi] with hi > lo, or one per channel");
+      if (row.size() != 2 || !(row[1] > row[0]) || !std::isfinite(row[0]) || !std::isfinite(row[1]))
+        r.fail("a range [lo, hi] with hi > lo, or one per channel");
       ranges.emplace_back(row[0], row[1]);
     }
     sensor_of(s).ranges = std::move(ranges);
@@ -73,7 +76,8 @@ Setter sensor_range(const Match&) {
 
 Setter sensor_seed(const Match&) {
   return [](Scenario& s, const KnobValue& v) {
-    sensor_of(s).seed = static_cast<std::uint64_t>(Reader(s, "sensor.seed", v).integer(0, 9007199254740992L, "a non-negative integer seed"));
+    sensor_of(s).seed =
+        static_cast<std::uint64_t>(Reader(s, "sensor.seed", v).integer(0, 9007199254740992L, "a non-negative integer seed"));
   };
 }
 
@@ -96,7 +100,8 @@ Setter actuator_limits(const Match& m) {
     std::vector<double>& field = word == "limit" ? s.actuator.limit : word == "gain" ? s.actuator.gain : s.actuator.rate_limit;
     if (word == "gain" && i >= 0 && field.empty()) field.assign(1, 1.0);  // the channels not set keep 1
     if (i >= 0) set_element(field, i, channels, r.positive(), r);
-    else field = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or an array of them, one per channel");
+    else
+      field = r.number_or_numbers([](double x) { return x > 0; }, "a positive number or an array of them, one per channel");
     s.actuator.given = true;
   };
 }
@@ -112,7 +117,8 @@ Setter simulation_setting(const Match& m) {
   auto non_negative = [path](double S::*field) -> Setter {
     return [field, path](Scenario& s, const KnobValue& v) { s.simulation.*field = Reader(s, path, v).non_negative(); };
   };
-  if (k == "t_final") return [](Scenario& s, const KnobValue& v) { s.simulation.t_final = Reader(s, "simulation.t_final", v).positive(); };
+  if (k == "t_final")
+    return [](Scenario& s, const KnobValue& v) { s.simulation.t_final = Reader(s, "simulation.t_final", v).positive(); };
   if (k == "rtol") return positive(&S::rtol);
   if (k == "atol") return positive(&S::atol);
   if (k == "log_period") return positive(&S::log_period);
@@ -121,7 +127,8 @@ Setter simulation_setting(const Match& m) {
   if (k == "max_seconds") return positive(&S::max_seconds);
   if (k == "max_steps")
     return [](Scenario& s, const KnobValue& v) {
-      s.simulation.max_steps = Reader(s, "simulation.max_steps", v).integer(1, 1L << 62, "a positive integer (the run's budget of integrator steps)");
+      s.simulation.max_steps =
+          Reader(s, "simulation.max_steps", v).integer(1, 1L << 62, "a positive integer (the run's budget of integrator steps)");
     };
   if (k == "log_every")
     return [](Scenario& s, const KnobValue& v) {
@@ -129,13 +136,16 @@ Setter simulation_setting(const Match& m) {
     };
   if (k == "order")
     return [](Scenario& s, const KnobValue& v) {
-      s.simulation.order = static_cast<int>(Reader(s, "simulation.order", v).integer(2, 8, "an explicit Runge-Kutta order between 2 and 8"));
+      s.simulation.order =
+          static_cast<int>(Reader(s, "simulation.order", v).integer(2, 8, "an explicit Runge-Kutta order between 2 and 8"));
     };
   if (k == "integrator")
     return [](Scenario& s, const KnobValue& v) {
       const bool erk = Reader(s, "simulation.integrator", v).word({"cvode", "arkode_erk"}) == "arkode_erk";
       const bool bdf = s.simulation.integrator == simulation::Method::cvode_bdf;
-      s.simulation.integrator = erk ? simulation::Method::arkode_erk : bdf ? simulation::Method::cvode_bdf : simulation::Method::cvode_adams;
+      s.simulation.integrator = erk   ? simulation::Method::arkode_erk
+                                : bdf ? simulation::Method::cvode_bdf
+                                      : simulation::Method::cvode_adams;
     };
   // method
   return [](Scenario& s, const KnobValue& v) {

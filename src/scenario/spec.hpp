@@ -34,20 +34,20 @@ struct BodySpec {
 
 struct SystemSpec {
   SystemType type = SystemType::rigid_body;
-  std::vector<BodySpec> bodies;     ///< free bodies
+  std::vector<BodySpec> bodies;  ///< free bodies
   bool translation = false;
   bool translation_inherited = false;  ///< controller model without `translation`: the plant's
-  std::string model_path;           ///< manipulator: robot model file, resolved (controller model: the plant's if not given)
+  std::string model_path;              ///< manipulator: robot model file, resolved (controller model: the plant's if not given)
   std::shared_ptr<const systems::RobotModel> robot;  ///< manipulator: the loaded robot file
   /// manipulator: the friction this system applies (plant) or compensates (controller model),
   /// resolved: the robot file's for the plant, none for a controller model, unless `friction`
   /// overrides it ("none", or an object whose missing keys keep the robot file's values).
   systems::Friction friction;
-  bool friction_given = false;      ///< manipulator: a `friction` key was written
-  bool friction_none = false;       ///< ... as "none"
-  bool friction_Fs_given = false;   ///< ... as an object with `Fs` (a missing Fs means Fc)
-  bool joint_space = false;         ///< manipulator: `space` "joint" (R^n, l = 0) instead of "operational"
-  std::string key;                  ///< key path of this block (`system`, `controller_model`)
+  bool friction_given = false;     ///< manipulator: a `friction` key was written
+  bool friction_none = false;      ///< ... as "none"
+  bool friction_Fs_given = false;  ///< ... as an object with `Fs` (a missing Fs means Fc)
+  bool joint_space = false;        ///< manipulator: `space` "joint" (R^n, l = 0) instead of "operational"
+  std::string key;                 ///< key path of this block (`system`, `controller_model`)
 };
 
 /// A gain as written: a number (times I) or per-block values.
@@ -63,17 +63,17 @@ struct GainSpec {
 struct ControllerSpec {
   ControllerType type = ControllerType::output_feedback;
   controllers::VelocitySource velocity = controllers::VelocitySource::true_velocity;  ///< passivity only
-  double filter_tau = 0.0;         ///< [s] passivity with quaternion_filter
+  double filter_tau = 0.0;                                                            ///< [s] passivity with quaternion_filter
   GainSpec Kp, Kv, Lambda_d, Lp, Lv, Lambda_e;
   std::vector<double> initial_velocity_estimate;  ///< v_e(0), p values (empty: zero)
 };
 
 struct SensorSpec {
-  bool given = false;    ///< a `sensor` block was written
-  bool present = false;  ///< given and sampled data (continuous time ignores the sensor)
-  std::optional<double> noise_power;  ///< [unit^2 s] PSD P, per sample variance P / T
-  std::vector<double> noise_std;      ///< 1 or per channel
-  std::vector<long> bits;             ///< 1 or per channel; 0 = none
+  bool given = false;                             ///< a `sensor` block was written
+  bool present = false;                           ///< given and sampled data (continuous time ignores the sensor)
+  std::optional<double> noise_power;              ///< [unit^2 s] PSD P, per sample variance P / T
+  std::vector<double> noise_std;                  ///< 1 or per channel
+  std::vector<long> bits;                         ///< 1 or per channel; 0 = none
   std::vector<std::pair<double, double>> ranges;  ///< 1 or per channel; empty: system defaults
   std::uint64_t seed = 0;
 };
@@ -87,8 +87,8 @@ struct AttitudeSpec {
 struct TrajectorySpec {
   double duration = 0.0;  ///< [s] of the quintic time law
   std::vector<AttitudeSpec> attitude;
-  std::optional<std::vector<double>> position_start;  ///< [m]
-  std::vector<double> displacement;                   ///< [m]
+  std::optional<std::vector<double>> position_start;             ///< [m]
+  std::vector<double> displacement;                              ///< [m]
   std::optional<std::vector<double>> joints_start, joints_goal;  ///< [rad] joint space: `joints.start`, `joints.goal`
 };
 
@@ -96,23 +96,23 @@ struct InitialSpec {
   std::vector<Quaternion> attitude;
   std::vector<Vector3d> attitude_error;
   std::vector<Vector3d> position;
-  std::vector<Vector3d> velocity;         ///< [rad/s] body-frame angular velocity per body
-  std::vector<Vector3d> linear_velocity;  ///< [m/s] base-frame, translating bodies
+  std::vector<Vector3d> velocity;              ///< [rad/s] body-frame angular velocity per body
+  std::vector<Vector3d> linear_velocity;       ///< [m/s] base-frame, translating bodies
   std::optional<std::vector<double>> q, qdot;  ///< [rad], [rad/s] manipulator
 };
 
 struct SimulationSpec {
   simulation::Method integrator = simulation::Method::cvode_adams;  ///< `integrator` with `method`
   int order = 4;
-  std::string table;                 ///< arkode_erk: a named ARKODE ERK table (overrides order); empty = default
-  std::optional<double> t_final;     ///< [s]; default duration + 1
+  std::string table;              ///< arkode_erk: a named ARKODE ERK table (overrides order); empty = default
+  std::optional<double> t_final;  ///< [s]; default duration + 1
   double rtol = 1e-8, atol = 1e-10;
   int log_every = 1;
-  double log_period = 1e-3;          ///< [s] continuous time
+  double log_period = 1e-3;  ///< [s] continuous time
   double min_singular_value = 1e-3;
-  double max_step = 0.0;             ///< [s]; 0: no limit
-  long max_steps = 0;                ///< the run's budget of integrator steps; 0: none
-  double max_seconds = 0.0;          ///< [s] the run's wall-time budget; 0: none
+  double max_step = 0.0;     ///< [s]; 0: no limit
+  long max_steps = 0;        ///< the run's budget of integrator steps; 0: none
+  double max_seconds = 0.0;  ///< [s] the run's wall-time budget; 0: none
 };
 
 /// `actuator` (docs/reference/scenario.md): what the plant receives of the command c (u for free

@@ -12,8 +12,9 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
   if (spec.type != SystemType::manipulator) {
     const bool translation = plant_spec && spec.translation_inherited ? plant_spec->translation : spec.translation;
     if (plant_spec && (spec.bodies.size() != plant_spec->bodies.size() || translation != plant_spec->translation))
-      throw InputError(sc.file, spec.key, "expected the same bodies and `translation` as `system` (" +
-                                              std::to_string(plant_spec->bodies.size()) + " bodies)");
+      throw InputError(
+          sc.file, spec.key,
+          "expected the same bodies and `translation` as `system` (" + std::to_string(plant_spec->bodies.size()) + " bodies)");
     std::vector<systems::RigidBodyParameters> bodies;
     for (std::size_t i = 0; i < spec.bodies.size(); ++i) {
       const BodySpec& b = spec.bodies[i];
@@ -22,7 +23,8 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
       bodies.push_back({b.inertia, mass});
     }
     if (static_cast<int>(bodies.size()) > (translation ? kMaxP / 6 : kMaxL))
-      throw InputError(sc.file, spec.key + ".bodies", "expected at most " + std::to_string(translation ? kMaxP / 6 : kMaxL) + " bodies");
+      throw InputError(sc.file, spec.key + ".bodies",
+                       "expected at most " + std::to_string(translation ? kMaxP / 6 : kMaxL) + " bodies");
     return std::make_shared<systems::RigidBodies>(std::move(bodies), translation);
   }
   // Manipulator: io/ has loaded the robot file and resolved the friction this instance applies
@@ -41,8 +43,10 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
       // its friction in its URDF and side file only.
       if (spec.friction_given)
         throw InputError(sc.file, spec.key + ".friction",
-                         "no override for a " + std::to_string(joints) + "-joint robot (not supported yet: give the "
-                         "friction in the robot's side file " + spec.model_path + ")");
+                         "no override for a " + std::to_string(joints) +
+                             "-joint robot (not supported yet: give the "
+                             "friction in the robot's side file " +
+                             spec.model_path + ")");
       friction = plant_spec ? systems::ChainFriction::none(joints) : chain.friction;
     }
     return std::make_shared<systems::JointSpaceArm>(std::move(chain), std::move(friction));
@@ -84,10 +88,12 @@ std::unique_ptr<trajectory::DesiredMotion> joint_motion(const Scenario& sc, cons
   for (int j = 0; j < n; ++j) {
     const systems::JointInfo jt = arm.joint(j);
     if (goal[j] < jt.lower || goal[j] > jt.upper || start[j] < jt.lower || start[j] > jt.upper)
-      throw InputError(sc.file, "trajectory.joints", "start and goal within the joint limits (joint '" + jt.name + "': [" +
-                                                         std::to_string(jt.lower) + ", " + std::to_string(jt.upper) + "])");
+      throw InputError(sc.file, "trajectory.joints",
+                       "start and goal within the joint limits (joint '" + jt.name + "': [" + std::to_string(jt.lower) + ", " +
+                           std::to_string(jt.upper) + "])");
   }
-  return std::make_unique<trajectory::DesiredMotion>(t.duration, start, Vec(goal - start), std::vector<trajectory::AttitudeMotion>{});
+  return std::make_unique<trajectory::DesiredMotion>(t.duration, start, Vec(goal - start),
+                                                     std::vector<trajectory::AttitudeMotion>{});
 }
 
 }  // namespace
@@ -126,8 +132,7 @@ std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const
   return std::make_unique<trajectory::DesiredMotion>(t.duration, start, dx, std::move(att));
 }
 
-StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant,
-                       const trajectory::DesiredMotion& motion) {
+StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant, const trajectory::DesiredMotion& motion) {
   if (const int n = plant.joint_count(); n > 0) {  // an arm: s = [q; qdot]
     StateVec s = StateVec::Zero(plant.state_size());
     s.head(n) = initial_joints(sc, plant);
@@ -149,8 +154,7 @@ StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plan
   check_count(in.position.size(), "position");
   check_count(in.velocity.size(), "velocity");
   check_count(in.linear_velocity.size(), "linear_velocity");
-  if (!translation && !in.position.empty())
-    throw InputError(sc.file, "initial.position", "not expected without translation");
+  if (!translation && !in.position.empty()) throw InputError(sc.file, "initial.position", "not expected without translation");
   if (!translation && !in.linear_velocity.empty())
     throw InputError(sc.file, "initial.linear_velocity", "not expected without translation");
 
@@ -159,8 +163,7 @@ StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plan
   StateVec s = StateVec::Zero(plant.state_size());
   const int nc = plant.coordinate_count();
   for (int i = 0; i < k; ++i) {
-    if (translation)
-      s.segment<3>(3 * i) = in.position.empty() ? Vector3d(d.X_d.x.segment<3>(3 * i)) : in.position[i];
+    if (translation) s.segment<3>(3 * i) = in.position.empty() ? Vector3d(d.X_d.x.segment<3>(3 * i)) : in.position[i];
     Quaternion Q = d.X_d.Q[i];
     if (!in.attitude.empty()) Q = in.attitude[i];
     if (!in.attitude_error.empty()) {

@@ -18,7 +18,6 @@ std::shared_ptr<const systems::MechanicalSystem> make_system(const Scenario& sc,
 std::unique_ptr<trajectory::DesiredMotion> make_motion(const Scenario& sc, const systems::MechanicalSystem& plant);
 
 /// s0 = [y; nu] of the plant.
-StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant,
-                       const trajectory::DesiredMotion& motion);
+StateVec initial_state(const Scenario& sc, const systems::MechanicalSystem& plant, const trajectory::DesiredMotion& motion);
 
 }  // namespace ofc::scenario

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "controllers/lyapunov.hpp"
 #include "controllers/controller.hpp"
+#include "controllers/lyapunov.hpp"
 
 namespace ofc::simulation {
 
@@ -28,8 +28,8 @@ void exact_measurement(const systems::MechanicalSystem& plant, const double* s, 
 
 /// One control sample at t from the measurement y and the plant state s (true velocity for the
 /// `true` estimate): u_k, the controller state for t + T, and the actuator command c.
-void control_sample(ClosedLoop& loop, double t, double T, const double* y, const double* s, const double* xc, Vec& v,
-                    Vec& u, double* xc_next, double* c) {
+void control_sample(ClosedLoop& loop, double t, double T, const double* y, const double* s, const double* xc, Vec& v, Vec& u,
+                    double* xc_next, double* c) {
   loop.plant->velocity(s, v);
   loop.controller->sample(t, T, y, v, xc, u, xc_next);
   loop.plant->actuator_command(y, u, c);
@@ -45,10 +45,8 @@ struct BudgetExceeded {
 class Runner {
  public:
   Runner(ClosedLoop& loop, const LoopOptions& opt)
-      : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()),
-        ns_(plant_.state_size()), na_(plant_.actuator_count()), nx_(loop.controller->state_size()),
-        of_(loop.controller->observer()), point_(plant_.make_point()),
-        metrics_(L_.n > 0) {
+      : loop_(loop), opt_(opt), plant_(*loop.plant), L_(plant_.layout()), ns_(plant_.state_size()), na_(plant_.actuator_count()),
+        nx_(loop.controller->state_size()), of_(loop.controller->observer()), point_(plant_.make_point()), metrics_(L_.n > 0) {
     result_.columns = csv_columns(plant_, of_ != nullptr, opt.actuator.has_value());
     row_.reserve(result_.columns.size());  // the one allocation of the logger
   }
@@ -314,7 +312,8 @@ class Runner {
     if (opt_.actuator)
       for (int j = 0; j < na_; ++j) row.push_back(ua_[j]);
     if (loop_.sink) loop_.sink->row(row.data(), row.size());
-    else if (opt_.keep_rows) result_.data.insert(result_.data.end(), row.begin(), row.end());
+    else if (opt_.keep_rows)
+      result_.data.insert(result_.data.end(), row.begin(), row.end());
     metrics_.add_tracking(e_d.e.head(L_.n).norm(), e_d.e.tail(3 * L_.l).norm());
   }
 
@@ -334,10 +333,10 @@ class Runner {
   double c_[kMaxP] = {};
   std::chrono::steady_clock::time_point start_;
   long rhs_calls_ = 0;
-  const double* held_ = c_;       ///< what the plant receives over the current stretch
+  const double* held_ = c_;  ///< what the plant receives over the current stretch
   // actuator (sampled data): the applied commands still in flight, a ring of m + 2 samples
-  long delay_samples_ = 0;        ///< m = floor(d / T)
-  double delay_rest_ = 0.0;       ///< r = d - m T
+  long delay_samples_ = 0;   ///< m = floor(d / T)
+  double delay_rest_ = 0.0;  ///< r = d - m T
   std::vector<double> inflight_;
   const double* ua_ = c_;         ///< the applied command acting at the current sample instant
   long sample_ = 0;               ///< the control sample being measured (for the measurement error trace)
@@ -374,8 +373,8 @@ void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& 
   sample_step_measured(loop, t, T, options, y, s, xc, c);
 }
 
-void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y_raw,
-                          double* s, double* xc, double* c) {
+void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y_raw, double* s,
+                          double* xc, double* c) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size();
   double y[kMaxState], xc_next[2 * kMaxState];
@@ -417,8 +416,8 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
   control_sample(loop, t, T, y, s, xc, v, u, xc_next, c);
 }
 
-void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
-                         double* xc, double* inflight, const double* applied, double* command, const double* gain) {
+void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s, double* xc,
+                         double* inflight, const double* applied, double* command, const double* gain) {
   double y[kMaxState], c[kMaxP];
   exact_measurement(*loop.plant, s, y);
   delayed_sample_step_measured(loop, t, T, d, options, y, s, xc, inflight, c, applied, gain);
@@ -426,8 +425,8 @@ void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const I
 }
 
 void delayed_sample_step_measured(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options,
-                                  const double* y_raw, double* s, double* xc, double* inflight, double* c,
-                                  const double* applied, const double* gain) {
+                                  const double* y_raw, double* s, double* xc, double* inflight, double* c, const double* applied,
+                                  const double* gain) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int ns = plant.state_size(), nx = loop.controller->state_size(), na = plant.actuator_count();
   long m = 0;
@@ -484,12 +483,18 @@ std::vector<std::string> csv_columns(const systems::MechanicalSystem& plant, boo
 
 const char* outcome_name(Outcome o) {
   switch (o) {
-    case Outcome::ok: return "ok";
-    case Outcome::diverged: return "diverged";
-    case Outcome::integrator_failure: return "integrator failure";
-    case Outcome::singularity: return "singularity";
-    case Outcome::budget_exceeded: return "budget exceeded";
-    case Outcome::invalid_input: return "invalid input";
+    case Outcome::ok:
+      return "ok";
+    case Outcome::diverged:
+      return "diverged";
+    case Outcome::integrator_failure:
+      return "integrator failure";
+    case Outcome::singularity:
+      return "singularity";
+    case Outcome::budget_exceeded:
+      return "budget exceeded";
+    case Outcome::invalid_input:
+      return "invalid input";
   }
   return "?";
 }

@@ -32,10 +32,10 @@ struct Actuator {
 };
 
 struct LoopOptions {
-  double T = 0.0;              ///< [s] sampling period; 0 = continuous time
-  double t_final = 1.0;        ///< [s]
-  int log_every = 1;           ///< sampled data: log every k-th sample
-  double log_period = 1e-3;    ///< [s] continuous time: log interval
+  double T = 0.0;            ///< [s] sampling period; 0 = continuous time
+  double t_final = 1.0;      ///< [s]
+  int log_every = 1;         ///< sampled data: log every k-th sample
+  double log_period = 1e-3;  ///< [s] continuous time: log interval
   IntegratorOptions integrator;
   double min_singular_value = 0.0;  ///< end the run when the measured J gets closer to a singularity
   double divergence_limit = 1e6;    ///< end the run when |any plant state| exceeds this
@@ -74,7 +74,8 @@ struct ClosedLoop {
   StateVec s0;                        ///< initial plant state [y; nu]
   RowSink* sink = nullptr;            ///< rows go here when set (and are not stored)
   SampleSink* trace = nullptr;        ///< sampled data: every sample's t, y and c go here when set
-  const MeasurementErrorTrace* measurement_error = nullptr;  ///< sampled data: added to the measurement (after quantisation) when set
+  const MeasurementErrorTrace* measurement_error =
+      nullptr;  ///< sampled data: added to the measurement (after quantisation) when set
 };
 
 /// How a run ended (docs/reference/outputs.md `status`): the kind, for code to branch on, and the text users read.
@@ -84,7 +85,8 @@ enum class Outcome {
   integrator_failure,  ///< SUNDIALS returned an error (flag name and time in the text)
   singularity,         ///< the measured J came closer to a singularity than allowed
   budget_exceeded,     ///< the run's step or wall-time budget (LoopOptions::max_steps, max_seconds) ran out
-  invalid_input,       ///< the run could not start: a non-finite or non-positive gain, a model whose M(q(0)) is not SPD, ... (simulation::run)
+  invalid_input,       ///< the run could not start: a non-finite or non-positive gain, a model whose M(q(0)) is not SPD, ...
+                       ///< (simulation::run)
 };
 const char* outcome_name(Outcome o);
 
@@ -96,8 +98,8 @@ struct RunResult {
   Outcome outcome = Outcome::ok;
   std::string status = "ok";  ///< the text of docs/reference/outputs.md: `ok` or why the run ended early, with the time
   IntegratorStats stats;
-  long samples = 0;           ///< control samples computed
-  double seconds = 0.0;       ///< in-process wall time of the run
+  long samples = 0;      ///< control samples computed
+  double seconds = 0.0;  ///< in-process wall time of the run
   bool ok() const { return outcome == Outcome::ok; }
   std::size_t row_count() const { return static_cast<std::size_t>(rows); }
 };
@@ -121,8 +123,8 @@ void sample_step(ClosedLoop& loop, double t, double T, const IntegratorOptions& 
 /// sample_step from a given measurement `y` of the coordinates (re-normalised as run() does)
 /// instead of the exact one; `c` receives the actuator command applied over the sample. For the
 /// sensitivity of the loop to measurement errors (stability/noise_prediction.hpp).
-void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y,
-                          double* s, double* xc, double* c);
+void sample_step_measured(ClosedLoop& loop, double t, double T, const IntegratorOptions& options, const double* y, double* s,
+                          double* xc, double* c);
 /// A delay d as m whole sampling periods and a remainder r in [0, T), to a relative 1e-9 of T
 /// (a delay of exactly m T has r = 0: no stop inside a sample).
 void split_delay(double T, double d, long& m, double& r);
@@ -144,8 +146,8 @@ void sample_command(ClosedLoop& loop, double t, double T, const double* s, const
 /// return ratio at the plant input, stability/input_loop.hpp). `gain` (actuator_count factors, or
 /// nullptr: 1) multiplies this sample's command before it enters the delay line (the actuator's
 /// `gain`, linear, so inside the linearisation), not `applied`.
-void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s,
-                         double* xc, double* inflight, const double* applied = nullptr, double* command = nullptr,
+void delayed_sample_step(ClosedLoop& loop, double t, double T, double d, const IntegratorOptions& options, double* s, double* xc,
+                         double* inflight, const double* applied = nullptr, double* command = nullptr,
                          const double* gain = nullptr);
 /// delayed_sample_step from a given measurement `y` (re-normalised as run() does); `c` receives
 /// this sample's command (the one appended to `inflight`). For the certificate (stability/one_sample_map.hpp).

@@ -9,10 +9,13 @@ const std::vector<MetricInfo>& metric_table() {
   static const std::vector<MetricInfo> table{
       {"rms_pos", "m", MetricPart::position, "RMS over logged instants of ||x~_d||", [](const Metrics& m) { return m.rms_pos; }},
       {"max_pos", "m", MetricPart::position, "maximum of ||x~_d||", [](const Metrics& m) { return m.max_pos; }},
-      {"rms_att", "1", MetricPart::attitude, "RMS of the stacked eps~_d (sin of half the attitude error)", [](const Metrics& m) { return m.rms_att; }},
+      {"rms_att", "1", MetricPart::attitude, "RMS of the stacked eps~_d (sin of half the attitude error)",
+       [](const Metrics& m) { return m.rms_att; }},
       {"max_att", "1", MetricPart::attitude, "maximum of ||eps~_d||", [](const Metrics& m) { return m.max_att; }},
-      {"final_pos", "m", MetricPart::position, "||x~_d|| at the last logged instant", [](const Metrics& m) { return m.final_pos; }},
-      {"final_att", "1", MetricPart::attitude, "||eps~_d|| at the last logged instant", [](const Metrics& m) { return m.final_att; }},
+      {"final_pos", "m", MetricPart::position, "||x~_d|| at the last logged instant",
+       [](const Metrics& m) { return m.final_pos; }},
+      {"final_att", "1", MetricPart::attitude, "||eps~_d|| at the last logged instant",
+       [](const Metrics& m) { return m.final_att; }},
       {"chatter", "N m (N)", MetricPart::command, "sqrt of the mean of ||c_k - c_k-1||^2 over successive command samples",
        [](const Metrics& m) { return m.chatter; }},
   };
@@ -25,7 +28,8 @@ const std::vector<MetricInfo>& metric_table(bool with_actuator) {
     t.push_back({"saturated", "1", MetricPart::actuator,
                  "fraction of control samples whose command the actuator clamped (limit or rate limit) in any channel",
                  [](const Metrics& m) { return m.saturated; }});
-    t.push_back({"chatter_applied", "N m (N)", MetricPart::actuator, "`chatter` of the applied commands c_0, c_1, .. in the order they act",
+    t.push_back({"chatter_applied", "N m (N)", MetricPart::actuator,
+                 "`chatter` of the applied commands c_0, c_1, .. in the order they act",
                  [](const Metrics& m) { return m.chatter_applied; }});
     return t;
   }();

@@ -15,8 +15,8 @@ namespace ofc::simulation {
 enum class MetricPart { position, attitude, command, actuator };
 
 struct MetricInfo {
-  const char* name;       ///< column and objective key
-  const char* unit;       ///< of the value
+  const char* name;  ///< column and objective key
+  const char* unit;  ///< of the value
   MetricPart part;
   const char* meaning;
   double (*value)(const Metrics&);

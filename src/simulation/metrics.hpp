@@ -16,8 +16,8 @@ struct Metrics {
   double rms_att = 0.0, max_att = 0.0;
   double chatter = 0.0;
   double final_pos = 0.0, final_att = 0.0;
-  double max_command = 0.0;  ///< max over control samples of ||c_k||_inf (tune's max_command constraint)
-  bool has_actuator = false;  ///< an `actuator` block: the two below are defined
+  double max_command = 0.0;      ///< max over control samples of ||c_k||_inf (tune's max_command constraint)
+  bool has_actuator = false;     ///< an `actuator` block: the two below are defined
   double saturated = 0.0;        ///< fraction of control samples with any channel clamped (limit or rate limit)
   double chatter_applied = 0.0;  ///< `chatter` of the applied commands c_0, c_1, .. (clamped, rate limited) in
                                  ///< the order they act; the zero before t_0 + d is not one of them

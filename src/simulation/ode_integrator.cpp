@@ -74,8 +74,7 @@ void validate(int size, RhsFn f, const IntegratorOptions& o) {
   if (o.method == Method::arkode_erk && o.erk_table.empty() && !erk_order_has_default_table(o.erk_order))
     fail("erk_order must be 2, 3, 4, 5, 6 or 8 (orders with a default ARKODE ERK table)");
   const auto& names = erk_table_names();
-  if (o.method == Method::arkode_erk && !o.erk_table.empty() &&
-      std::find(names.begin(), names.end(), o.erk_table) == names.end())
+  if (o.method == Method::arkode_erk && !o.erk_table.empty() && std::find(names.begin(), names.end(), o.erk_table) == names.end())
     fail(("unknown ERK table \"" + o.erk_table + "\"").c_str());
   // ERKStep steps adaptively, which needs an embedding; this table has none (arkInitialSetup
   // would fail with ARK_ILL_INPUT).
@@ -102,11 +101,10 @@ std::string format_time(double t) {
 const std::vector<std::string>& erk_table_names() {
   // ARKODE_MIN_ERK_NUM .. ARKODE_MAX_ERK_NUM of SUNDIALS 6.4 (arkode_butcher_erk.h).
   static const std::vector<std::string> names{
-      "ARKODE_HEUN_EULER_2_1_2",      "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
-      "ARKODE_ZONNEVELD_5_3_4",       "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
-      "ARKODE_CASH_KARP_6_4_5",       "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
-      "ARKODE_ARK548L2SA_ERK_8_4_5",  "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8",
-      "ARKODE_KNOTH_WOLKE_3_3",       "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
+      "ARKODE_HEUN_EULER_2_1_2",     "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3", "ARKODE_ZONNEVELD_5_3_4",
+      "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_SAYFY_ABURUB_6_3_4",     "ARKODE_CASH_KARP_6_4_5",      "ARKODE_FEHLBERG_6_4_5",
+      "ARKODE_DORMAND_PRINCE_7_4_5", "ARKODE_ARK548L2SA_ERK_8_4_5",   "ARKODE_VERNER_8_5_6",         "ARKODE_FEHLBERG_13_7_8",
+      "ARKODE_KNOTH_WOLKE_3_3",      "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
   return names;
 }
 
@@ -161,8 +159,7 @@ OdeIntegrator::Impl::Impl(int size, RhsFn f_, void* user_, const IntegratorOptio
   // bits, simulation/serial_kernels.hpp). The integrators' clones of y inherit them.
   detail::install_serial_kernels(y.get());
   N_VConst(0.0, y.get());
-  if (erk())
-    setup_erk();
+  if (erk()) setup_erk();
   else
     setup_cvode();
 }
@@ -274,8 +271,7 @@ void OdeIntegrator::reset(double t0, const double* y0, double h0) {
   // re-runs the whole first-time setup at every sample. Reset only moves the state to (t0, y0);
   // the first RHS at (t0, y0) is still re-evaluated (the input jumped), but the step controller
   // keeps its error history (see the header).
-  const int flag = s.erk() ? ERKStepReset(s.mem.get(), t0, s.y.get())
-                           : CVodeReInit(s.mem.get(), t0, s.y.get());
+  const int flag = s.erk() ? ERKStepReset(s.mem.get(), t0, s.y.get()) : CVodeReInit(s.mem.get(), t0, s.y.get());
   ++s.reinits;
   if (flag < 0) {
     s.ready = false;
@@ -284,7 +280,8 @@ void OdeIntegrator::reset(double t0, const double* y0, double h0) {
   // A zero h0 lets SUNDIALS estimate the first step (a few extra RHS calls); a caller that
   // restarts every sample passes the step the solver would have taken next instead.
   if (s.erk()) ERKStepSetInitStep(s.mem.get(), h0);
-  else CVodeSetInitStep(s.mem.get(), h0);
+  else
+    CVodeSetInitStep(s.mem.get(), h0);
   s.t = t0;
   s.ready = true;
 }
@@ -347,7 +344,8 @@ double OdeIntegrator::next_step() const {
   const Impl& s = *impl_;
   double h = 0.0;
   if (s.erk()) ERKStepGetCurrentStep(s.mem.get(), &h);
-  else CVodeGetCurrentStep(s.mem.get(), &h);
+  else
+    CVodeGetCurrentStep(s.mem.get(), &h);
   return h;
 }
 

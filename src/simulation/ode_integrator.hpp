@@ -40,14 +40,14 @@ enum class Method {
 
 struct IntegratorOptions {
   Method method = Method::cvode_adams;
-  int erk_order = 4;           ///< ERK order with a default ARKODE table: 2, 3, 4, 5, 6 or 8 (only for arkode_erk)
+  int erk_order = 4;  ///< ERK order with a default ARKODE table: 2, 3, 4, 5, 6 or 8 (only for arkode_erk)
   /// A named ARKODE ERK table (arkode_butcher_erk.h, e.g. "ARKODE_DORMAND_PRINCE_7_4_5"); it
   /// replaces the default table of erk_order. Empty: the default table.
   std::string erk_table;
-  double rtol = 1e-8;          ///< scalar relative tolerance (> 0)
-  double atol = 1e-10;         ///< scalar absolute tolerance (> 0)
-  long max_steps = 500000;     ///< internal steps allowed per advance_to call (> 0)
-  double max_step = 0.0;       ///< largest internal step; 0 = no limit
+  double rtol = 1e-8;       ///< scalar relative tolerance (> 0)
+  double atol = 1e-10;      ///< scalar absolute tolerance (> 0)
+  long max_steps = 500000;  ///< internal steps allowed per advance_to call (> 0)
+  double max_step = 0.0;    ///< largest internal step; 0 = no limit
 };
 
 /// The names of ARKODE 6.4's ERK tables (ARKODE_ERKTableID), in table-number order. All but
@@ -69,9 +69,9 @@ using RhsFn = void (*)(double t, const double* y, double* ydot, void* user);
 class IntegrationError : public std::runtime_error {
  public:
   IntegrationError(int flag, std::string flag_name, double t, std::string solver_message);
-  int flag() const noexcept { return flag_; }                                 ///< e.g. CV_TOO_MUCH_WORK = -1
-  const std::string& flag_name() const noexcept { return flag_name_; }        ///< e.g. "CV_TOO_MUCH_WORK"
-  double t() const noexcept { return t_; }                                    ///< time the solver reached
+  int flag() const noexcept { return flag_; }                                     ///< e.g. CV_TOO_MUCH_WORK = -1
+  const std::string& flag_name() const noexcept { return flag_name_; }            ///< e.g. "CV_TOO_MUCH_WORK"
+  double t() const noexcept { return t_; }                                        ///< time the solver reached
   const std::string& solver_message() const noexcept { return solver_message_; }  ///< SUNDIALS' text
 
  private:

@@ -123,9 +123,7 @@ sunrealtype wsqr_sum_local(N_Vector x, N_Vector w) {
   return sum;
 }
 
-sunrealtype wrms_norm(N_Vector x, N_Vector w) {
-  return std::sqrt(wsqr_sum_local(x, w) / static_cast<double>(length(x)));
-}
+sunrealtype wrms_norm(N_Vector x, N_Vector w) { return std::sqrt(wsqr_sum_local(x, w) / static_cast<double>(length(x))); }
 
 // Z_i = a_i x + Y_i; nvec == 1 is SUNDIALS' N_VLinearSum(a_0, x, 1, Y_0, Z_0), whose every case
 // with b = 1 computes the same bits as a_0 x + Y_0.

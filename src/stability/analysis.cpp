@@ -22,15 +22,19 @@ std::vector<Departure> departures(const scenario::Scenario& sc) {
   if (sc.period > 0)
     d.push_back({"sampled data (T = " + num(sc.period) + " s)",
                  certifiable ? at_rest + "its map is the sampled loop's own one-sample map"
-                             : "not certified: `ofc certify` needs a sensor block (the error it bounds is the sensor's); `ofc loop` gives the sampled loop's margins"});
+                             : "not certified: `ofc certify` needs a sensor block (the error it bounds is the sensor's); `ofc "
+                               "loop` gives the sampled loop's margins"});
   if (sc.sensor.present)
     d.push_back({"sensor noise / quantisation",
-                 certifiable ? at_rest + "the quantiser's error always; the noise only up to K sigma per sample and channel, with probability erf(K / sqrt 2) each (0.9999367 for K = 4), not beyond"
+                 certifiable ? at_rest + "the quantiser's error always; the noise only up to K sigma per sample and channel, "
+                                         "with probability erf(K / sqrt 2) each (0.9999367 for K = 4), not beyond"
                              : "not certified: a continuous-time scenario"});
   if (sc.controller_model)
-    d.push_back({"a controller model that differs from the plant",
-                 certifiable ? at_rest + "the fixed point the wrong model rests at is found, its offset reported and the bounds taken about it"
-                             : "not certified (needs sampled data with a sensor)"});
+    d.push_back(
+        {"a controller model that differs from the plant",
+         certifiable
+             ? at_rest + "the fixed point the wrong model rests at is found, its offset reported and the bounds taken about it"
+             : "not certified (needs sampled data with a sensor)"});
   const auto& cm = sc.controller_model;
   if (sc.manipulator() && sc.system.friction.any() && !(cm && cm->friction.any()))
     d.push_back({"plant friction the controller does not model",
@@ -63,8 +67,9 @@ RhoMax verdict(const ModelBounds& bounds, const controllers::Gains& gains) {
 Analysis analyse(const scenario::Scenario& sc, const scenario::Problem& p, const scenario::Instance& in,
                  const AnalysisOptions& opt, const ModelBounds* known) {
   if (!in.controller.output_feedback)
-    throw InputError(sc.file, "controller.type",
-                         "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
+    throw InputError(
+        sc.file, "controller.type",
+        "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
   Analysis a;
   const std::vector<double> y0 = initial_coordinates(p, in);
   a.bounds = known ? *known : model_bounds(*p.model, *p.motion, y0.data());
@@ -100,8 +105,9 @@ Analysis analyse(const scenario::Scenario& sc, const scenario::Problem& p, const
 
 Analysis analyse(const scenario::Scenario& sc, const AnalysisOptions& opt) {
   if (!sc.output_feedback())
-    throw InputError(sc.file, "controller.type",
-                         "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
+    throw InputError(
+        sc.file, "controller.type",
+        "expected \"output_feedback\": (B11)-(B14) are conditions on the output-feedback controller and its observer (24)");
   const scenario::Problem p = scenario::build_problem(sc);
   return analyse(sc, p, scenario::build_instance(sc, p), opt);
 }

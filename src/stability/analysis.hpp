@@ -32,7 +32,7 @@ struct Analysis {
   double initial_norm = 0;
   std::vector<Departure> departures;  ///< what of Theorem 1's assumptions this scenario breaks
   std::optional<Linearisation> lin;
-  std::string lin_error;  ///< why there is no linearisation
+  std::string lin_error;                      ///< why there is no linearisation
   std::optional<NoisePrediction> prediction;  ///< sampled data with a sensor, locally stable
   std::string prediction_error;               ///< why there is no prediction (empty: none was asked)
   bool ok() const { return rho_given ? conditions.all_hold() : rho_max.exists; }
@@ -40,9 +40,9 @@ struct Analysis {
 };
 
 struct AnalysisOptions {
-  std::optional<double> rho;   ///< check at this rho; default: the largest admissible one
-  bool linearise = true;       ///< also linearise the loop (the costly part)
-  bool predict_motion = false; ///< also the noise prediction along the run (costlier still: `check` only)
+  std::optional<double> rho;    ///< check at this rho; default: the largest admissible one
+  bool linearise = true;        ///< also linearise the loop (the costly part)
+  bool predict_motion = false;  ///< also the noise prediction along the run (costlier still: `check` only)
 };
 
 /// Theorem 1's conditions need the output-feedback controller: throws InputError naming

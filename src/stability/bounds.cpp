@@ -7,7 +7,6 @@
 #include <sstream>
 #include <stdexcept>
 
-
 namespace ofc::stability {
 
 namespace {
@@ -44,8 +43,7 @@ Eigen::MatrixXd rate_jacobian(const systems::MechanicalSystem& model, const doub
 
 }  // namespace
 
-void solve_coordinates(const systems::MechanicalSystem& model, const systems::Configuration& X_d, double* y,
-                       double tolerance) {
+void solve_coordinates(const systems::MechanicalSystem& model, const systems::Configuration& X_d, double* y, double tolerance) {
   const int nc = model.coordinate_count();
   model.normalise(y);
   Eigen::VectorXd r = pose_error(model, X_d, y);
@@ -74,8 +72,7 @@ void solve_coordinates(const systems::MechanicalSystem& model, const systems::Co
 }
 
 std::vector<std::vector<double>> coordinates_along_motion(const systems::MechanicalSystem& model,
-                                                          const trajectory::DesiredMotion& motion, const double* y0,
-                                                          int count) {
+                                                          const trajectory::DesiredMotion& motion, const double* y0, int count) {
   const int nc = model.coordinate_count();
   std::vector<std::vector<double>> ys;
   std::vector<double> y(y0, y0 + nc);
@@ -107,8 +104,8 @@ double sampled_C_bound(const systems::MechanicalSystem& model, const systems::Mo
   return std::sqrt(sum);  // ||sum_k a_k C_k|| <= sum_k |a_k| ||C_k|| <= ||a|| sqrt(sum_k ||C_k||^2)
 }
 
-ModelBounds model_bounds(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion,
-                         const double* y0, int poses) {
+ModelBounds model_bounds(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, const double* y0,
+                         int poses) {
   ModelBounds b;
   b.v_dM = motion.max_speed();
   auto point = model.make_point();

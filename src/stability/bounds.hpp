@@ -19,11 +19,11 @@
 namespace ofc::stability {
 
 struct ModelBounds {
-  double M_m = 0.0;   ///< smallest eigenvalue of M over the motion (mixed units for the arm)
-  double M_M = 0.0;   ///< largest eigenvalue of M over the motion
-  double C_M = 0.0;   ///< Property 3 constant
-  double v_dM = 0.0;  ///< max ||v_d(t)|| (mixed m/s and rad/s when n > 0)
-  int poses = 0;      ///< poses at which M and C were evaluated (1 when exact)
+  double M_m = 0.0;    ///< smallest eigenvalue of M over the motion (mixed units for the arm)
+  double M_M = 0.0;    ///< largest eigenvalue of M over the motion
+  double C_M = 0.0;    ///< Property 3 constant
+  double v_dM = 0.0;   ///< max ||v_d(t)|| (mixed m/s and rad/s when n > 0)
+  int poses = 0;       ///< poses at which M and C were evaluated (1 when exact)
   std::string method;  ///< how the bounds were obtained, for the report
 };
 
@@ -38,13 +38,12 @@ void solve_coordinates(const systems::MechanicalSystem& model, const systems::Co
 /// Coordinates along the commanded motion at t_k = k duration / (count - 1), k = 0 .. count - 1,
 /// each solved from the previous one (the first from `y0`), so the arm stays on one branch.
 std::vector<std::vector<double>> coordinates_along_motion(const systems::MechanicalSystem& model,
-                                                          const trajectory::DesiredMotion& motion, const double* y0,
-                                                          int count);
+                                                          const trajectory::DesiredMotion& motion, const double* y0, int count);
 
 /// The bounds for `model` (the controller's) over `motion`, starting from coordinates `y0` (the
 /// plant's initial coordinates). `poses`: how many poses to sample when the bounds are not exact.
-ModelBounds model_bounds(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion,
-                         const double* y0, int poses = 401);
+ModelBounds model_bounds(const systems::MechanicalSystem& model, const trajectory::DesiredMotion& motion, const double* y0,
+                         int poses = 401);
 
 /// The sampled Property 3 bound at the evaluated point: sqrt(sum_k ||C(X, e_k)||_2^2).
 double sampled_C_bound(const systems::MechanicalSystem& model, const systems::ModelPoint& point);

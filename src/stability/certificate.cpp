@@ -12,27 +12,33 @@ namespace ofc::stability {
 std::string coordinate_name(const CoordinateBound& b) {
   const std::string k = std::to_string(b.component + 1);
   switch (b.block) {
-    case CoordinateBound::Block::position: return "x~_d," + k;
-    case CoordinateBound::Block::attitude: return "eps~_d," + k + " (body " + std::to_string(b.body + 1) + ")";
-    case CoordinateBound::Block::estimate: return "e_e," + k;
+    case CoordinateBound::Block::position:
+      return "x~_d," + k;
+    case CoordinateBound::Block::attitude:
+      return "eps~_d," + k + " (body " + std::to_string(b.body + 1) + ")";
+    case CoordinateBound::Block::estimate:
+      return "e_e," + k;
   }
   return "?";
 }
 
 Certificate certify(const scenario::Scenario& sc, const CertifyOptions& opt) {
   if (!(sc.period > 0.0))
-    throw InputError(sc.file, "sampling.period",
-                     "expected a sampling period > 0: certify bounds the sampled, quantised loop (a continuous-time scenario has none)");
+    throw InputError(
+        sc.file, "sampling.period",
+        "expected a sampling period > 0: certify bounds the sampled, quantised loop (a continuous-time scenario has none)");
   if (!(opt.noise_sigmas > 0.0) || !std::isfinite(opt.noise_sigmas))
-    throw InputError("command line", "--noise-sigmas", "expected a number K > 0, got " + [&] {
-      std::ostringstream os;
-      os << opt.noise_sigmas;
-      return os.str();
-    }());
+    throw InputError(
+        "command line", "--noise-sigmas", "expected a number K > 0, got " + [&] {
+          std::ostringstream os;
+          os << opt.noise_sigmas;
+          return os.str();
+        }());
   scenario::Setup setup = scenario::build_setup(sc);
   if (!setup.sensor)
-    throw InputError(sc.file, "sensor",
-                     "expected a sensor block: certify bounds the error its quantiser and noise cause (an exact measurement has none)");
+    throw InputError(
+        sc.file, "sensor",
+        "expected a sensor block: certify bounds the error its quantiser and noise cause (an exact measurement has none)");
   Certificate cert;
   cert.noise_sigmas = opt.noise_sigmas;
   const int m = setup.sensor->channel_count();
@@ -69,8 +75,10 @@ Certificate certify(const scenario::Scenario& sc, const CertifyOptions& opt) {
   for (int j = 0; j < M.E.rows(); ++j) {
     CoordinateBound b;
     if (j < M.n_pos) b.block = CoordinateBound::Block::position, b.component = j;
-    else if (j < M.n_pos + M.n_att) b.block = CoordinateBound::Block::attitude, b.body = (j - M.n_pos) / 3, b.component = (j - M.n_pos) % 3;
-    else b.block = CoordinateBound::Block::estimate, b.component = j - M.n_pos - M.n_att;
+    else if (j < M.n_pos + M.n_att)
+      b.block = CoordinateBound::Block::attitude, b.body = (j - M.n_pos) / 3, b.component = (j - M.n_pos) % 3;
+    else
+      b.block = CoordinateBound::Block::estimate, b.component = j - M.n_pos - M.n_att;
     b.l1 = l1[j];
     b.ellipsoid = cert.ellipsoid.bounds[j];
     cert.bounds.push_back(b);

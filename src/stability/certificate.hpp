@@ -45,18 +45,18 @@ struct Certificate {
   Eigen::VectorXd wbar, q, sigma;  ///< per measurement channel
   double noise_sigmas = 4;
   bool has_noise = false;
-  double noise_probability = 1;  ///< per sample and noisy channel, erf(K / sqrt 2); 1 without noise
+  double noise_probability = 1;         ///< per sample and noisy channel, erf(K / sqrt 2); 1 without noise
   std::vector<CoordinateBound> bounds;  ///< rows of model.E in order
   InvariantEllipsoid ellipsoid;
   std::optional<NonlinearCertificate> region;
   std::optional<InvariantEllipsoid> region_ellipsoid;  ///< the P of the region's V (the bounds' ellipsoid or a zeta-weighted one)
-  int worst = 0;                 ///< index in `bounds` of the largest l1 bound (the adversarial coordinate)
-  bool saturation_outside = false;  ///< the scenario's actuator has a limit or a rate limit
-  double delay = 0;              ///< [s] actuator delay, in the certified map
+  int worst = 0;                                       ///< index in `bounds` of the largest l1 bound (the adversarial coordinate)
+  bool saturation_outside = false;                     ///< the scenario's actuator has a limit or a rate limit
+  double delay = 0;                                    ///< [s] actuator delay, in the certified map
   int commands_in_flight = 0;
-  double rest_time = 0;          ///< [s] the end of the motion
+  double rest_time = 0;  ///< [s] the end of the motion
   double period = 0;
-  double t_final = 0;            ///< [s] the scenario's end (the adversarial trace is timed to peak there when it can)
+  double t_final = 0;  ///< [s] the scenario's end (the adversarial trace is timed to peak there when it can)
 };
 
 /// Throws InputError (exit 2) for a continuous-time scenario (`sampling.period`), a scenario

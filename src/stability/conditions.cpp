@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "controllers/lyapunov.hpp"
 #include "controllers/controller.hpp"
+#include "controllers/lyapunov.hpp"
 
 namespace ofc::stability {
 
@@ -42,10 +42,10 @@ Conditions evaluate_conditions(const ModelBounds& b, const GainEigenvalues& g, d
   const double s = std::sqrt(1.0 - rho * rho);
   const double alpha = (1.0 + 2.0 * g.lambda_dM) * rho + b.v_dM;
   const double beta = b.M_M * b.v_dM;
-  c.B[0] = {g.k_pm, beta * g.lambda_dM / s};                                                // (B11)
-  c.B[1] = {g.k_vm, b.C_M * (alpha + rho) + beta * (1.0 + g.lambda_dM)};                    // (B12)
-  c.B[2] = {g.l_pm, std::max(g.k_pM * g.k_pM / (g.k_pm * s), beta * g.lambda_dM)};          // (B13)
-  c.B[3] = {g.l_vm, 2.0 / s * (g.k_vM + b.C_M * (alpha + rho))};                            // (B14)
+  c.B[0] = {g.k_pm, beta * g.lambda_dM / s};                                        // (B11)
+  c.B[1] = {g.k_vm, b.C_M * (alpha + rho) + beta * (1.0 + g.lambda_dM)};            // (B12)
+  c.B[2] = {g.l_pm, std::max(g.k_pM * g.k_pM / (g.k_pm * s), beta * g.lambda_dM)};  // (B13)
+  c.B[3] = {g.l_vm, 2.0 / s * (g.k_vM + b.C_M * (alpha + rho))};                    // (B14)
   return c;
 }
 
@@ -77,9 +77,9 @@ RhoMax largest_rho(const ModelBounds& b, const GainEigenvalues& g, double tolera
 
 Region region_of_attraction(const ModelBounds& b, const GainEigenvalues& g, double rho) {
   Region reg;
-  reg.c_m = 0.5 * std::min({b.M_m, g.kp_m, g.lp_m});                    // (B15)
+  reg.c_m = 0.5 * std::min({b.M_m, g.kp_m, g.lp_m});  // (B15)
   reg.c_M = 0.5 * std::max({b.M_M, 4.0 * g.kp_M, 4.0 * g.lp_M});
-  reg.radius = rho * std::sqrt(reg.c_m / reg.c_M);                       // (B16)
+  reg.radius = rho * std::sqrt(reg.c_m / reg.c_M);  // (B16)
   return reg;
 }
 

@@ -22,7 +22,7 @@ namespace ofc::stability {
 
 /// The eigenvalue quantities of docs/model.md §4 from the (diagonal) gain matrices.
 struct GainEigenvalues {
-  double lambda_dM = 0;      ///< max eig Lambda_d
+  double lambda_dM = 0;       ///< max eig Lambda_d
   double k_pm = 0, k_pM = 0;  ///< min / max eig Lambda_d K_p
   double k_vm = 0, k_vM = 0;  ///< min / max eig K_v
   double l_pm = 0;            ///< min eig Lambda_e L_p
@@ -51,9 +51,9 @@ Conditions evaluate_conditions(const ModelBounds& b, const GainEigenvalues& g, d
 
 /// The largest rho for which all four hold.
 struct RhoMax {
-  bool exists = false;  ///< some rho in (0, 1) satisfies all four
-  double rho = 0;       ///< largest rho found at which all four hold (within `tolerance` of the supremum)
-  int binding = -1;     ///< 0..3: the inequality that fails first as rho grows ((B11) .. (B14))
+  bool exists = false;            ///< some rho in (0, 1) satisfies all four
+  double rho = 0;                 ///< largest rho found at which all four hold (within `tolerance` of the supremum)
+  int binding = -1;               ///< 0..3: the inequality that fails first as rho grows ((B11) .. (B14))
   std::array<double, 4> rho_i{};  ///< each inequality's own supremum (1: holds for every rho < 1)
 };
 

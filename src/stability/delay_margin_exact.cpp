@@ -39,14 +39,15 @@ double delayed_loop_radius(const InputSensitivity& in, double d) {
   // The plant's input pieces: (gain, source) with source -1 the command of this sample.
   auto add_piece = [&](const Eigen::MatrixXd& G, int source) {
     if (source < 0) A.topLeftCorner(np, nw) += G * Cw;
-    else A.block(0, nw + source * p, np, p) += G;
+    else
+      A.block(0, nw + source * p, np, p) += G;
   };
   if (r > 0.0) {
     Eigen::MatrixXd Phi_rest, Psi_r, Psi_rest, unused;
     phi_psi(in, T - r, Phi_rest, Psi_rest);
     phi_psi(in, r, unused, Psi_r);
-    add_piece(Phi_rest * Psi_r, 0);                // the oldest in flight over [t, t + r)
-    add_piece(Psi_rest, nb >= 2 ? 1 : -1);         // the next one (or this sample's) over [t + r, t + T)
+    add_piece(Phi_rest * Psi_r, 0);         // the oldest in flight over [t, t + r)
+    add_piece(Psi_rest, nb >= 2 ? 1 : -1);  // the next one (or this sample's) over [t + r, t + T)
   } else {
     add_piece(Psi, nb >= 1 ? 0 : -1);
   }
@@ -74,7 +75,8 @@ ExactDelayMargin exact_delay_margin(const InputSensitivity& in, double max_perio
     lo = i * step;
   }
   if (hi < 0) {
-    out.reason = "the spectral radius stays below 1 for every extra delay up to the " + std::to_string(out.searched_to) + " s searched";
+    out.reason =
+        "the spectral radius stays below 1 for every extra delay up to the " + std::to_string(out.searched_to) + " s searched";
     return out;
   }
   while (hi - lo > 1e-9 * T) {

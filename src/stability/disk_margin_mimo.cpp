@@ -21,7 +21,8 @@ double scaled_norm(const Eigen::MatrixXcd& M, const Eigen::VectorXd& x, Eigen::V
 }
 
 /// rho(M diag(e^{j theta})) with its eigenpair.
-double scaled_radius(const Eigen::MatrixXcd& M, const Eigen::VectorXd& theta, std::complex<double>* lambda, Eigen::VectorXd* grad) {
+double scaled_radius(const Eigen::MatrixXcd& M, const Eigen::VectorXd& theta, std::complex<double>* lambda,
+                     Eigen::VectorXd* grad) {
   const Eigen::VectorXcd U = (std::complex<double>(0, 1) * theta.cast<std::complex<double>>()).array().exp();
   const Eigen::MatrixXcd MU = M * U.asDiagonal();
   Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(MU, true);

@@ -30,13 +30,13 @@ double mu_upper_bound(const Eigen::MatrixXcd& M, Eigen::VectorXd& log_d);
 double mu_lower_bound(const Eigen::MatrixXcd& M, const Eigen::VectorXd& log_d, Eigen::VectorXcd& delta);
 
 struct AllChannelsDisk {
-  double alpha_lower = 0;  ///< 1 / max_w mu_upper: every simultaneous perturbation below is stable
-  double alpha_upper = 0;  ///< 1 / mu_lower at `frequency`: a destabilising perturbation of this size exists
-  double frequency = 0;    ///< [rad/s] of the peak
-  Eigen::VectorXcd delta;  ///< the destabilising perturbation (|delta_i| = alpha_upper)
-  Eigen::VectorXcd factor; ///< its loop factors at the plant input
-  double check_distance = 0;  ///< |eigenvalue - e^{j w T}| of the loop with `factor` inserted
-  DiskGeometry disk;       ///< of alpha_lower
+  double alpha_lower = 0;                ///< 1 / max_w mu_upper: every simultaneous perturbation below is stable
+  double alpha_upper = 0;                ///< 1 / mu_lower at `frequency`: a destabilising perturbation of this size exists
+  double frequency = 0;                  ///< [rad/s] of the peak
+  Eigen::VectorXcd delta;                ///< the destabilising perturbation (|delta_i| = alpha_upper)
+  Eigen::VectorXcd factor;               ///< its loop factors at the plant input
+  double check_distance = 0;             ///< |eigenvalue - e^{j w T}| of the loop with `factor` inserted
+  DiskGeometry disk;                     ///< of alpha_lower
   std::vector<double> mu_upper_on_grid;  ///< per grid frequency (for the csv)
 };
 

@@ -10,8 +10,7 @@ namespace ofc::stability {
 namespace {
 
 /// [local_base(F(w, 0))] as a function of the chart coordinates about `base`, and its Jacobian.
-Eigen::MatrixXd state_jacobian(OneSampleMap& map, const std::vector<double>& base, const std::vector<double>& image,
-                               double h) {
+Eigen::MatrixXd state_jacobian(OneSampleMap& map, const std::vector<double>& base, const std::vector<double>& image, double h) {
   std::vector<double> next;
   return detail::jacobian(map.chart(), base, h, [&](const std::vector<double>& w) {
     map.step(w, nullptr, next);

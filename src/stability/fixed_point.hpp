@@ -18,24 +18,24 @@
 namespace ofc::stability {
 
 struct FixedPointOptions {
-  double h = 1e-6;          ///< central-difference step
-  int max_iterations = 12;  ///< Newton
-  double tolerance = 1e-11; ///< on ||G(w*)|| (chart units)
+  double h = 1e-6;           ///< central-difference step
+  int max_iterations = 12;   ///< Newton
+  double tolerance = 1e-11;  ///< on ||G(w*)|| (chart units)
 };
 
 struct SampledLinearModel {
-  std::vector<double> w;      ///< the fixed point w*
-  double residual = 0;        ///< ||F(w*, 0) - w*|| in the chart
-  int iterations = 0;         ///< Newton steps taken
-  Eigen::MatrixXd A, B;       ///< x_k+1 = A x_k + B m_k
-  Eigen::MatrixXd E;          ///< rows: x~_d (n), eps~_d (3 l), e_e (p or 0)
-  Eigen::VectorXd e;          ///< the errors at w*: the offset from the desired state at rest
-  Eigen::MatrixXd Z;          ///< d zeta / dx
-  double spectral_radius = 0; ///< of A
-  int n_pos = 0, n_att = 0, n_est = 0;  ///< the row blocks of E
-  double offset_pos() const { return e.head(n_pos).norm(); }              ///< ||x~_d*||
-  double offset_att() const { return e.segment(n_pos, n_att).norm(); }    ///< ||eps~_d*||
-  double offset_est() const { return e.tail(n_est).norm(); }              ///< ||e_e*||
+  std::vector<double> w;                                      ///< the fixed point w*
+  double residual = 0;                                        ///< ||F(w*, 0) - w*|| in the chart
+  int iterations = 0;                                         ///< Newton steps taken
+  Eigen::MatrixXd A, B;                                       ///< x_k+1 = A x_k + B m_k
+  Eigen::MatrixXd E;                                          ///< rows: x~_d (n), eps~_d (3 l), e_e (p or 0)
+  Eigen::VectorXd e;                                          ///< the errors at w*: the offset from the desired state at rest
+  Eigen::MatrixXd Z;                                          ///< d zeta / dx
+  double spectral_radius = 0;                                 ///< of A
+  int n_pos = 0, n_att = 0, n_est = 0;                        ///< the row blocks of E
+  double offset_pos() const { return e.head(n_pos).norm(); }  ///< ||x~_d*||
+  double offset_att() const { return e.segment(n_pos, n_att).norm(); }  ///< ||eps~_d*||
+  double offset_est() const { return e.tail(n_est).norm(); }            ///< ||e_e*||
 };
 
 /// Throws std::runtime_error when Newton does not reach `tolerance` (no fixed point near the

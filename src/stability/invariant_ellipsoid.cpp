@@ -17,7 +17,8 @@ double induced_norm(const Eigen::MatrixXd& P, const Eigen::MatrixXd& A) {
   const Eigen::LLT<Eigen::MatrixXd> llt(P);
   if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd L = llt.matrixL();
-  const Eigen::MatrixXd M = L.transpose() * A * L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(d, d));
+  const Eigen::MatrixXd M =
+      L.transpose() * A * L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(d, d));
   return Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
 }
 
@@ -131,7 +132,8 @@ InvariantEllipsoid invariant_ellipsoid(const Eigen::MatrixXd& A, const Eigen::Ma
     const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
     Trial ta = trial(A, B, E, wbar, weight, Q, alpha_of(a)), tb = trial(A, B, E, wbar, weight, Q, alpha_of(b));
     if (ta.score < tb.score) hi = b;
-    else lo = a;
+    else
+      lo = a;
     if (ta.score < best.score) best = std::move(ta);
     if (tb.score < best.score) best = std::move(tb);
   }

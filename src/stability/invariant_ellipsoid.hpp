@@ -23,12 +23,12 @@
 namespace ofc::stability {
 
 struct InvariantEllipsoid {
-  Eigen::MatrixXd P;          ///< {x' P x <= 1} invariant for the box
-  double gamma = 1;           ///< ||A||_P (the same in P0's norm): the contraction per sample
-  double beta = 0;            ///< max ||B w||_P over the box (= 1 - gamma)
-  double alpha = 0;           ///< the shape parameter chosen
-  bool exact_vertices = true; ///< beta from all the box's vertices (else the triangle inequality)
-  std::vector<double> bounds; ///< sqrt(E_j P^-1 E_j') per row j of E
+  Eigen::MatrixXd P;           ///< {x' P x <= 1} invariant for the box
+  double gamma = 1;            ///< ||A||_P (the same in P0's norm): the contraction per sample
+  double beta = 0;             ///< max ||B w||_P over the box (= 1 - gamma)
+  double alpha = 0;            ///< the shape parameter chosen
+  bool exact_vertices = true;  ///< beta from all the box's vertices (else the triangle inequality)
+  std::vector<double> bounds;  ///< sqrt(E_j P^-1 E_j') per row j of E
 };
 
 /// `l1` the l1 bounds of the rows of E (weights; a zero bound weighs as the smallest positive one).

@@ -22,7 +22,8 @@ TailNorm tail_norm(const Eigen::MatrixXd& A) {
   if (llt.info() != Eigen::Success) throw std::domain_error("no certificate: the Lyapunov matrix is not positive definite");
   const Eigen::MatrixXd L = llt.matrixL();
   // ||A||_P = ||L' A L^-T||_2: ||A x||_P = ||L' A x||, x = L^-T u, ||x||_P = ||u||.
-  const Eigen::MatrixXd M = L.transpose() * A * L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(d, d));
+  const Eigen::MatrixXd M =
+      L.transpose() * A * L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(d, d));
   t.gamma = Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
   if (!(t.gamma < 1.0)) throw std::domain_error("no certificate: no contracting Lyapunov norm found (||A||_P >= 1)");
   t.P_inv = llt.solve(Eigen::MatrixXd::Identity(d, d));

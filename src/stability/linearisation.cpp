@@ -21,18 +21,16 @@ namespace {
 std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXd& A, bool by_modulus) {
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
   std::vector<std::complex<double>> v(ev.data(), ev.data() + ev.size());
-  std::sort(v.begin(), v.end(), [by_modulus](const auto& a, const auto& b) {
-    return by_modulus ? std::abs(a) > std::abs(b) : a.real() > b.real();
-  });
+  std::sort(v.begin(), v.end(),
+            [by_modulus](const auto& a, const auto& b) { return by_modulus ? std::abs(a) > std::abs(b) : a.real() > b.real(); });
   return v;
 }
 
 /// InputSensitivity (linearisation.hpp) about the equilibrium w_eq: the one-sample map with the
 /// plant's input u in place of the controller's command, differentiated as Phi is.
 void fill_input_sensitivity(simulation::ClosedLoop& loop, double t, double T, double d, const double* gain,
-                            const simulation::IntegratorOptions& integ,
-                            const std::vector<double>& w_eq, int ns, const std::vector<int>& quaternions, double h,
-                            InputSensitivity& in) {
+                            const simulation::IntegratorOptions& integ, const std::vector<double>& w_eq, int ns,
+                            const std::vector<int>& quaternions, double h, InputSensitivity& in) {
   const systems::MechanicalSystem& plant = *loop.plant;
   const int na = plant.actuator_count(), nw = static_cast<int>(w_eq.size());
   const long nb = simulation::commands_in_flight(T, d);
@@ -164,9 +162,11 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
     integ.rtol = std::min(integ.rtol, opt.sampled_rtol);
     integ.atol = std::min(integ.atol, opt.sampled_atol);
     // The actuator's gain (linear) is part of the linearised loop; its limit and rate limit are not.
-    const double* gain = setup.options.actuator && !setup.options.actuator->gain.empty() ? setup.options.actuator->gain.data() : nullptr;
-    if (input) fill_input_sensitivity(loop, lin.t_eq, lin.period, setup.options.actuator ? setup.options.actuator->delay : 0.0,
-                                      gain, integ, w_eq, ns, quaternions, opt.h, *input);
+    const double* gain =
+        setup.options.actuator && !setup.options.actuator->gain.empty() ? setup.options.actuator->gain.data() : nullptr;
+    if (input)
+      fill_input_sensitivity(loop, lin.t_eq, lin.period, setup.options.actuator ? setup.options.actuator->delay : 0.0, gain,
+                             integ, w_eq, ns, quaternions, opt.h, *input);
     if (setup.options.actuator) {
       // The state augmented with the commands in flight, each at the equilibrium command c*
       // (the held command in the steady state), Euclidean coordinates in the chart.
@@ -237,10 +237,12 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
         out << chart.local(w_eq.data(), next.data()), Eigen::Map<const Eigen::VectorXd>(c, na);
         return out;
       };
-      const Eigen::MatrixXd J_state = jacobian(chart, w_eq, opt.h, [&](const std::vector<double>& w) { return step(w, w.data()); });
+      const Eigen::MatrixXd J_state =
+          jacobian(chart, w_eq, opt.h, [&](const std::vector<double>& w) { return step(w, w.data()); });
       const std::vector<double> y_eq(w_eq.begin(), w_eq.begin() + nc);
       const Chart flat(nc, {});  // the measurement error, channel by channel
-      const Eigen::MatrixXd J_meas = jacobian(flat, y_eq, opt.h, [&](const std::vector<double>& y) { return step(w_eq, y.data()); });
+      const Eigen::MatrixXd J_meas =
+          jacobian(flat, y_eq, opt.h, [&](const std::vector<double>& y) { return step(w_eq, y.data()); });
       sens->A = J_state.topRows(nd);
       sens->C = J_state.bottomRows(na);
       sens->B = J_meas.topRows(nd);

@@ -31,35 +31,35 @@ class Observer;
 namespace ofc::stability {
 
 struct LinearisationOptions {
-  double h = 1e-6;              ///< central-difference step in every chart coordinate
-  double sampled_rtol = 1e-12;  ///< integrator tolerances for the one-sample map: its error
-  double sampled_atol = 1e-14;  ///<   divided by h is the error of Phi's entries
-  int newton_iterations = 8;    ///< for the equilibrium when the nominal one has a residual
-  double max_delay_periods = 40; ///< the delay limit is searched over [0, this many T]
+  double h = 1e-6;                ///< central-difference step in every chart coordinate
+  double sampled_rtol = 1e-12;    ///< integrator tolerances for the one-sample map: its error
+  double sampled_atol = 1e-14;    ///<   divided by h is the error of Phi's entries
+  int newton_iterations = 8;      ///< for the equilibrium when the nominal one has a residual
+  double max_delay_periods = 40;  ///< the delay limit is searched over [0, this many T]
 };
 
 struct Linearisation {
-  double t_eq = 0;               ///< [s] the motion rests from here on
-  int dimension = 0;             ///< chart dimension of w = [s; xc]
-  double residual = 0;           ///< ||f(w*)|| in the chart at the equilibrium used
+  double t_eq = 0;                                ///< [s] the motion rests from here on
+  int dimension = 0;                              ///< chart dimension of w = [s; xc]
+  double residual = 0;                            ///< ||f(w*)|| in the chart at the equilibrium used
   std::vector<std::complex<double>> eigenvalues;  ///< of A [1/s], by decreasing real part
-  double max_real_part = 0;      ///< [1/s] < 0: locally exponentially stable in continuous time
-  bool sampled = false;          ///< the scenario is sampled-data
-  double period = 0;             ///< [s] T
+  double max_real_part = 0;                       ///< [1/s] < 0: locally exponentially stable in continuous time
+  bool sampled = false;                           ///< the scenario is sampled-data
+  double period = 0;                              ///< [s] T
   std::vector<std::complex<double>> multipliers;  ///< of Phi, by decreasing modulus
-  double spectral_radius = 0;    ///< < 1: locally stable when sampled at T
+  double spectral_radius = 0;                     ///< < 1: locally stable when sampled at T
   /// With an `actuator` block (sampled data): the one-sample map includes its delay d, the state
   /// augmented with the commands still in flight (simulation::delayed_sample_step), so
   /// `multipliers` and `spectral_radius` are those of the delayed loop. The limit and the rate
   /// limit are outside a linearisation (a saturated loop is not this linear one).
   bool has_actuator = false;
-  double delay = 0;              ///< [s] d of the actuator
-  int delayed_commands = 0;      ///< commands in flight at a sampling instant (augmented states / actuator_count)
+  double delay = 0;          ///< [s] d of the actuator
+  int delayed_commands = 0;  ///< commands in flight at a sampling instant (augmented states / actuator_count)
   /// [s] the largest delay for which the spectral radius stays below 1: the delayed radius on a
   /// grid of T/4 up to max_delay_periods T, then bisection to 1e-4 T; nullopt when the loop is
   /// unstable at d = 0 or stable over the whole grid (delay_limit_bound says which).
   std::optional<double> delay_limit;
-  double delay_limit_bound = 0;  ///< [s] the end of the grid searched
+  double delay_limit_bound = 0;       ///< [s] the end of the grid searched
   bool stable_without_delay = false;  ///< the radius at d = 0 is below 1
 };
 
@@ -70,7 +70,7 @@ struct Linearisation {
 /// differences as Phi (A is Phi).
 struct MeasurementSensitivity {
   Eigen::MatrixXd A, B, C, D;
-  Eigen::MatrixXd E_pos, E_att, E_est;  ///< rows: x~_d (n), eps~_d stacked (3l), e_e (p; 0 rows without an observer)
+  Eigen::MatrixXd E_pos, E_att, E_est;     ///< rows: x~_d (n), eps~_d stacked (3l), e_e (p; 0 rows without an observer)
   Eigen::VectorXd e_pos0, e_att0, e_est0;  ///< the same errors at the equilibrium (model error leaves an offset)
 };
 
@@ -84,12 +84,12 @@ struct MeasurementSensitivity {
 struct InputSensitivity {
   Eigen::MatrixXd A, B, C;
   Eigen::MatrixXd Ap, Bp;
-  Eigen::VectorXd c_eq;   ///< the command at the equilibrium
-  int plant_dim = 0;      ///< chart coordinates of the plant state s
-  int loop_dim = 0;       ///< chart coordinates of w = [s; xc]
-  int in_flight = 0;      ///< commands in flight (the delay line), p values each
-  double delay = 0;       ///< [s] the actuator's delay d (0 without an `actuator` block)
-  double period = 0;      ///< [s] T
+  Eigen::VectorXd c_eq;  ///< the command at the equilibrium
+  int plant_dim = 0;     ///< chart coordinates of the plant state s
+  int loop_dim = 0;      ///< chart coordinates of w = [s; xc]
+  int in_flight = 0;     ///< commands in flight (the delay line), p values each
+  double delay = 0;      ///< [s] the actuator's delay d (0 without an `actuator` block)
+  double period = 0;     ///< [s] T
 };
 
 /// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of

@@ -18,20 +18,20 @@
 namespace ofc::stability {
 
 struct LoopAnalysisOptions {
-  double skew = 0.0;    ///< sigma in [-1, 1]
-  int points = 2000;    ///< frequency grid, log-spaced up to pi/T
+  double skew = 0.0;            ///< sigma in [-1, 1]
+  int points = 2000;            ///< frequency grid, log-spaced up to pi/T
   double delay_periods = 40.0;  ///< the exact delay margin is searched up to this many T
 };
 
 struct LoopAnalysis {
-  double period = 0;            ///< [s] T
-  double delay = 0;             ///< [s] the scenario's actuator delay
-  int channels = 0;             ///< p
-  int states = 0;               ///< of the loop broken at the plant input
-  double spectral_radius = 0;   ///< of the closed loop (as `check`)
+  double period = 0;           ///< [s] T
+  double delay = 0;            ///< [s] the scenario's actuator delay
+  int channels = 0;            ///< p
+  int states = 0;              ///< of the loop broken at the plant input
+  double spectral_radius = 0;  ///< of the closed loop (as `check`)
   bool stable = false;
   double skew = 0;
-  std::vector<double> grid;     ///< [rad/s]
+  std::vector<double> grid;  ///< [rad/s]
   std::vector<ChannelMargins> per_channel;
   std::optional<AllChannelsDisk> all;  ///< none when the loop is not stable
   ExactDelayMargin delay_exact;

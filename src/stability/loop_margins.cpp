@@ -31,7 +31,8 @@ std::vector<double> frequency_grid(double T, double w_min, int points) {
   const double w_max = kPi / T;
   std::vector<double> w(std::max(points, 2));
   const double a = std::log(w_min), b = std::log(w_max);
-  for (std::size_t k = 0; k < w.size(); ++k) w[k] = std::exp(a + (b - a) * static_cast<double>(k) / static_cast<double>(w.size() - 1));
+  for (std::size_t k = 0; k < w.size(); ++k)
+    w[k] = std::exp(a + (b - a) * static_cast<double>(k) / static_cast<double>(w.size() - 1));
   w.back() = w_max;
   return w;
 }
@@ -106,7 +107,8 @@ ChannelMargins channel_margins(const ScalarResponse& L, const std::vector<double
   for (std::size_t k = 0; k + 1 < N; ++k) {
     const double a = std::abs(g[k]) - 1.0, b = std::abs(g[k + 1]) - 1.0;
     if (a == 0.0) m.gain_crossings.push_back(w[k]);
-    else if (a * b < 0) m.gain_crossings.push_back(bisect([&](double x) { return std::log(std::abs(L(x))); }, w[k], w[k + 1]));
+    else if (a * b < 0)
+      m.gain_crossings.push_back(bisect([&](double x) { return std::log(std::abs(L(x))); }, w[k], w[k + 1]));
   }
   if (std::abs(g.back()) == 1.0) m.gain_crossings.push_back(w.back());
   if (m.gain_crossings.empty()) {

@@ -42,9 +42,9 @@ struct MarginValue {
 };
 
 struct ChannelMargins {
-  MarginValue gain_low, gain_high;  ///< factors
-  MarginValue phase;                ///< [deg]
-  MarginValue delay;                ///< [s]
+  MarginValue gain_low, gain_high;                           ///< factors
+  MarginValue phase;                                         ///< [deg]
+  MarginValue delay;                                         ///< [s]
   double disk_alpha = 0, disk_frequency = 0, disk_peak = 0;  ///< disk_peak = max |S + (sigma - 1)/2|
   DiskGeometry disk;
   std::vector<double> gain_crossings;   ///< [rad/s] |L| = 1
@@ -55,8 +55,8 @@ using ScalarResponse = std::function<std::complex<double>(double w)>;
 
 /// The margins of L over `grid` (frequency_grid's, ascending, ending at pi/T), with L(z = 1)
 /// `at_dc` when finite (nullopt: a pole at z = 1, L unbounded as w -> 0).
-ChannelMargins channel_margins(const ScalarResponse& L, const std::vector<double>& grid, std::optional<std::complex<double>> at_dc,
-                               double skew);
+ChannelMargins channel_margins(const ScalarResponse& L, const std::vector<double>& grid,
+                               std::optional<std::complex<double>> at_dc, double skew);
 
 /// Brent-free helpers shared with the all-channel disk margin: the argmax of a function of w on
 /// [a, b] by golden-section search to a relative 1e-10 in w.

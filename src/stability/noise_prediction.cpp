@@ -57,8 +57,8 @@ PredictedNoise predict(const MeasurementSensitivity& m, const Eigen::VectorXd& S
   p.has_position = m.E_pos.rows() > 0;
   p.has_attitude = m.E_att.rows() > 0;
   p.has_observer = m.E_est.rows() > 0;
-  p.chatter = std::sqrt((CA * P * CA.transpose()).trace() + (CBD * S * CBD.transpose()).trace() +
-                        (m.D * S * m.D.transpose()).trace());
+  p.chatter =
+      std::sqrt((CA * P * CA.transpose()).trace() + (CBD * S * CBD.transpose()).trace() + (m.D * S * m.D.transpose()).trace());
   p.rms_pos = rms(m.e_pos0, m.E_pos, P);
   p.rms_att = rms(m.e_att0, m.E_att, P);
   p.rms_est = rms(m.e_est0, m.E_est, P);
@@ -139,10 +139,12 @@ PredictedNoise predict_along_run(scenario::Setup& setup, const Eigen::VectorXd& 
       out << chart.local(w[k1].data(), next.data()), Eigen::Map<const Eigen::VectorXd>(cc, na);
       return out;
     };
-    const Eigen::MatrixXd Js = detail::jacobian(chart, w[k], opt.h, [&](const std::vector<double>& x) { return step(x, x.data()); });
+    const Eigen::MatrixXd Js =
+        detail::jacobian(chart, w[k], opt.h, [&](const std::vector<double>& x) { return step(x, x.data()); });
     std::vector<double> y(w[k].begin(), w[k].begin() + nc);
     plant.normalise(y.data());
-    const Eigen::MatrixXd Jm = detail::jacobian(flat, y, opt.h, [&](const std::vector<double>& yy) { return step(w[k], yy.data()); });
+    const Eigen::MatrixXd Jm =
+        detail::jacobian(flat, y, opt.h, [&](const std::vector<double>& yy) { return step(w[k], yy.data()); });
     m.A = Js.topRows(nd), m.C = Js.bottomRows(na), m.B = Jm.topRows(nd), m.D = Jm.bottomRows(na);
     setup.motion->evaluate(k * T, d);
     const Eigen::MatrixXd E = detail::jacobian(chart, w[k], opt.h, errors);

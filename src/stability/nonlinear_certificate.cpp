@@ -20,9 +20,8 @@ double zeta_radius(const SampledLinearModel& model, const Eigen::MatrixXd& P, do
   const Eigen::MatrixXd Zi = lu.inverse();
   // ||Zs x|| <= r inside x' Pss x <= c  <=>  r^2 lambda_max(Zi' Pss Zi) <= c.
   const Eigen::MatrixXd M = Zi.transpose() * P.topLeftCorner(k, k) * Zi;
-  const double top = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly)
-                         .eigenvalues()
-                         .maxCoeff();
+  const double top =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
   return top > 0 ? std::sqrt(c / top) : 0.0;
 }
 
@@ -36,9 +35,8 @@ struct Level {
 
 }  // namespace
 
-NonlinearCertificate nonlinear_certificate(OneSampleMap& map, const SampledLinearModel& model,
-                                           const InvariantEllipsoid& el, const Eigen::VectorXd& wbar,
-                                           const NonlinearOptions& opt) {
+NonlinearCertificate nonlinear_certificate(OneSampleMap& map, const SampledLinearModel& model, const InvariantEllipsoid& el,
+                                           const Eigen::VectorXd& wbar, const NonlinearOptions& opt) {
   NonlinearCertificate out;
   const int d = map.dimension(), m = map.measurements();
   const Eigen::MatrixXd& P = el.P;
@@ -170,7 +168,9 @@ NonlinearCertificate nonlinear_certificate(OneSampleMap& map, const SampledLinea
     lo = c;
   }
   if (!out.exists) {
-    out.reason = "at no level tried (1.1, and about the c* predicted from the remainder there) does the sampled remainder stay below the contraction's margin (1 - gamma) sqrt(c) - beta";
+    out.reason =
+        "at no level tried (1.1, and about the c* predicted from the remainder there) does the sampled remainder stay below the "
+        "contraction's margin (1 - gamma) sqrt(c) - beta";
     return out;
   }
   if (hi > 0)
@@ -179,7 +179,8 @@ NonlinearCertificate nonlinear_certificate(OneSampleMap& map, const SampledLinea
       const Level lv = level(c);
       out.evaluations += std::abs(lv.evaluations);
       if (lv.ok) record(c, lv), lo = c;
-      else hi = c;
+      else
+        hi = c;
     }
   out.radius = zeta_radius(model, P, out.level);
   return out;

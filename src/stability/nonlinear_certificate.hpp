@@ -28,25 +28,26 @@
 namespace ofc::stability {
 
 struct NonlinearOptions {
-  int points = 96;              ///< sampled states per level
-  int bisections = 6;           ///< in log c after bracketing
-  double max_level = 1e12;      ///< give up growing beyond this c
+  int points = 96;          ///< sampled states per level
+  int bisections = 6;       ///< in log c after bracketing
+  double max_level = 1e12;  ///< give up growing beyond this c
   std::uint64_t seed = 1;
 };
 
 struct NonlinearCertificate {
-  bool exists = false;      ///< some c > 1 passes
-  double level = 0;         ///< c
+  bool exists = false;  ///< some c > 1 passes
+  double level = 0;     ///< c
   double lambda = 1, mu = 0;
-  double remainder = 0;     ///< rho(c) as sampled plus the margin
-  double lipschitz = 0;     ///< slope estimate
-  double margin = 0;        ///< added to the sampled remainder
-  long points = 0;          ///< map evaluations at the certified level
-  long evaluations = 0;     ///< in all
-  double radius = 0;        ///< in zeta (33): the largest ||zeta|| ball (plant and observer coordinates, the rest at the fixed point) inside {V <= c}
-  double radius_at_one = 0; ///< the same for c = 1 (the linear invariant set)
+  double remainder = 0;  ///< rho(c) as sampled plus the margin
+  double lipschitz = 0;  ///< slope estimate
+  double margin = 0;     ///< added to the sampled remainder
+  long points = 0;       ///< map evaluations at the certified level
+  long evaluations = 0;  ///< in all
+  double radius = 0;  ///< in zeta (33): the largest ||zeta|| ball (plant and observer coordinates, the rest at the fixed point)
+                      ///< inside {V <= c}
+  double radius_at_one = 0;  ///< the same for c = 1 (the linear invariant set)
   std::string method = "sampled";
-  std::string reason;       ///< why there is none
+  std::string reason;  ///< why there is none
 };
 
 NonlinearCertificate nonlinear_certificate(OneSampleMap& map, const SampledLinearModel& model,

@@ -39,12 +39,14 @@ class OneSampleMap {
   OneSampleMap(const OneSampleMap&) = delete;
   OneSampleMap& operator=(const OneSampleMap&) = delete;
 
-  int size() const { return nw_; }                 ///< entries of w
-  int dimension() const { return chart_.dim(); }   ///< chart coordinates of w
-  int measurements() const { return nc_; }         ///< entries of m (the sensor's channels)
-  int plant_dimension() const { return plant_dim_; }  ///< chart coordinates of the plant and controller part (without commands in flight)
+  int size() const { return nw_; }                ///< entries of w
+  int dimension() const { return chart_.dim(); }  ///< chart coordinates of w
+  int measurements() const { return nc_; }        ///< entries of m (the sensor's channels)
+  int plant_dimension() const {
+    return plant_dim_;
+  }  ///< chart coordinates of the plant and controller part (without commands in flight)
   int commands_in_flight() const { return static_cast<int>(inflight_); }
-  double rest_time() const { return t_; }          ///< [s] the motion rests from here on (its duration)
+  double rest_time() const { return t_; }  ///< [s] the motion rests from here on (its duration)
   double period() const { return T_; }
   bool has_observer() const { return of_ != nullptr; }
   const detail::Chart& chart() const { return chart_; }

@@ -27,11 +27,11 @@ Synthesis synthesize(const ModelBounds& b, const controllers::Gains& base, doubl
     out.minimal[i] = smallest > 0.0;
     out.factor[i] = out.minimal[i] ? smallest * up : 1.0;
   };
-  pick(0, beta * g.lambda_dM / (s * g.k_pm));                                              // (B11)
-  pick(1, (b.C_M * (alpha + rho) + beta * (1.0 + g.lambda_dM)) / g.k_vm);                  // (B12)
+  pick(0, beta * g.lambda_dM / (s * g.k_pm));                              // (B11)
+  pick(1, (b.C_M * (alpha + rho) + beta * (1.0 + g.lambda_dM)) / g.k_vm);  // (B12)
   const double a = out.factor[0], bb = out.factor[1];
-  pick(2, std::max(a * g.k_pM * g.k_pM / (g.k_pm * s), beta * g.lambda_dM) / g.l_pm);      // (B13)
-  pick(3, 2.0 / s * (bb * g.k_vM + b.C_M * (alpha + rho)) / g.l_vm);                       // (B14)
+  pick(2, std::max(a * g.k_pM * g.k_pM / (g.k_pm * s), beta * g.lambda_dM) / g.l_pm);  // (B13)
+  pick(3, 2.0 / s * (bb * g.k_vM + b.C_M * (alpha + rho)) / g.l_vm);                   // (B14)
   out.gains = scaled_gains(base, out.factor);
   return out;
 }

@@ -23,7 +23,7 @@ using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>
 
 struct ChainTerms {
   int n = 0;
-  JointVec q;                                ///< the configuration these terms belong to [rad]
+  JointVec q;  ///< the configuration these terms belong to [rad]
   // -- kinematics (kinematics.hpp) --
   std::array<Matrix3d, kMaxJoints + 1> R{};  ///< R[j] rotation of joint j's frame (j = 1..n; R[0] = I)
   std::array<Vector3d, kMaxJoints + 1> o{};  ///< o[j] its origin, a point of joint j's axis [m]
@@ -36,10 +36,10 @@ struct ChainTerms {
   // -- inertias (crba.hpp) --
   std::array<LinkSpatialInertia, kMaxJoints> link{};       ///< link j alone, about the base origin
   std::array<LinkSpatialInertia, kMaxJoints> composite{};  ///< links j..n together
-  JointMat M_q;                              ///< joint-space inertia incl. rotor inertias [kg m^2], SPD
-  JointVec g_q;                              ///< gravity torque [N m] (rnea.hpp's gravity_torque)
-  std::array<JointMat, kMaxJoints> dM_q{};   ///< dM_q/dq_i [kg m^2/rad] (level derivatives)
-  DynamicsLevel level = DynamicsLevel::mass_gravity;  ///< what crba computed
+  JointMat M_q;                                            ///< joint-space inertia incl. rotor inertias [kg m^2], SPD
+  JointVec g_q;                                            ///< gravity torque [N m] (rnea.hpp's gravity_torque)
+  std::array<JointMat, kMaxJoints> dM_q{};                 ///< dM_q/dq_i [kg m^2/rad] (level derivatives)
+  DynamicsLevel level = DynamicsLevel::mass_gravity;       ///< what crba computed
 };
 
 }  // namespace ofc::systems

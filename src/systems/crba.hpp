@@ -19,8 +19,7 @@ void link_inertias(const RobotChain& chain, ChainTerms& t);
 
 /// Kinematics (kinematics.hpp), link and composite inertias and M_q at q (rotor inertias on the
 /// diagonal); at level derivatives also dM_q/dq_i. g_q is rnea.hpp's gravity_torque.
-void crba(const RobotChain& chain, const JointVec& q, ChainTerms& t,
-          DynamicsLevel level = DynamicsLevel::derivatives);
+void crba(const RobotChain& chain, const JointVec& q, ChainTerms& t, DynamicsLevel level = DynamicsLevel::derivatives);
 /// The same after t's frames are filled (kinematics.hpp's frames() or kinematics()): what a plant
 /// that needs no Jacobian calls (forward_dynamics.hpp), saving J's cost.
 void crba_at_frames(const RobotChain& chain, ChainTerms& t, DynamicsLevel level);

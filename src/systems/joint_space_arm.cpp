@@ -22,9 +22,7 @@ JointSpaceArm::JointSpaceArm(RobotChain chain, ChainFriction friction)
   assert(2 * n_ <= kMaxState && n_ <= kMaxP);
 }
 
-void JointSpaceArm::configuration(const double* y, Configuration& X) const {
-  X.x = Eigen::Map<const Vec>(y, n_);
-}
+void JointSpaceArm::configuration(const double* y, Configuration& X) const { X.x = Eigen::Map<const Vec>(y, n_); }
 
 void JointSpaceArm::velocity_from_rate(const double*, const double* y_dot, Vec& v) const {
   v = Eigen::Map<const Vec>(y_dot, n_);  // v = qdot

@@ -26,8 +26,8 @@ JointVec joints(const double* y) { return JointVec(Eigen::Map<const Vector6d>(y)
 }  // namespace
 
 Manipulator::Manipulator(RobotModel model, Friction friction)
-    : model_(std::move(model)), chain_(model_.chain), friction_(std::move(friction)),
-      chain_friction_(chain_friction(friction_)), has_friction_(friction_.any()) {
+    : model_(std::move(model)), chain_(model_.chain), friction_(std::move(friction)), chain_friction_(chain_friction(friction_)),
+      has_friction_(friction_.any()) {
   assert(chain_ && chain_->n() == kArmJoints && "io converts every robot file to a 6-joint chain");
 }
 
@@ -44,9 +44,7 @@ void Manipulator::forward_kinematics(const Vector6d& q, Configuration& X) const 
   X.Q[0] = Quaternion::from_rotation_matrix(t.R_ee);
 }
 
-void Manipulator::configuration(const double* y, Configuration& X) const {
-  forward_kinematics(Eigen::Map<const Vector6d>(y), X);
-}
+void Manipulator::configuration(const double* y, Configuration& X) const { forward_kinematics(Eigen::Map<const Vector6d>(y), X); }
 
 void Manipulator::velocity_from_rate(const double* y, const double* y_dot, Vec& v) const {
   v = J(Eigen::Map<const Vector6d>(y)) * Eigen::Map<const Vector6d>(y_dot);  // v = J qdot
@@ -66,9 +64,7 @@ double Manipulator::min_singular_value(const double* y) const {
 
 std::unique_ptr<ModelPoint> Manipulator::make_point() const { return std::make_unique<ManipulatorPoint>(); }
 
-void Manipulator::evaluate(const double* y, ModelPoint& point) const {
-  evaluate_at(y, point, DynamicsLevel::derivatives);
-}
+void Manipulator::evaluate(const double* y, ModelPoint& point) const { evaluate_at(y, point, DynamicsLevel::derivatives); }
 
 void Manipulator::evaluate_inertia(const double* y, ModelPoint& point) const {
   evaluate_at(y, point, DynamicsLevel::mass_gravity);  // M_q, g_q and J are computed as by evaluate
@@ -92,8 +88,8 @@ void Manipulator::C(const ModelPoint& point, const Vec& a, Mat& C_out) const {
   assert(pt.terms.level == DynamicsLevel::derivatives && "C after evaluate_inertia");
   const Matrix6d& Jinv = pt.J_inv;
   const JointVec qa = JointVec(Vector6d(Jinv * a));  // J^-1 a
-  const Matrix6d inner = Matrix6d(christoffel(pt.terms, qa)) -
-                         Matrix6d(pt.terms.M_q) * Jinv * Matrix6d(jacobian_dot(pt.terms, qa));
+  const Matrix6d inner =
+      Matrix6d(christoffel(pt.terms, qa)) - Matrix6d(pt.terms.M_q) * Jinv * Matrix6d(jacobian_dot(pt.terms, qa));
   C_out = Jinv.transpose() * inner * Jinv;  // docs/model.md §1.1
 }
 

@@ -35,8 +35,8 @@ struct Layout {
 
 /// X = {x, Q_1..Q_l}.
 struct Configuration {
-  Vec x;                                  ///< size n
-  std::array<Quaternion, kMaxL> Q{};      ///< first l used; each maps body frame -> base frame
+  Vec x;                              ///< size n
+  std::array<Quaternion, kMaxL> Q{};  ///< first l used; each maps body frame -> base frame
 };
 
 /// A sensor channel's default full-scale range, used when a scenario gives none.
@@ -48,7 +48,7 @@ struct ChannelRange {
 
 /// One joint of an arm as setup code needs it (limits checks, messages).
 struct JointInfo {
-  std::string name;   ///< the robot file's joint name, or "joint i"
+  std::string name;                      ///< the robot file's joint name, or "joint i"
   double lower = -1.0e9, upper = 1.0e9;  ///< travel limits [rad]
 };
 
@@ -102,8 +102,8 @@ class MechanicalSystem {
   virtual void compensation(const ModelPoint& /*point*/, const Vec& v, Vec& f) const { f.setZero(v.size()); }
 
   // -- plant --------------------------------------------------------------------------------
-  virtual int state_size() const = 0;       ///< size of s = [y; nu]
-  virtual int actuator_count() const = 0;   ///< size of c
+  virtual int state_size() const = 0;      ///< size of s = [y; nu]
+  virtual int actuator_count() const = 0;  ///< size of c
   /// s_dot = f(t, s, c) with the command c held.
   virtual void rhs(double t, const double* s, const double* c, double* s_dot) const = 0;
   /// The plant's true velocity v at state s.

@@ -15,20 +15,21 @@ RigidBodies::RigidBodies(std::vector<RigidBodyParameters> bodies, bool translati
     : bodies_(std::move(bodies)), translation_(translation) {
   const int k = static_cast<int>(bodies_.size());
   if (k < 1 || k > kMaxL || (translation_ ? 6 * k : 3 * k) > kMaxP)
-    throw std::invalid_argument("rigid bodies: between 1 and " + std::to_string(kMaxP / 6) +
-                                " translating or " + std::to_string(kMaxL) + " rotating bodies");
+    throw std::invalid_argument("rigid bodies: between 1 and " + std::to_string(kMaxP / 6) + " translating or " +
+                                std::to_string(kMaxL) + " rotating bodies");
   layout_ = {translation_ ? 3 * k : 0, k};
   for (const auto& b : bodies_) {
     if (!symmetric_positive_definite(b.inertia))
       throw std::invalid_argument("rigid bodies: inertia must be finite, symmetric and positive definite");
-    if (translation_ && !(b.mass > 0.0 && std::isfinite(b.mass))) throw std::invalid_argument("rigid bodies: mass must be positive");
+    if (translation_ && !(b.mass > 0.0 && std::isfinite(b.mass)))
+      throw std::invalid_argument("rigid bodies: mass must be positive");
     inertia_inverse_.push_back(Eigen::LLT<Matrix3d>(b.inertia).solve(Matrix3d::Identity()));
   }
 }
 
 ChannelRange RigidBodies::default_range(int channel) const {
   if (channel < layout_.n) return {0.0, 0.0, false};  // positions: no natural full scale
-  return {-1.0, 1.0, true};                            // quaternion components
+  return {-1.0, 1.0, true};                           // quaternion components
 }
 
 void RigidBodies::configuration(const double* y, Configuration& X) const {
@@ -93,17 +94,13 @@ void RigidBodies::rhs(double /*t*/, const double* s, const double* c, double* s_
   }
 }
 
-void RigidBodies::velocity(const double* s, Vec& v) const {
-  v = Eigen::Map<const Vec>(s + coordinate_count(), layout_.p());
-}
+void RigidBodies::velocity(const double* s, Vec& v) const { v = Eigen::Map<const Vec>(s + coordinate_count(), layout_.p()); }
 
 void RigidBodies::normalise(double* s) const {
   for (int i = 0; i < layout_.l; ++i) Eigen::Map<Eigen::Vector4d>(s + quaternion_offset(i)).normalize();
 }
 
-void RigidBodies::actuator_command(const double* /*y*/, const Vec& u, double* c) const {
-  Eigen::Map<Vec>(c, layout_.p()) = u;
-}
+void RigidBodies::actuator_command(const double* /*y*/, const Vec& u, double* c) const { Eigen::Map<Vec>(c, layout_.p()) = u; }
 
 std::vector<int> RigidBodies::quaternion_blocks() const {
   std::vector<int> offsets;

@@ -23,13 +23,13 @@ using JointMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJo
 
 /// One revolute joint and the link it moves.
 struct ChainJoint {
-  std::string name;                       ///< joint name (URDF) or "joint i" (DH)
-  std::string link;                       ///< child link name
-  Matrix3d R = Matrix3d::Identity();      ///< rotation of the joint's origin in the previous frame
-  Vector3d p = Vector3d::Zero();          ///< position of the joint's origin in the previous frame [m]
-  Vector3d axis = Vector3d::UnitZ();      ///< unit rotation axis in the joint frame
-  LinkInertial inertial;                  ///< link mass, COM and inertia about the COM, joint frame
-  double lower = -1.0e9, upper = 1.0e9;   ///< joint limits [rad]
+  std::string name;                      ///< joint name (URDF) or "joint i" (DH)
+  std::string link;                      ///< child link name
+  Matrix3d R = Matrix3d::Identity();     ///< rotation of the joint's origin in the previous frame
+  Vector3d p = Vector3d::Zero();         ///< position of the joint's origin in the previous frame [m]
+  Vector3d axis = Vector3d::UnitZ();     ///< unit rotation axis in the joint frame
+  LinkInertial inertial;                 ///< link mass, COM and inertia about the COM, joint frame
+  double lower = -1.0e9, upper = 1.0e9;  ///< joint limits [rad]
 };
 
 /// Plant friction per joint, as Friction (robot_model.hpp) but of any length.
@@ -43,14 +43,14 @@ struct ChainFriction {
 
 /// Everything the simulator knows about one arm given as a joint list.
 struct RobotChain {
-  std::string name;                             ///< free text
-  std::vector<ChainJoint> joints;               ///< base to tip
-  Matrix3d R_tip = Matrix3d::Identity();        ///< end-effector frame in the last joint's frame
-  Vector3d p_tip = Vector3d::Zero();            ///< [m]
-  Vector3d gravity = Vector3d(0.0, 0.0, -9.81); ///< base frame [m/s^2]
-  JointVec rotor_inertia;                       ///< reflected rotor inertias, added to diag(M_q) [kg m^2]
-  ChainFriction friction;                       ///< plant friction
-  JointVec q_rest;                              ///< rest (default initial) configuration [rad]
+  std::string name;                              ///< free text
+  std::vector<ChainJoint> joints;                ///< base to tip
+  Matrix3d R_tip = Matrix3d::Identity();         ///< end-effector frame in the last joint's frame
+  Vector3d p_tip = Vector3d::Zero();             ///< [m]
+  Vector3d gravity = Vector3d(0.0, 0.0, -9.81);  ///< base frame [m/s^2]
+  JointVec rotor_inertia;                        ///< reflected rotor inertias, added to diag(M_q) [kg m^2]
+  ChainFriction friction;                        ///< plant friction
+  JointVec q_rest;                               ///< rest (default initial) configuration [rad]
   int n() const { return static_cast<int>(joints.size()); }
 };
 

@@ -27,19 +27,19 @@ struct DHRow {
 
 /// Mass properties of link i, expressed in DH frame i.
 struct LinkInertial {
-  double m = 0.0;                            ///< mass [kg], > 0
-  Vector3d com = Vector3d::Zero();           ///< centre of mass in DH frame i [m]
-  Matrix3d I = Matrix3d::Zero();             ///< inertia about the COM, axes of DH frame i [kg m^2], SPD
+  double m = 0.0;                   ///< mass [kg], > 0
+  Vector3d com = Vector3d::Zero();  ///< centre of mass in DH frame i [m]
+  Matrix3d I = Matrix3d::Zero();    ///< inertia about the COM, axes of DH frame i [kg m^2], SPD
 };
 
 /// Joint-side friction of the plant, per joint j:
 /// tau_f,j = Fv qd + (Fc + (Fs - Fc) exp(-(qd / vs)^2)) tanh(qd / eps).
 struct Friction {
-  Vector6d Fv = Vector6d::Zero();        ///< viscous coefficient [N m s/rad], >= 0
-  Vector6d Fc = Vector6d::Zero();        ///< Coulomb level [N m], >= 0
-  Vector6d Fs = Vector6d::Zero();        ///< static (Stribeck peak) level [N m], >= 0
-  Vector6d vs = Vector6d::Constant(1.0); ///< Stribeck velocity [rad/s], > 0
-  Vector6d eps = Vector6d::Constant(1.0);///< sign-smoothing velocity of tanh [rad/s], > 0
+  Vector6d Fv = Vector6d::Zero();          ///< viscous coefficient [N m s/rad], >= 0
+  Vector6d Fc = Vector6d::Zero();          ///< Coulomb level [N m], >= 0
+  Vector6d Fs = Vector6d::Zero();          ///< static (Stribeck peak) level [N m], >= 0
+  Vector6d vs = Vector6d::Constant(1.0);   ///< Stribeck velocity [rad/s], > 0
+  Vector6d eps = Vector6d::Constant(1.0);  ///< sign-smoothing velocity of tanh [rad/s], > 0
   /// Whether any joint has friction at all (vs and eps only shape it).
   bool any() const { return Fv.any() || Fc.any() || Fs.any(); }
 };
@@ -52,22 +52,22 @@ struct JointLimits {
 
 /// Everything the simulator knows about one arm.
 struct RobotModel {
-  std::string name;                                  ///< free text from the file
-  std::array<DHRow, kArmJoints> dh{};                ///< DH rows 1..6 (index 0 = joint 1)
-  std::array<LinkInertial, kArmJoints> links{};      ///< links 1..6 (index 0 = link 1)
-  Vector3d gravity = Vector3d(0.0, 0.0, -9.81);      ///< gravitational acceleration, base frame [m/s^2]
+  std::string name;                              ///< free text from the file
+  std::array<DHRow, kArmJoints> dh{};            ///< DH rows 1..6 (index 0 = joint 1)
+  std::array<LinkInertial, kArmJoints> links{};  ///< links 1..6 (index 0 = link 1)
+  Vector3d gravity = Vector3d(0.0, 0.0, -9.81);  ///< gravitational acceleration, base frame [m/s^2]
   /// Drives' rotor inertias reflected to the joint side [kg m^2]; they add to diag(M_q), with no
   /// gyroscopic rotor terms.
   Vector6d rotor_inertia = Vector6d::Zero();
-  Friction friction;                                 ///< plant friction (the controller does not know it by default)
-  Vector6d q_rest = Vector6d::Zero();                ///< rest (default initial) configuration [rad]
-  JointLimits limits;                                ///< joint limits [rad]
+  Friction friction;                   ///< plant friction (the controller does not know it by default)
+  Vector6d q_rest = Vector6d::Zero();  ///< rest (default initial) configuration [rad]
+  JointLimits limits;                  ///< joint limits [rad]
   /// The arm as a joint list, set by io for every robot file: from a URDF (io/urdf_file.hpp, any
   /// length; `dh` and `links` then stay zero) or converted from the DH table (chain_from_dh, 6
   /// joints). With 6 joints the fields above (rotors, friction, rest pose, limits) hold the
   /// chain's values too, so that 6-joint overrides work alike.
   std::shared_ptr<const RobotChain> chain;
-  std::vector<std::string> notes;                    ///< the reader's warnings (ignored tags), for the user
+  std::vector<std::string> notes;  ///< the reader's warnings (ignored tags), for the user
 };
 
 }  // namespace ofc::systems

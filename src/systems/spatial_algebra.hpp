@@ -12,9 +12,9 @@ namespace ofc::systems {
 /// Rigid-body inertia about the BASE origin, in base-frame axes: mass, first moment h = m c and
 /// the rotational inertia Ibar about the origin. Adding two of them gives the composite body.
 struct LinkSpatialInertia {
-  double m = 0.0;                     ///< [kg]
-  Vector3d h = Vector3d::Zero();      ///< m * centre of mass [kg m]
-  Matrix3d Ibar = Matrix3d::Zero();   ///< inertia about the base origin [kg m^2]
+  double m = 0.0;                    ///< [kg]
+  Vector3d h = Vector3d::Zero();     ///< m * centre of mass [kg m]
+  Matrix3d Ibar = Matrix3d::Zero();  ///< inertia about the base origin [kg m^2]
 };
 
 inline LinkSpatialInertia operator+(const LinkSpatialInertia& a, const LinkSpatialInertia& b) {

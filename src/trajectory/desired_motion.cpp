@@ -9,8 +9,7 @@ TimeLaw quintic(double t, double duration) {
   if (duration <= 0.0 || t >= duration) return {1.0, 0.0, 0.0};
   if (t <= 0.0) return {0.0, 0.0, 0.0};
   const double tau = t / duration, tau2 = tau * tau, tau3 = tau2 * tau;
-  return {tau3 * (10.0 - 15.0 * tau + 6.0 * tau2),
-          30.0 * tau2 * (1.0 - 2.0 * tau + tau2) / duration,
+  return {tau3 * (10.0 - 15.0 * tau + 6.0 * tau2), 30.0 * tau2 * (1.0 - 2.0 * tau + tau2) / duration,
           60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau2) / (duration * duration)};
 }
 

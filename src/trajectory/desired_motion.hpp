@@ -12,18 +12,18 @@
 namespace ofc::trajectory {
 
 struct AttitudeMotion {
-  Quaternion start;                 ///< R_start (body -> base)
+  Quaternion start;                   ///< R_start (body -> base)
   Vector3d axis = Vector3d::UnitZ();  ///< unit axis, base frame
-  double angle = 0.0;               ///< [rad]
+  double angle = 0.0;                 ///< [rad]
 };
 
 /// Desired motion evaluated at one instant.
 struct DesiredState {
   systems::Configuration X_d;                 ///< x_d, Q_d
-  Vec x_dot;                                   ///< xdot_d [m/s]
-  Vec x_ddot;                                  ///< xddot_d [m/s^2]
-  std::array<Vector3d, kMaxL> omega_0{};       ///< w_d^0 [rad/s], base frame
-  std::array<Vector3d, kMaxL> omega_dot_0{};   ///< wdot_d^0 [rad/s^2], base frame
+  Vec x_dot;                                  ///< xdot_d [m/s]
+  Vec x_ddot;                                 ///< xddot_d [m/s^2]
+  std::array<Vector3d, kMaxL> omega_0{};      ///< w_d^0 [rad/s], base frame
+  std::array<Vector3d, kMaxL> omega_dot_0{};  ///< wdot_d^0 [rad/s^2], base frame
 };
 
 /// Quintic time law s, sdot, sddot at t for a motion of the given duration.

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "campaign/ordered_pool.hpp"
+#include "simulation/metric_table.hpp"
 #include "stability/analysis.hpp"
 #include "stability/conditions.hpp"
-#include "simulation/metric_table.hpp"
 #include "stability/noise_prediction.hpp"
 
 namespace ofc::tuning {
@@ -55,7 +55,8 @@ SeedRun predicted_run(const scenario::Problem& problem, const scenario::Instance
 
 }  // namespace
 
-Objective::Objective(const TuneSpec& spec, int jobs, bool predicted) : spec_(&spec), jobs_(std::max(1, jobs)), predicted_(predicted) {
+Objective::Objective(const TuneSpec& spec, int jobs, bool predicted)
+    : spec_(&spec), jobs_(std::max(1, jobs)), predicted_(predicted) {
   const scenario::Scenario& base = spec.base;
   base_problem_ = scenario::build_problem(base);
   const scenario::Instance base_in = scenario::build_instance(base, base_problem_);
@@ -70,7 +71,8 @@ Objective::Objective(const TuneSpec& spec, int jobs, bool predicted) : spec_(&sp
       try {
         knobs_.back().push_back(scenario::Knob::compile(path, base));
       } catch (const InputError& e) {
-        throw InputError(spec.file, "parameters." + p.path + (path == p.path ? "" : ".tie"), std::string("cannot tune this path: ") + e.what());
+        throw InputError(spec.file, "parameters." + p.path + (path == p.path ? "" : ".tie"),
+                         std::string("cannot tune this path: ") + e.what());
       }
       varies_problem_ = varies_problem_ || knobs_.back().back().touches_problem();
     }
@@ -196,17 +198,20 @@ Evaluation Objective::run(const scenario::Scenario& sc, const std::vector<std::u
     const simulation::RunResult r = scenario::run(problem, mine);
     return SeedRun{mine.seed, r.metrics, r.outcome, r.status};
   };
-  const std::function<void(long, SeedRun&)> emit = [&](long k, SeedRun& r) { e.runs[static_cast<std::size_t>(k)] = std::move(r); };
+  const std::function<void(long, SeedRun&)> emit = [&](long k, SeedRun& r) {
+    e.runs[static_cast<std::size_t>(k)] = std::move(r);
+  };
   if (predicted) e.runs[0] = predicted_run(problem, in);
   else
-    campaign::ordered_parallel<SeedRun>(static_cast<long>(seeds.size()), std::min<int>(jobs_, static_cast<int>(seeds.size())), never,
-                                        work, emit);
+    campaign::ordered_parallel<SeedRun>(static_cast<long>(seeds.size()), std::min<int>(jobs_, static_cast<int>(seeds.size())),
+                                        never, work, emit);
 
   const auto& table = simulation::metric_table(actuator_);  // the actuator's metrics last: the others keep their index
   double max_command = 0.0;
   for (const auto& r : e.runs) {
     if (r.outcome != simulation::Outcome::ok) ++e.failed;
-    else max_command = std::max(max_command, r.metrics.max_command);
+    else
+      max_command = std::max(max_command, r.metrics.max_command);
   }
   for (const auto& m : table) {
     std::vector<double> v;
@@ -217,7 +222,8 @@ Evaluation Objective::run(const scenario::Scenario& sc, const std::vector<std::u
   if (e.failed > 0) {
     e.J = kFailurePenalty + static_cast<double>(e.failed);
   } else {
-    for (const auto& [m, w] : spec_->objective.weights) e.J += w * e.metrics[*simulation::metric_index(m, actuator_)].value_or(0.0);
+    for (const auto& [m, w] : spec_->objective.weights)
+      e.J += w * e.metrics[*simulation::metric_index(m, actuator_)].value_or(0.0);
   }
 
   bool feasible = e.failed == 0;

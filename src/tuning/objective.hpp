@@ -20,8 +20,8 @@
 
 #include "scenario/assembly.hpp"
 #include "scenario/knob.hpp"
-#include "tuning/tune_spec.hpp"
 #include "stability/bounds.hpp"
+#include "tuning/tune_spec.hpp"
 
 namespace ofc::tuning {
 
@@ -33,17 +33,18 @@ struct SeedRun {
 };
 
 struct Evaluation {
-  std::vector<double> p;                      ///< parameter values, natural units
-  std::vector<std::optional<double>> metrics;  ///< aggregated, in simulation::metric_table() order (none: no such metric / no ok run)
+  std::vector<double> p;  ///< parameter values, natural units
+  std::vector<std::optional<double>>
+      metrics;  ///< aggregated, in simulation::metric_table() order (none: no such metric / no ok run)
   double J = 0.0;
-  std::vector<double> constraints;            ///< in Objective::constraint_names() order
+  std::vector<double> constraints;  ///< in Objective::constraint_names() order
   bool feasible = false;
-  long failed = 0;                            ///< runs that did not end ok
-  std::vector<SeedRun> runs;                  ///< one per seed, in seed order
-  std::optional<double> rho_max;              ///< Theorem 1 for these gains (output feedback)
+  long failed = 0;                ///< runs that did not end ok
+  std::vector<SeedRun> runs;      ///< one per seed, in seed order
+  std::optional<double> rho_max;  ///< Theorem 1 for these gains (output feedback)
   std::string binding;
-  std::optional<double> spectral_radius;      ///< only with the spectral_radius constraint
-  bool predicted = false;                     ///< from the prediction (one run, `runs` holds it), not the seeds
+  std::optional<double> spectral_radius;  ///< only with the spectral_radius constraint
+  bool predicted = false;                 ///< from the prediction (one run, `runs` holds it), not the seeds
 };
 
 class Objective {

@@ -38,7 +38,8 @@ std::vector<bool> non_dominated(const std::vector<std::pair<double, double>>& p)
   std::vector<bool> on(p.size(), true);
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = 0; j < p.size() && on[i]; ++j)
-      if (j != i && p[j].first <= p[i].first && p[j].second <= p[i].second && (p[j].first < p[i].first || p[j].second < p[i].second))
+      if (j != i && p[j].first <= p[i].first && p[j].second <= p[i].second &&
+          (p[j].first < p[i].first || p[j].second < p[i].second))
         on[i] = false;
   return on;
 }
@@ -47,7 +48,8 @@ std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double
   bool weighs_chatter = false;
   for (const auto& [m, w] : spec.objective.weights) weighs_chatter |= m == "chatter";
   if (!weighs_chatter)
-    throw InputError(spec.file, "objective.weights.chatter", "a chatter weight: --pareto varies it to trace the error-vs-chatter front");
+    throw InputError(spec.file, "objective.weights.chatter",
+                     "a chatter weight: --pareto varies it to trace the error-vs-chatter front");
   std::deque<FrontPoint> front;  // a deque: each Objective points at its point's spec, which must not move
   for (std::size_t k = 0; k < weights.size(); ++k) {
     if (options.stop && options.stop->load()) break;
@@ -80,7 +82,8 @@ FrontAnalysis analyse_front(const TuneSpec& spec, const Evaluation& base_search,
       continue;
     }
     const Evaluation& best = pt.result.evaluations[*pt.result.best];
-    a.rows.push_back({std::to_string(k), pt.chatter_weight, best.p, best, *pt.holdout, static_cast<long>(pt.result.evaluations.size()), 0, 0, false});
+    a.rows.push_back({std::to_string(k), pt.chatter_weight, best.p, best, *pt.holdout,
+                      static_cast<long>(pt.result.evaluations.size()), 0, 0, false});
   }
   // Front membership on the held-out seeds, the base included.
   std::vector<std::pair<double, double>> pts;
@@ -93,7 +96,8 @@ FrontAnalysis analyse_front(const TuneSpec& spec, const Evaluation& base_search,
   const std::vector<bool> on = non_dominated(pts);
   for (std::size_t i = 0; i < a.rows.size(); ++i) a.rows[i].on_front = on[i];
   for (std::size_t i = 1; i < pts.size(); ++i)
-    if (pts[i].first <= pts[0].first && pts[i].second <= pts[0].second && pts[i] != pts[0]) a.dominating_base.push_back(a.rows[i].label);
+    if (pts[i].first <= pts[0].first && pts[i].second <= pts[0].second && pts[i] != pts[0])
+      a.dominating_base.push_back(a.rows[i].label);
   // The tuned points' own front, sorted by E, read at the base's E.
   const std::vector<std::pair<double, double>> tuned(pts.begin() + 1, pts.end());
   const std::vector<bool> tuned_on = non_dominated(tuned);

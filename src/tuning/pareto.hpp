@@ -30,7 +30,7 @@ std::vector<bool> non_dominated(const std::vector<std::pair<double, double>>& po
 
 struct FrontPoint {
   double chatter_weight = 0.0;
-  TuneSpec spec;                 ///< the file with that weight (the Objective's own)
+  TuneSpec spec;  ///< the file with that weight (the Objective's own)
   TuneResult result;
   std::optional<Evaluation> holdout;  ///< the best feasible point on the held-out seeds
 };
@@ -52,12 +52,12 @@ std::deque<FrontPoint> tune_front(const TuneSpec& spec, const std::vector<double
 /// evaluations on the search and the held-out seeds.
 struct FrontRow {
   std::string label;
-  double chatter_weight = 0.0;      ///< 0 for the base
-  std::vector<double> p;            ///< parameter values
+  double chatter_weight = 0.0;  ///< 0 for the base
+  std::vector<double> p;        ///< parameter values
   Evaluation search, holdout;
-  long evaluations = 0;             ///< of its tuning (0 for the base)
-  double E = 0.0, chatter = 0.0;    ///< held-out error part and chatter (+inf where missing)
-  bool on_front = false;            ///< no other row (the base included) dominates it
+  long evaluations = 0;           ///< of its tuning (0 for the base)
+  double E = 0.0, chatter = 0.0;  ///< held-out error part and chatter (+inf where missing)
+  bool on_front = false;          ///< no other row (the base included) dominates it
 };
 
 /// What `--pareto` reports: the rows (the base first, then every point with a feasible best, in

@@ -23,11 +23,11 @@
 namespace ofc::tuning {
 
 struct TuneParameter {
-  std::string path;               ///< dotted path into the scenario
-  double min = 0.0, max = 0.0;    ///< bounds, min < max (0 < min when log)
-  bool log = false;               ///< optimised in log space
-  double start = 0.0;             ///< x0 (default: the base scenario's value at `path`)
-  std::vector<std::string> tie;   ///< further paths that receive the same value
+  std::string path;              ///< dotted path into the scenario
+  double min = 0.0, max = 0.0;   ///< bounds, min < max (0 < min when log)
+  bool log = false;              ///< optimised in log space
+  double start = 0.0;            ///< x0 (default: the base scenario's value at `path`)
+  std::vector<std::string> tie;  ///< further paths that receive the same value
 };
 
 using simulation::Aggregate;
@@ -56,19 +56,19 @@ enum class ConstraintMethod { automatic, native, auglag, penalty };
 enum class Fidelity { simulated, predicted, two_stage };
 
 struct TuneSpec {
-  std::string file;              ///< the tune file as given
-  std::string name;              ///< default: the file's stem
+  std::string file;  ///< the tune file as given
+  std::string name;  ///< default: the file's stem
   std::string description;
-  scenario::Scenario base;       ///< the base scenario, resolved against the tune file's folder
-  std::vector<double> base_values;  ///< the base's values at the parameter paths (start where it holds none)
+  scenario::Scenario base;                ///< the base scenario, resolved against the tune file's folder
+  std::vector<double> base_values;        ///< the base's values at the parameter paths (start where it holds none)
   std::vector<TuneParameter> parameters;  ///< in the file's key order
-  std::string algorithm;         ///< NLopt name, e.g. LN_COBYLA
-  std::string local_algorithm;   ///< optional polish after a global algorithm
+  std::string algorithm;                  ///< NLopt name, e.g. LN_COBYLA
+  std::string local_algorithm;            ///< optional polish after a global algorithm
   long max_evals = 100;
   std::optional<double> max_seconds;
   double xtol_rel = 1e-4;
   double ftol_rel = 1e-6;
-  std::uint64_t seed = 0;        ///< nlopt::srand for the stochastic algorithms
+  std::uint64_t seed = 0;  ///< nlopt::srand for the stochastic algorithms
   TuneObjective objective;
   std::vector<std::uint64_t> seeds;          ///< search seeds (default: the base's sensor.seed)
   std::vector<std::uint64_t> holdout_seeds;  ///< default: the 20 seeds after the largest search seed

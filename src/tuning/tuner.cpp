@@ -15,9 +15,13 @@ namespace {
 nlopt::algorithm algorithm_named(const std::string& name, const std::string& file, const std::string& key) {
   const int a = nlopt_algorithm_from_string(name.c_str());  // NLopt's own table of names
   if (a < 0)
-    throw InputError(file, key, "unknown NLopt algorithm \"" + name + "\"; expected e.g. LN_BOBYQA, LN_SBPLX, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L");
+    throw InputError(file, key,
+                     "unknown NLopt algorithm \"" + name +
+                         "\"; expected e.g. LN_BOBYQA, LN_SBPLX, LN_COBYLA, LN_NELDERMEAD, GN_CRS2_LM, GN_ISRES, GN_DIRECT_L");
   if (name.size() < 3 || name[1] != 'N' || name[2] != '_')
-    throw InputError(file, key, "\"" + name + "\" needs gradients, which J(p) does not have; expected a derivative-free (LN_ or GN_) algorithm");
+    throw InputError(
+        file, key,
+        "\"" + name + "\" needs gradients, which J(p) does not have; expected a derivative-free (LN_ or GN_) algorithm");
   return static_cast<nlopt::algorithm>(a);
 }
 
@@ -34,10 +38,14 @@ enum class Way { none, native, auglag, penalty };
 Way way_for(const TuneSpec& spec, const std::string& algorithm) {
   if (!has_constraints(spec)) return Way::none;
   switch (spec.constraint_method) {
-    case ConstraintMethod::native: return Way::native;
-    case ConstraintMethod::auglag: return Way::auglag;
-    case ConstraintMethod::penalty: return Way::penalty;
-    case ConstraintMethod::automatic: break;
+    case ConstraintMethod::native:
+      return Way::native;
+    case ConstraintMethod::auglag:
+      return Way::auglag;
+    case ConstraintMethod::penalty:
+      return Way::penalty;
+    case ConstraintMethod::automatic:
+      break;
   }
   if (takes_constraints(algorithm)) return Way::native;
   return algorithm[0] == 'L' ? Way::auglag : Way::penalty;
@@ -45,13 +53,20 @@ Way way_for(const TuneSpec& spec, const std::string& algorithm) {
 
 std::string reason(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol_rel reached";
-    case nlopt::XTOL_REACHED: return "xtol_rel reached";
-    case nlopt::MAXEVAL_REACHED: return "max_evals reached";
-    case nlopt::MAXTIME_REACHED: return "max_seconds reached";
-    default: return "nlopt result " + std::to_string(static_cast<int>(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol_rel reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol_rel reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "max_evals reached";
+    case nlopt::MAXTIME_REACHED:
+      return "max_seconds reached";
+    default:
+      return "nlopt result " + std::to_string(static_cast<int>(r));
   }
 }
 
@@ -63,7 +78,7 @@ struct Stage {
   nlopt::opt* opt = nullptr;
   bool penalty = false;
   double penalty_weight = 0.0;
-  long budget = 0;  ///< evaluations this stage may still make
+  long budget = 0;             ///< evaluations this stage may still make
   std::vector<double> u0, p0;  ///< the stage's start in both coordinates (exact, not a round trip)
   std::exception_ptr failure;
   Evaluation refused;  ///< what NLopt sees past the budget
@@ -131,13 +146,11 @@ void constraints_callback(unsigned m, double* g, unsigned n, const double* u, do
   }
 }
 
-std::vector<double> to_unit(const Objective& J, const std::vector<double>& p) {
-  return tuning::to_unit(J.spec().parameters, p);
-}
+std::vector<double> to_unit(const Objective& J, const std::vector<double>& p) { return tuning::to_unit(J.spec().parameters, p); }
 
 /// One NLopt run from `u`; returns its stop reason.
-std::string run_stage(const Objective& J, const std::string& name, const std::vector<double>& p0, long budget, double seconds_left,
-                      double penalty_weight, TuneResult& result, const TunerOptions& options) {
+std::string run_stage(const Objective& J, const std::string& name, const std::vector<double>& p0, long budget,
+                      double seconds_left, double penalty_weight, TuneResult& result, const TunerOptions& options) {
   std::vector<double> u = to_unit(J, p0);
   const TuneSpec& spec = J.spec();
   const unsigned n = static_cast<unsigned>(u.size());
@@ -175,7 +188,8 @@ std::string run_stage(const Objective& J, const std::string& name, const std::ve
   stage.penalty = way == Way::penalty;
   stage.penalty_weight = penalty_weight;
   opt.set_min_objective(objective_callback, &stage);
-  if (way == Way::native || way == Way::auglag) opt.add_inequality_mconstraint(constraints_callback, &stage, std::vector<double>(m, 0.0));
+  if (way == Way::native || way == Way::auglag)
+    opt.add_inequality_mconstraint(constraints_callback, &stage, std::vector<double>(m, 0.0));
   double f = 0.0;
   std::string why;
   try {
@@ -201,22 +215,27 @@ void check_algorithms(const TuneSpec& spec) {
     if (spec.local_algorithm[0] != 'L')
       throw InputError(spec.file, "local_algorithm", "expected a local (LN_) algorithm, got \"" + spec.local_algorithm + "\"");
     if (spec.algorithm[0] != 'G')
-      throw InputError(spec.file, "local_algorithm", "a polish follows a global (GN_) algorithm; `algorithm` is " + spec.algorithm);
+      throw InputError(spec.file, "local_algorithm",
+                       "a polish follows a global (GN_) algorithm; `algorithm` is " + spec.algorithm);
   }
   if (spec.constraint_method == ConstraintMethod::native && has_constraints(spec))
     for (const std::string* a : {&spec.algorithm, &spec.local_algorithm})
       if (!a->empty() && !takes_constraints(*a))
         throw InputError(spec.file, "constraint_method",
-                             "\"native\" needs an algorithm that takes constraints (LN_COBYLA, GN_ISRES); " + *a +
-                                 " does not: use \"auglag\" or \"penalty\"");
+                         "\"native\" needs an algorithm that takes constraints (LN_COBYLA, GN_ISRES); " + *a +
+                             " does not: use \"auglag\" or \"penalty\"");
 }
 
 std::string constraint_handling(const TuneSpec& spec, const std::string& algorithm) {
   switch (way_for(spec, algorithm)) {
-    case Way::none: return "none";
-    case Way::native: return "NLopt inequality constraints";
-    case Way::auglag: return "NLopt inequality constraints via AUGLAG around " + algorithm;
-    case Way::penalty: break;
+    case Way::none:
+      return "none";
+    case Way::native:
+      return "NLopt inequality constraints";
+    case Way::auglag:
+      return "NLopt inequality constraints via AUGLAG around " + algorithm;
+    case Way::penalty:
+      break;
   }
   return "penalty";
 }
@@ -244,7 +263,8 @@ TuneResult tune(const Objective& J, const TunerOptions& options) {
   result.constraint_handling = spec.algorithm + ": " + constraint_handling(spec, spec.algorithm);
   const long global = spec.max_evals - polish - static_cast<long>(result.evaluations.size());
   if (global > 0 && !(options.stop && options.stop->load()))
-    result.stop_reason = run_stage(J, spec.algorithm, J.start(), global, spec.max_seconds.value_or(0) - elapsed(), penalty_weight, result, options);
+    result.stop_reason = run_stage(J, spec.algorithm, J.start(), global, spec.max_seconds.value_or(0) - elapsed(), penalty_weight,
+                                   result, options);
   else
     result.stop_reason = options.stop && options.stop->load() ? "interrupted" : "max_evals reached";
   const long left = spec.max_evals - static_cast<long>(result.evaluations.size());

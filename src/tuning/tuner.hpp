@@ -10,11 +10,10 @@
 /// (LN_COBYLA, GN_ISRES), through NLopt's AUGLAG around any other local algorithm (LN_BOBYQA,
 /// LN_SBPLX, ...), and into the objective as the penalty
 ///   J + 100 |J(start)| sum_i max(0, g_i)
-/// for the other global ones (the tune file's `constraint_method` overrides the choice). Either way the answer is the best FEASIBLE
-/// evaluation seen, whatever NLopt returns. With `local_algorithm` the global stage has two
-/// thirds of max_evals and the polish, from the global stage's best point, the rest.
-/// Stops on the budget (max_evals, max_seconds), the tolerances, or `stop` (Ctrl-C: polled
-/// after every evaluation, then opt.force_stop()).
+/// for the other global ones (the tune file's `constraint_method` overrides the choice). Either way the answer is the best
+/// FEASIBLE evaluation seen, whatever NLopt returns. With `local_algorithm` the global stage has two thirds of max_evals and the
+/// polish, from the global stage's best point, the rest. Stops on the budget (max_evals, max_seconds), the tolerances, or `stop`
+/// (Ctrl-C: polled after every evaluation, then opt.force_stop()).
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -31,9 +30,9 @@ void check_algorithms(const TuneSpec& spec);
 
 struct TuneResult {
   std::vector<Evaluation> evaluations;  ///< every evaluation of J, in order
-  std::optional<std::size_t> best;       ///< the best feasible one
-  std::string constraint_handling;       ///< how the constraints reached the optimiser
-  std::string stop_reason;               ///< NLopt's, or "interrupted"
+  std::optional<std::size_t> best;      ///< the best feasible one
+  std::string constraint_handling;      ///< how the constraints reached the optimiser
+  std::string stop_reason;              ///< NLopt's, or "interrupted"
   bool interrupted = false;
   double seconds = 0.0;
 };

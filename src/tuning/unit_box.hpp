@@ -26,7 +26,8 @@ inline std::vector<double> from_unit(const std::vector<TuneParameter>& ps, const
 inline std::vector<double> to_unit(const std::vector<TuneParameter>& ps, const std::vector<double>& p) {
   std::vector<double> u(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i)
-    u[i] = ps[i].log ? std::log(p[i] / ps[i].min) / std::log(ps[i].max / ps[i].min) : (p[i] - ps[i].min) / (ps[i].max - ps[i].min);
+    u[i] =
+        ps[i].log ? std::log(p[i] / ps[i].min) / std::log(ps[i].max / ps[i].min) : (p[i] - ps[i].min) / (ps[i].max - ps[i].min);
   return u;
 }
 

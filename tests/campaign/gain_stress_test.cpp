@@ -13,8 +13,8 @@
 #include <cmath>
 
 #include "campaign/margins.hpp"
-#include "scenario/input_error.hpp"
 #include "scenario/assembly.hpp"
+#include "scenario/input_error.hpp"
 #include "stability/loop_analysis.hpp"
 #include "support/scenarios.hpp"
 
@@ -84,7 +84,8 @@ TEST(GainStress, MarginsSearchStopsBelowTheAllChannelGainMargin) {
   opt.resolution = 0.02;
   const NominalRun nominal = nominal_run(sc);
   const auto stresses = stresses_for(sc, nominal, opt);
-  const auto it = std::find_if(stresses.begin(), stresses.end(), [](const Stress& s) { return s.kind == StressKind::gain && s.direction == Direction::up; });
+  const auto it = std::find_if(stresses.begin(), stresses.end(),
+                               [](const Stress& s) { return s.kind == StressKind::gain && s.direction == Direction::up; });
   ASSERT_NE(it, stresses.end());
   const MarginRow row = margin_of(sc, *it, nominal, opt);
   EXPECT_TRUE(row.bound_hit);
@@ -134,7 +135,8 @@ TEST(GainStress, OneChannelsSearchStopsAtThatChannelsMarginNotTheSmallest) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.key_path(), "gain[3]/down");
   }
-  for (const char* bad : {"gain[x]", "gain[1", "delay[0]", "gain[]"}) EXPECT_THROW(parse_stress_choice(bad), std::invalid_argument) << bad;
+  for (const char* bad : {"gain[x]", "gain[1", "delay[0]", "gain[]"})
+    EXPECT_THROW(parse_stress_choice(bad), std::invalid_argument) << bad;
 }
 
 }  // namespace

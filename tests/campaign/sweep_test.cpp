@@ -57,7 +57,8 @@ TEST_F(SweepTest, GridRowCountIsTheProductOfItsListsTimesTheSeeds) {
 TEST_F(SweepTest, GridKeepsTheFileKeyOrderNotTheAlphabet) {
   // "z..." before "a..." in the file: z must vary slowest.
   test::write_text(path("base.json"), test::spacecraft_scenario().dump());
-  test::write_text(path("sweep.json"), R"({"base": "base.json", "grid": {"sensor.seed": [1, 2], "controller.Kp": [800, 1600, 3200]}})");
+  test::write_text(path("sweep.json"),
+                   R"({"base": "base.json", "grid": {"sensor.seed": [1, 2], "controller.Kp": [800, 1600, 3200]}})");
   const SweepSpec s = io::load_sweep(path("sweep.json"));
   const SweepPlan plan(s);
   ASSERT_EQ(plan.paths()[0], "sensor.seed");
@@ -200,13 +201,14 @@ TEST(OrderedPool, AStopStartsNothingNewAndEmitsAContiguousPrefix) {
 }
 
 TEST(Summary, MeanNearestRankP95AndMaxPerParameterSetByHand) {
-  const std::vector<std::string> cols{"index", "controller.Kp", "sensor.seed", "rms_pos", "max_pos", "rms_att", "max_att",
-                                      "final_pos", "final_att", "chatter", "status", "rho_max", "binding"};
+  const std::vector<std::string> cols{"index",     "controller.Kp", "sensor.seed", "rms_pos", "max_pos", "rms_att", "max_att",
+                                      "final_pos", "final_att",     "chatter",     "status",  "rho_max", "binding"};
   io::SummaryBuilder b(cols, 4);
   const double att[8] = {1, 2, 3, 10, 5, 6, 7, 8};
   for (int i = 0; i < 8; ++i)
-    b.add(std::vector<std::string>{std::to_string(i), i < 4 ? "800" : "1600", std::to_string(i % 4 + 1), "", "", io::format_double(att[i]), "1", "", "0.5",
-           "2", i == 7 ? "diverged at t=1" : "ok", "", "(B13)"});
+    b.add(std::vector<std::string>{std::to_string(i), i < 4 ? "800" : "1600", std::to_string(i % 4 + 1), "", "",
+                                   io::format_double(att[i]), "1", "", "0.5", "2", i == 7 ? "diverged at t=1" : "ok", "",
+                                   "(B13)"});
   const auto rows = b.finish();
   const auto c = b.columns();
   ASSERT_EQ(rows.size(), 2u);
@@ -214,12 +216,12 @@ TEST(Summary, MeanNearestRankP95AndMaxPerParameterSetByHand) {
   EXPECT_EQ(at(0, "controller.Kp"), "800");
   EXPECT_EQ(std::find(c.begin(), c.end(), "sensor.seed"), c.end());
   EXPECT_EQ(at(0, "runs"), "4");
-  EXPECT_EQ(at(0, "rms_att_mean"), "4");     // (1 + 2 + 3 + 10) / 4
-  EXPECT_EQ(at(0, "rms_att_p95"), "10");     // ceil(0.95 * 4) = 4th smallest
+  EXPECT_EQ(at(0, "rms_att_mean"), "4");  // (1 + 2 + 3 + 10) / 4
+  EXPECT_EQ(at(0, "rms_att_p95"), "10");  // ceil(0.95 * 4) = 4th smallest
   EXPECT_EQ(at(0, "rms_att_max"), "10");
   EXPECT_EQ(at(1, "failed"), "1");
-  EXPECT_EQ(at(1, "rms_att_mean"), "6");     // the failed run (8) is left out: (5 + 6 + 7) / 3
-  EXPECT_EQ(at(1, "rms_pos_mean"), "");      // n = 0: no position metrics
+  EXPECT_EQ(at(1, "rms_att_mean"), "6");  // the failed run (8) is left out: (5 + 6 + 7) / 3
+  EXPECT_EQ(at(1, "rms_pos_mean"), "");   // n = 0: no position metrics
 }
 
 TEST(SweepCsv, QuotingRoundTripsAndShardSlicesCoverEveryRunOnce) {
@@ -233,7 +235,9 @@ TEST(SweepCsv, QuotingRoundTripsAndShardSlicesCoverEveryRunOnce) {
       for (int k = 1; k <= n; ++k)
         for (long j = 0; j < io::shard_run_count(runs, k, n); ++j) EXPECT_TRUE(all.insert(io::shard_run_index(j, k, n)).second);
       EXPECT_EQ(static_cast<long>(all.size()), runs);
-      if (runs) { EXPECT_EQ(*all.rbegin(), runs - 1); }
+      if (runs) {
+        EXPECT_EQ(*all.rbegin(), runs - 1);
+      }
     }
 }
 

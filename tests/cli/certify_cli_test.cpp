@@ -96,7 +96,8 @@ TEST_F(CertifyCli, CheckListsWhatIsCertifiedOfEachDeparture) {
   // Without a limit nothing saturates: the actuator's line does not deny it.
   j["actuator"] = {{"delay", 0.002}};
   ASSERT_EQ(run_ofc("check " + write_scenario(j, "d.json") + " --json " + path("d.json.out")).status, 0);
-  for (const auto& d : read_json("d.json.out")["departures"]) EXPECT_EQ(d["certify"].get<std::string>().find("NOT"), std::string::npos);
+  for (const auto& d : read_json("d.json.out")["departures"])
+    EXPECT_EQ(d["certify"].get<std::string>().find("NOT"), std::string::npos);
 }
 
 TEST_F(CertifyCli, MeasurementErrorTraceWithWrongColumnsExitsTwo) {

@@ -66,7 +66,7 @@ TEST_F(CheckCli, AskedRhoDecidesTheExitStatus) {
   const json j = read_json("above.json");
   EXPECT_FALSE(j["B13"]["holds"].get<bool>());
   EXPECT_TRUE(j["B11"]["holds"].get<bool>());
-  EXPECT_FALSE(j["initial_inside"].get<bool>());  // no guarantee when the conditions fail
+  EXPECT_FALSE(j["initial_inside"].get<bool>());                                 // no guarantee when the conditions fail
   EXPECT_NE(above.output.find("sufficient, not necessary"), std::string::npos);  // said, not hidden
 }
 

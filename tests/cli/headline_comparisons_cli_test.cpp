@@ -31,8 +31,8 @@ class HeadlineCli : public test::CliTest {
     for (int seed = 1; seed <= seeds; ++seed) {
       sc["sensor"]["seed"] = seed;
       const std::string name = config + "_" + std::to_string(seed);
-      const auto r = test::run_ofc("simulate " + write_scenario(sc, name + ".json") + " -q --csv " + path(name + ".csv") + " --metrics " +
-                                   path(name + ".m.json"));
+      const auto r = test::run_ofc("simulate " + write_scenario(sc, name + ".json") + " -q --csv " + path(name + ".csv") +
+                                   " --metrics " + path(name + ".m.json"));
       EXPECT_EQ(r.status, 0) << r.output;
       const json m = read_json(name + ".m.json");
       EXPECT_EQ(m["status"], "ok");

@@ -67,7 +67,8 @@ TEST_F(KnobSizesCli, APandaTuneOverItsSeventhLimitWritesItBackAsTheSeventhOfSeve
   test::write_text(path("tune.json"), R"({"base": "base.json", "algorithm": "LN_COBYLA", "max_evals": 3,
     "parameters": {"actuator.limit[6]": {"min": 5, "max": 50}},
     "objective": {"weights": {"rms_pos": 1}}, "seeds": [1]})");
-  const auto r = test::run_ofc("tune " + path("tune.json") + " -q --jobs 1 --out " + path("tuned.json") + " --evaluations " + path("ev.csv"));
+  const auto r = test::run_ofc("tune " + path("tune.json") + " -q --jobs 1 --out " + path("tuned.json") + " --evaluations " +
+                               path("ev.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   const json tuned = read_json("tuned.json");
   const json limit = tuned.at("actuator").at("limit");
@@ -118,8 +119,8 @@ TEST_F(KnobSizesCli, AMisspeltMarginsStressExitsTwoNamingTheAllowedOnes) {
 
 TEST_F(KnobSizesCli, MarginsStressSelectsThatStressAlone) {
   const std::string sc = write_scenario(test::spacecraft_scenario(0.3));
-  const auto r = test::run_ofc("margins " + sc + " --stress period --seeds 1 --max-factor 2 --resolution 0.5 --csv " + path("m.csv") +
-                               " --json " + path("m.json"));
+  const auto r = test::run_ofc("margins " + sc + " --stress period --seeds 1 --max-factor 2 --resolution 0.5 --csv " +
+                               path("m.csv") + " --json " + path("m.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const auto rows = test::read_csv_rows(test::read_text(path("m.csv")));
   ASSERT_EQ(rows.size(), 1u);

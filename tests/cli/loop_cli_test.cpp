@@ -58,7 +58,8 @@ TEST_F(LoopCli, NyquistPointsOfTheCsvCrossTheNegativeAxisAtTheGainMargin) {
   const json j = read_json("m.json");
   const auto rows = test::read_csv_rows(test::read_text(path("m.csv")));
   ASSERT_EQ(rows.size(), 3000u);
-  for (const char* col : {"w", "Lii_db_1", "Lii_deg_3", "Li_db_2", "Li_deg_1", "Li_re_3", "Li_im_1", "sigma_L_1", "sigma_S_3", "mu_upper"})
+  for (const char* col :
+       {"w", "Lii_db_1", "Lii_deg_3", "Li_db_2", "Li_deg_1", "Li_re_3", "Li_im_1", "sigma_L_1", "sigma_S_3", "mu_upper"})
     ASSERT_TRUE(rows[0].count(col)) << col;
   // The high gain margin k: the Nyquist curve passes through -1/k; on the csv's grid, the point
   // nearest the negative real axis (Im changes sign, Re < 0) lies within the grid's spacing of it.

@@ -3,10 +3,9 @@
 // the JSON: controller_model inertia, sensor.noise_power, sensor.bits, sampling.period, the arm's
 // friction, actuator.delay, actuator.limit = f x the largest |command| read from the nominal run's
 // CSV, actuator.gain; the arm's model_scale is left out) must meet the bound at the limit and fail it one step beyond
-// (x or / (1 + resolution), one bit fewer, the delay + resolution x T); the bound (status ok, rms within rms_factor x the nominal run's) is computed
-// here from a separate nominal `simulate`. Also --rms-factor (the curves' meets_bound column
-// against the bound computed here) and --t-final (the same bytes as a scenario file with that
-// t_final).
+// (x or / (1 + resolution), one bit fewer, the delay + resolution x T); the bound (status ok, rms within rms_factor x the nominal
+// run's) is computed here from a separate nominal `simulate`. Also --rms-factor (the curves' meets_bound column against the bound
+// computed here) and --t-final (the same bytes as a scenario file with that t_final).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,8 +42,8 @@ class MarginsLimitsCli : public test::CliTest {
     return m;
   }
   Run simulate(const json& sc, const std::string& name) {
-    const auto r = test::run_ofc("simulate " + write_scenario(sc, name + ".json") + " -q --csv " + path(name + ".csv") + " --metrics " +
-                                 path(name + ".m.json"));
+    const auto r = test::run_ofc("simulate " + write_scenario(sc, name + ".json") + " -q --csv " + path(name + ".csv") +
+                                 " --metrics " + path(name + ".m.json"));
     Run out;
     if (r.status == 2) ADD_FAILURE() << name << ": " << r.output;
     const json m = read_json(name + ".m.json");
@@ -93,8 +92,9 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
   json sc = test::spacecraft_scenario();
   sc["simulation"]["t_final"] = 2.5;
   const double factor = 2.0, res = 0.1;
-  const auto r = test::run_ofc("margins " + write_scenario(sc, "s.json") + " --seeds 1 --resolution 0.1 --max-factor 8 --jobs 2 --csv " +
-                               path("m.csv") + " --json " + path("m.json"));
+  const auto r =
+      test::run_ofc("margins " + write_scenario(sc, "s.json") + " --seeds 1 --resolution 0.1 --max-factor 8 --jobs 2 --csv " +
+                    path("m.csv") + " --json " + path("m.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const Run nominal = simulate(sc, "nominal");
   ASSERT_TRUE(nominal.ok);
@@ -117,7 +117,8 @@ TEST_F(MarginsLimitsCli, EachLimitMeetsTheBoundInASeparateRunAndTheNextStepDoesN
                             : stress == "delay" ? limit + res * T
                             : dir == "up"       ? limit * (1 + res)
                                                 : limit / (1 + res);
-      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond, c_max), tag + "_beyond"))) << "one step beyond still meets the bound";
+      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond, c_max), tag + "_beyond")))
+          << "one step beyond still meets the bound";
     } else {
       // Not hit: the far end of the search meets the bound (a factor 8 away; noise x 1e6; the delay + 8 T).
       const double nominal_value = std::stod(row.at("nominal"));
@@ -139,8 +140,9 @@ TEST_F(MarginsLimitsCli, ArmLimitsOfNoiseBitsPeriodAndFrictionHoldInSeparateRuns
   sc["system"]["model"] = std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json";
   sc["simulation"]["t_final"] = 4.0;
   const double factor = 2.0, res = 0.2;
-  const auto r = test::run_ofc("margins " + write_scenario(sc, "arm.json") + " --seeds 1 --resolution 0.2 --max-factor 4 --jobs 2 --csv " +
-                               path("m.csv") + " --json " + path("m.json"));
+  const auto r =
+      test::run_ofc("margins " + write_scenario(sc, "arm.json") + " --seeds 1 --resolution 0.2 --max-factor 4 --jobs 2 --csv " +
+                    path("m.csv") + " --json " + path("m.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const Run nominal = simulate(sc, "nominal");
   ASSERT_TRUE(nominal.ok && nominal.has_pos);
@@ -162,7 +164,8 @@ TEST_F(MarginsLimitsCli, ArmLimitsOfNoiseBitsPeriodAndFrictionHoldInSeparateRuns
                             : stress == "delay" ? limit + res * T
                             : dir == "up"       ? limit * (1 + res)
                                                 : limit / (1 + res);
-      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond, c_max), stress + "_beyond"))) << "one step beyond still meets the bound";
+      EXPECT_FALSE(meets(simulate(stressed(sc, stress, beyond, c_max), stress + "_beyond")))
+          << "one step beyond still meets the bound";
     }
   }
   EXPECT_EQ(checked, 8);  // noise_power, bits, period, friction, delay, limit, gain down and up
@@ -174,13 +177,14 @@ TEST_F(MarginsLimitsCli, RmsFactorIsTheBoundOfEveryCurvePointAndTFinalOverridesT
   sc["simulation"]["t_final"] = 2.5;
   const std::string s = write_scenario(sc, "s.json");
   const std::string common = " --seeds 1 --resolution 0.3 --max-factor 4 --jobs 2";
-  auto r = test::run_ofc("margins " + s + common + " --rms-factor 1.3 --t-final 1.5 --csv " + path("a.csv") + " --json " + path("a.json"));
+  auto r = test::run_ofc("margins " + s + common + " --rms-factor 1.3 --t-final 1.5 --csv " + path("a.csv") + " --json " +
+                         path("a.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   // --t-final 1.5 is the scenario with t_final 1.5: the same table and curves.
   json shorter = sc;
   shorter["simulation"]["t_final"] = 1.5;
-  r = test::run_ofc("margins " + write_scenario(shorter, "s15.json") + common + " --rms-factor 1.3 --csv " + path("b.csv") + " --json " +
-                    path("b.json"));
+  r = test::run_ofc("margins " + write_scenario(shorter, "s15.json") + common + " --rms-factor 1.3 --csv " + path("b.csv") +
+                    " --json " + path("b.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(test::read_text(path("a.csv")), test::read_text(path("b.csv")));
   EXPECT_EQ(test::read_text(path("a_curves.csv")), test::read_text(path("b_curves.csv")));
@@ -192,7 +196,8 @@ TEST_F(MarginsLimitsCli, RmsFactorIsTheBoundOfEveryCurvePointAndTFinalOverridesT
   int met = 0, missed = 0;
   for (const auto& p : test::read_csv_rows(test::read_text(path("a_curves.csv")))) {
     const bool want = p.at("status") == "ok" && std::stod(p.at("rms_att")) <= 1.3 * nominal.rms_att;
-    EXPECT_EQ(p.at("meets_bound"), want ? "1" : "0") << p.at("stress") << " at " << p.at("value") << ": rms_att " << p.at("rms_att");
+    EXPECT_EQ(p.at("meets_bound"), want ? "1" : "0")
+        << p.at("stress") << " at " << p.at("value") << ": rms_att " << p.at("rms_att");
     (want ? met : missed)++;
   }
   EXPECT_GT(met, 0);

@@ -99,7 +99,8 @@ TEST_F(OutputPathsCli, StaleTemporariesOfDeadProcessesAreRemovedWhenTheNameIsWri
   const std::vector<std::string> stale = {"a.csv.tmp." + dead, "m.json.tmp." + dead};
   // Kept: a live process's temporary (it may still rename it), another name's, and names that
   // are not NAME.tmp.DIGITS.
-  const std::vector<std::string> kept = {"a.csv.tmp." + alive, "b.csv.tmp." + dead, "a.csv.tmp.12x", "a.csv.tmp.", "xa.csv.tmp." + dead};
+  const std::vector<std::string> kept = {"a.csv.tmp." + alive, "b.csv.tmp." + dead, "a.csv.tmp.12x", "a.csv.tmp.",
+                                         "xa.csv.tmp." + dead};
   for (const auto& f : stale) test::write_text(path(f), "left by a killed ofc");
   for (const auto& f : kept) test::write_text(path(f), "not ofc's to remove");
   ASSERT_EQ(test::run_ofc("simulate " + s + " -q --csv " + path("a.csv") + " --metrics " + path("m.json")).status, 0);
@@ -120,7 +121,8 @@ TEST_F(OutputPathsCli, QuietSuppressesEverythingButErrorsAndStatsPrintsTheRunsCo
   // doubling t_final from 1 s to 2 s at T = 5 ms adds exactly 1 / 0.005 = 200 of them, whatever
   // the convention at the ends. Every sample restarts the integrator (the control is piecewise
   // constant), so steps >= samples and each step evaluates the right-hand side at least once.
-  const std::regex line(R"(stats: samples (\d+), steps (\d+), rhs_evals (\d+), reinits (\d+), in-process time ([0-9.e+-]+) ms\n)");
+  const std::regex line(
+      R"(stats: samples (\d+), steps (\d+), rhs_evals (\d+), reinits (\d+), in-process time ([0-9.e+-]+) ms\n)");
   long samples[2] = {0, 0};
   int k = 0;
   for (const std::string& s : {s1, s2}) {
@@ -150,8 +152,8 @@ TEST_F(OutputPathsCli, QuietSuppressesEverythingButErrorsAndStatsPrintsTheRunsCo
   EXPECT_EQ(swq.output, "");
 
   // region: -q drops the line per direction and keeps the summary.
-  const std::string region = "region " + s1 + " --directions 2 --resolution 0.5 --slice-directions 0 --jobs 1 --csv " + path("r.csv") +
-                             " --json " + path("r.out.json");
+  const std::string region = "region " + s1 + " --directions 2 --resolution 0.5 --slice-directions 0 --jobs 1 --csv " +
+                             path("r.csv") + " --json " + path("r.out.json");
   const auto rl = test::run_ofc(region), rq = test::run_ofc(region + " -q");
   ASSERT_EQ(rl.status, 0) << rl.output;
   ASSERT_EQ(rq.status, 0) << rq.output;
@@ -165,7 +167,10 @@ TEST_F(OutputPathsCli, SummaryOptionsWriteTheSameSummaryWhereTheyAreTold) {
   write_scenario(short_spacecraft(), "base.json");
   test::write_text(path("sw.json"), R"({"base": "base.json", "grid": {"controller.Kp": [800, 1600]}, "seeds": [1, 2]})");
   ASSERT_EQ(test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("d.csv")).status, 0);
-  ASSERT_EQ(test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("e.csv") + " --summary " + path("sub/e_sum.csv")).status, 0);
+  ASSERT_EQ(
+      test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --csv " + path("e.csv") + " --summary " + path("sub/e_sum.csv"))
+          .status,
+      0);
   EXPECT_FALSE(fs::exists(path("e.summary.csv")));
   const std::string summary = test::read_text(path("d.summary.csv"));
   ASSERT_FALSE(summary.empty());
@@ -173,8 +178,14 @@ TEST_F(OutputPathsCli, SummaryOptionsWriteTheSameSummaryWhereTheyAreTold) {
   // Two parameter sets over two seeds: first line, header, one row each.
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
   for (int k = 1; k <= 2; ++k)
-    ASSERT_EQ(test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --shard " + std::to_string(k) + "/2 --csv " + path("s" + std::to_string(k) + ".csv")).status, 0);
-  ASSERT_EQ(test::run_ofc("merge " + path("s1.csv") + " " + path("s2.csv") + " --csv " + path("m.csv") + " --summary " + path("m_sum.csv")).status, 0);
+    ASSERT_EQ(test::run_ofc("sweep " + path("sw.json") + " --jobs 1 -q --shard " + std::to_string(k) + "/2 --csv " +
+                            path("s" + std::to_string(k) + ".csv"))
+                  .status,
+              0);
+  ASSERT_EQ(test::run_ofc("merge " + path("s1.csv") + " " + path("s2.csv") + " --csv " + path("m.csv") + " --summary " +
+                          path("m_sum.csv"))
+                .status,
+            0);
   EXPECT_FALSE(fs::exists(path("m.summary.csv")));
   EXPECT_EQ(test::read_text(path("m_sum.csv")), summary);
 }

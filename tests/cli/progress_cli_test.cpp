@@ -77,7 +77,8 @@ TEST_F(ProgressCli, MarginsCountsTheStepsTheCurvesFileHolds) {
   const auto lines = lines_starting(p.output, "margins: ");
   ASSERT_FALSE(lines.empty()) << p.output;
   std::smatch m;
-  ASSERT_TRUE(std::regex_match(lines.back(), m, std::regex(R"(margins: (\d+) steps over (\d+) stresses \(last: \S+ at \S+\), \d+ s)")))
+  ASSERT_TRUE(
+      std::regex_match(lines.back(), m, std::regex(R"(margins: (\d+) steps over (\d+) stresses \(last: \S+ at \S+\), \d+ s)")))
       << lines.back();
   EXPECT_EQ(std::stol(m[1]), steps);
   EXPECT_EQ(std::stol(m[2]), stresses);

@@ -22,11 +22,11 @@ using RegionCli = test::CliTest;
 TEST_F(RegionCli, WritesCsvJsonAndSliceAndIsTheSameForAnyJobs) {
   const std::string s = write_scenario(test::spacecraft_scenario(2.5));
   const std::string common = "region " + s + " --directions 3 --resolution 0.2 --slice-directions 4 -q";
-  const auto one = test::run_ofc(common + " --jobs 1 --csv " + path("r1.csv") + " --json " + path("r1.json") +
-                                 " --slice-csv " + path("s1.csv"));
+  const auto one = test::run_ofc(common + " --jobs 1 --csv " + path("r1.csv") + " --json " + path("r1.json") + " --slice-csv " +
+                                 path("s1.csv"));
   ASSERT_EQ(one.status, 0) << one.output;
-  const auto two = test::run_ofc(common + " --jobs 2 --csv " + path("r2.csv") + " --json " + path("r2.json") +
-                                 " --slice-csv " + path("s2.csv"));
+  const auto two = test::run_ofc(common + " --jobs 2 --csv " + path("r2.csv") + " --json " + path("r2.json") + " --slice-csv " +
+                                 path("s2.csv"));
   ASSERT_EQ(two.status, 0) << two.output;
   EXPECT_EQ(test::read_text(path("r1.csv")), test::read_text(path("r2.csv")));
   EXPECT_EQ(test::read_text(path("s1.csv")), test::read_text(path("s2.csv")));
@@ -40,7 +40,7 @@ TEST_F(RegionCli, WritesCsvJsonAndSliceAndIsTheSameForAnyJobs) {
                         "theorem_radius", "rho", "min", "median", "max", "slice"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["directions"], 3);
-  EXPECT_EQ(j["seed"], 1);  // the scenario's sensor.seed
+  EXPECT_EQ(j["seed"], 1);                                   // the scenario's sensor.seed
   EXPECT_EQ(j["slice"]["components"], json::array({4, 1}));  // e_d[1], sigma_d[1] (p = 3)
   EXPECT_EQ(j["slice"]["csv"], "s1.csv");
   // Theorem 1 holds for the paper spacecraft (rho_max = sqrt(5)/3, `check`): a finite radius.
@@ -84,7 +84,7 @@ TEST_F(RegionCli, SliceRadiusConvergesInASeparateSimulateAndTheNextScaleDoesNot)
   std::getline(in, line);  // angle 0
   ASSERT_EQ(line.rfind("0,", 0), 0u) << slice;
   const double radius = std::stod(line.substr(2, line.find(',', 2) - 2));
-  ASSERT_GT(radius, 1.0);  // far beyond Theorem 1's 0.00714
+  ASSERT_GT(radius, 1.0);           // far beyond Theorem 1's 0.00714
   ASSERT_LT(radius, 1000.0 / 1.1);  // not capped, so the next scale up was seen to fail
   auto converges = [&](double s, const std::string& name) {
     json j = base;
@@ -95,8 +95,8 @@ TEST_F(RegionCli, SliceRadiusConvergesInASeparateSimulateAndTheNextScaleDoesNot)
     if (run.status != 0) return false;
     const json m = read_json(name + ".m.json");
     const auto last = last_row(test::read_text(path(name + ".csv")));
-    const double e_e = std::sqrt(last.at("ee_1") * last.at("ee_1") + last.at("ee_2") * last.at("ee_2") +
-                                 last.at("ee_3") * last.at("ee_3"));
+    const double e_e =
+        std::sqrt(last.at("ee_1") * last.at("ee_1") + last.at("ee_2") * last.at("ee_2") + last.at("ee_3") * last.at("ee_3"));
     return m["status"] == "ok" && m["final_att"].get<double>() < 0.01 && e_e < 0.01;
   };
   EXPECT_TRUE(converges(radius, "at"));
@@ -145,10 +145,11 @@ TEST_F(RegionCli, MarginsWritesTheTableCurvesAndJsonTheSameForAnyJobs) {
   EXPECT_EQ(test::read_text(path("m1_curves.csv")), test::read_text(path("m2_curves.csv")));
   const std::string table = test::read_text(path("m1.csv"));
   EXPECT_EQ(table.rfind("stress,direction,nominal,limit,bound_hit,binding_metric,reason,resolution\n", 0), 0u);
-  for (const char* row : {"model_scale,down,", "model_scale,up,", "noise_power,up,", "bits,down,12,", "period,up,0.005,", "delay,up,0,",
-                          "limit,down,1,", "gain,down,1,", "gain,up,1,"})
+  for (const char* row : {"model_scale,down,", "model_scale,up,", "noise_power,up,", "bits,down,12,", "period,up,0.005,",
+                          "delay,up,0,", "limit,down,1,", "gain,down,1,", "gain,up,1,"})
     EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
-  EXPECT_EQ(test::read_text(path("m1_curves.csv")).rfind("stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n", 0), 0u);
+  EXPECT_EQ(test::read_text(path("m1_curves.csv")).rfind("stress,value,seed,status,rms_pos,rms_att,chatter,meets_bound\n", 0),
+            0u);
   const json j = read_json("m1.json");
   EXPECT_EQ(j["table"].size(), 9u);  // the seven stresses above and the actuator gain down and up
   EXPECT_TRUE(j["spectral_radius_period_limit"].is_object());

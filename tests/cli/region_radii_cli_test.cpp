@@ -57,8 +57,9 @@ TEST_F(RegionRadiiCli, BisectedRadiiAreTheSameForOneTwoAndThreeThreads) {
   std::string first;
   for (int jobs : {1, 2, 3}) {
     const std::string csv = path("r" + std::to_string(jobs) + ".csv");
-    const auto r = test::run_ofc("region " + s + " --directions 5 --tolerance 1e-3 --resolution 0.02 --slice-directions 0 -q --jobs " +
-                                 std::to_string(jobs) + " --csv " + csv + " --json " + path("r.json"));
+    const auto r =
+        test::run_ofc("region " + s + " --directions 5 --tolerance 1e-3 --resolution 0.02 --slice-directions 0 -q --jobs " +
+                      std::to_string(jobs) + " --csv " + csv + " --json " + path("r.json"));
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string text = test::read_text(csv);
     if (jobs == 1) {
@@ -110,10 +111,14 @@ TEST_F(RegionRadiiCli, SeedMinScaleAndTFinalOptions) {
 
   // --t-final 0.8 is the scenario with t_final 0.8: the same radii; and a longer run converges
   // from farther (the error decays with time), so every radius grows.
-  ASSERT_EQ(test::run_ofc("region " + s + common + " --t-final 0.8 --csv " + path("t.csv") + " --json " + path("t.json")).status, 0);
+  ASSERT_EQ(test::run_ofc("region " + s + common + " --t-final 0.8 --csv " + path("t.csv") + " --json " + path("t.json")).status,
+            0);
   json longer = sc;
   longer["simulation"]["t_final"] = 0.8;
-  ASSERT_EQ(test::run_ofc("region " + write_scenario(longer, "l.json") + common + " --csv " + path("l.csv") + " --json " + path("l.json")).status, 0);
+  ASSERT_EQ(test::run_ofc("region " + write_scenario(longer, "l.json") + common + " --csv " + path("l.csv") + " --json " +
+                          path("l.json"))
+                .status,
+            0);
   EXPECT_EQ(test::read_text(path("t.csv")), test::read_text(path("l.csv")));
   EXPECT_EQ(read_json("t.json")["t_final"], 0.8);
   const auto t = read_radii(test::read_text(path("t.csv")));
@@ -129,8 +134,8 @@ TEST_F(RegionRadiiCli, ArmRadiiStopAtAJointLimitOrASingularityOfTheRobotFile) {
   const json robot = json::parse(test::read_text(sc["system"]["model"].get<std::string>()));
   const auto lower = robot["joint_limits"]["lower"], upper = robot["joint_limits"]["upper"];
   const auto r = test::run_ofc("region " + write_scenario(sc) + " --directions 8 --seed 1 --tolerance 100 --t-final 0.003 " +
-                               "--resolution 0.05 --max-scale 100 --slice-directions 0 -q --jobs 2 --csv " + path("r.csv") + " --json " +
-                               path("r.json"));
+                               "--resolution 0.05 --max-scale 100 --slice-directions 0 -q --jobs 2 --csv " + path("r.csv") +
+                               " --json " + path("r.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::regex joint(R"(joint limit at t=0: q_(\d) = ([-0-9.e+]+) rad outside \[([-0-9.e+]+); ([-0-9.e+]+)\])");
   int limits = 0;

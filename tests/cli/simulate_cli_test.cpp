@@ -37,7 +37,8 @@ TEST_F(SimulateCli, SameScenarioAndSeedGiveIdenticalCsv) {
 
 TEST_F(SimulateCli, CsvHasTheColumnsOfSpec5AndMetricsFile) {
   const auto s = write_scenario(test::spacecraft_scenario());
-  const auto r = test::run_ofc("simulate " + s + " --csv " + (dir_ / "a.csv").string() + " --metrics " + (dir_ / "m.json").string());
+  const auto r =
+      test::run_ofc("simulate " + s + " --csv " + (dir_ / "a.csv").string() + " --metrics " + (dir_ / "m.json").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string csv = test::read_text((dir_ / "a.csv").string());
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,ed_1,ed_2,ed_3,ee_1,ee_2,ee_3,u_1,u_2,u_3,V");
@@ -47,7 +48,7 @@ TEST_F(SimulateCli, CsvHasTheColumnsOfSpec5AndMetricsFile) {
   EXPECT_EQ(m["status"], "ok");
   for (const char* k : {"rms_pos", "max_pos", "final_pos"}) EXPECT_FALSE(m.contains(k)) << k;  // n = 0
   EXPECT_TRUE(m.contains("ofc_version"));  // provenance (tests/cli/version_cli_test.cpp checks its value)
-  EXPECT_EQ(m.size(), 6u);  // nothing else
+  EXPECT_EQ(m.size(), 6u);                 // nothing else
 }
 
 /// A CSV written by `ofc simulate`: header names and rows of numbers (shortest round-trip text,
@@ -114,9 +115,11 @@ TEST_F(SimulateCli, ChatterUsesEveryControlSampleWhateverIsLogged) {
     auto j = test::spacecraft_scenario();
     if (exact) j.erase("sensor");
     j["simulation"]["log_every"] = 1;
-    const auto one = test::run_ofc("simulate " + write_scenario(j, "one.json") + " -q --csv " + path("one.csv") + " --metrics " + path("one.m.json"));
+    const auto one = test::run_ofc("simulate " + write_scenario(j, "one.json") + " -q --csv " + path("one.csv") + " --metrics " +
+                                   path("one.m.json"));
     j["simulation"]["log_every"] = 5;
-    const auto five = test::run_ofc("simulate " + write_scenario(j, "five.json") + " -q --csv " + path("five.csv") + " --metrics " + path("five.m.json"));
+    const auto five = test::run_ofc("simulate " + write_scenario(j, "five.json") + " -q --csv " + path("five.csv") +
+                                    " --metrics " + path("five.m.json"));
     ASSERT_EQ(one.status, 0) << one.output;
     ASSERT_EQ(five.status, 0) << five.output;
     const Csv all = read_csv(path("one.csv")), sparse = read_csv(path("five.csv"));
@@ -127,7 +130,9 @@ TEST_F(SimulateCli, ChatterUsesEveryControlSampleWhateverIsLogged) {
     const double by_hand = chatter_of(all, u);
     EXPECT_NEAR(read_json("one.m.json")["chatter"].get<double>(), by_hand, 1e-12 * by_hand);
     EXPECT_NEAR(read_json("five.m.json")["chatter"].get<double>(), by_hand, 1e-12 * by_hand);
-    if (exact) { EXPECT_GT(chatter_of(sparse, sparse.group("u_")), 3.0 * by_hand); }
+    if (exact) {
+      EXPECT_GT(chatter_of(sparse, sparse.group("u_")), 3.0 * by_hand);
+    }
     // The same numbers at the logged instants: rows 5k of the full run.
     for (std::size_t k = 0; k < sparse.rows.size(); ++k) ASSERT_EQ(sparse.rows[k], all.rows[5 * k]) << "row " << k;
   }
@@ -138,7 +143,8 @@ TEST_F(SimulateCli, FinalErrorsAreThoseOfTheLastLoggedRow) {
   // log_every = 7 over 600 samples the last logged row is t = 2.975 s, not t_final: the metric
   // must follow the log. Two translating bodies: x~_d = ed_1..ed_6, eps~_d = ed_7..ed_12. The
   // norms of the same doubles: 1e-15 relative.
-  nlohmann::json j = nlohmann::json::parse(test::read_text(std::string(OFC_SOURCE_DIR) + "/configs/formation_two_spacecraft.json"));
+  nlohmann::json j =
+      nlohmann::json::parse(test::read_text(std::string(OFC_SOURCE_DIR) + "/configs/formation_two_spacecraft.json"));
   j["simulation"]["log_every"] = 7;
   const auto r = test::run_ofc("simulate " + write_scenario(j) + " -q --csv " + path("f.csv") + " --metrics " + path("m.json"));
   ASSERT_EQ(r.status, 0) << r.output;
@@ -212,7 +218,8 @@ TEST_F(SimulateCli, DivergingRunIsAFailedRunWithItsReason) {
   j["controller"]["Kv"] = 10000;
   j["controller"]["Kp"] = 1e6;
   j["simulation"]["t_final"] = 30.0;
-  const auto r = test::run_ofc("simulate " + write_scenario(j) + " --csv " + (dir_ / "d.csv").string() + " --metrics " + (dir_ / "m.json").string());
+  const auto r = test::run_ofc("simulate " + write_scenario(j) + " --csv " + (dir_ / "d.csv").string() + " --metrics " +
+                               (dir_ / "m.json").string());
   EXPECT_EQ(r.status, 1) << r.output;
   const auto m = nlohmann::json::parse(test::read_text((dir_ / "m.json").string()));
   EXPECT_NE(m["status"].get<std::string>().find("diverged"), std::string::npos) << m.dump();

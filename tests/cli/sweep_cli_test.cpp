@@ -46,10 +46,12 @@ TEST_F(SweepCli, SameBytesForAnyJobCountAndForShardsMergedBack) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 2 + 18);
   EXPECT_FALSE(fs::exists(path("j1.csv.partial")));
   for (int k = 1; k <= 3; ++k) {
-    auto r = test::run_ofc("sweep " + sweep + " -q --jobs 1 --shard " + std::to_string(k) + "/3 --csv " + path("s" + std::to_string(k) + ".csv"));
+    auto r = test::run_ofc("sweep " + sweep + " -q --jobs 1 --shard " + std::to_string(k) + "/3 --csv " +
+                           path("s" + std::to_string(k) + ".csv"));
     ASSERT_EQ(r.status, 0) << r.output;
   }
-  auto m = test::run_ofc("merge " + path("s2.csv") + " " + path("s3.csv") + " " + path("s1.csv") + " --csv " + path("merged.csv"));
+  auto m =
+      test::run_ofc("merge " + path("s2.csv") + " " + path("s3.csv") + " " + path("s1.csv") + " --csv " + path("merged.csv"));
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_EQ(test::read_text(path("merged.csv")), a);
   EXPECT_EQ(test::read_text(path("merged.summary.csv")), test::read_text(path("j1.summary.csv")));
@@ -58,7 +60,10 @@ TEST_F(SweepCli, SameBytesForAnyJobCountAndForShardsMergedBack) {
 TEST_F(SweepCli, MergeRefusesShardsOfAnotherSweepAndMissingOrRepeatedShards) {
   const std::string sweep = write_sweep(1);
   for (int k = 1; k <= 2; ++k)
-    ASSERT_EQ(test::run_ofc("sweep " + sweep + " -q --shard " + std::to_string(k) + "/2 --csv " + path("a" + std::to_string(k) + ".csv")).status, 0);
+    ASSERT_EQ(test::run_ofc("sweep " + sweep + " -q --shard " + std::to_string(k) + "/2 --csv " +
+                            path("a" + std::to_string(k) + ".csv"))
+                  .status,
+              0);
   const std::string other = write_sweep(2, 1.0, "other.json");
   ASSERT_EQ(test::run_ofc("sweep " + other + " -q --shard 2/2 --csv " + path("b2.csv")).status, 0);
   auto r = test::run_ofc("merge " + path("a1.csv") + " " + path("b2.csv") + " --csv " + path("m.csv"));

@@ -60,7 +60,8 @@ TEST_F(SweepJournalCli, ResumeKeepsTheCompleteRowsAndRecomputesOnlyTheCutOne) {
   std::vector<std::string> doctored = io::split_csv_line(full[2 + 1]);
   doctored[rms] = "123.5";
   ASSERT_NE(io::split_csv_line(full[2 + 1])[rms], "123.5");
-  std::string partial = full[0] + "\n" + full[1] + "\n" + full[2] + "\n" + join(doctored) + "\n" + full[4] + "\n" + full[5] + "\n";
+  std::string partial =
+      full[0] + "\n" + full[1] + "\n" + full[2] + "\n" + join(doctored) + "\n" + full[4] + "\n" + full[5] + "\n";
   partial += full[6].substr(0, full[6].size() / 2);  // no newline: cut by the kill
   test::write_text(path("k.csv.partial"), partial);
 
@@ -72,8 +73,7 @@ TEST_F(SweepJournalCli, ResumeKeepsTheCompleteRowsAndRecomputesOnlyTheCutOne) {
   const std::vector<std::string> k = lines_of(test::read_text(path("k.csv")));
   ASSERT_EQ(k.size(), full.size());
   for (std::size_t i = 0; i < full.size(); ++i) {
-    if (i == 3)
-      EXPECT_EQ(k[i], join(doctored)) << "the complete row 1 was recomputed, not resumed";
+    if (i == 3) EXPECT_EQ(k[i], join(doctored)) << "the complete row 1 was recomputed, not resumed";
     else
       EXPECT_EQ(k[i], full[i]) << "line " << i + 1 << (i == 6 ? " (the cut row, to be recomputed)" : "");
   }
@@ -100,7 +100,10 @@ TEST_F(SweepJournalCli, ResumeOfACompleteFileRunsNothing) {
 TEST_F(SweepJournalCli, MergeRefusesAnUnfinishedOrCutShardAndAMalformedShardHeader) {
   const std::string sweep = write_sweep();
   for (int k = 1; k <= 2; ++k)
-    ASSERT_EQ(test::run_ofc("sweep " + sweep + " -q --jobs 1 --shard " + std::to_string(k) + "/2 --csv " + path("s" + std::to_string(k) + ".csv")).status, 0);
+    ASSERT_EQ(test::run_ofc("sweep " + sweep + " -q --jobs 1 --shard " + std::to_string(k) + "/2 --csv " +
+                            path("s" + std::to_string(k) + ".csv"))
+                  .status,
+              0);
   const std::string s1 = test::read_text(path("s1.csv")), s2 = test::read_text(path("s2.csv"));
   ASSERT_EQ(test::run_ofc("merge " + path("s1.csv") + " " + path("s2.csv") + " --csv " + path("ok.csv")).status, 0);
 

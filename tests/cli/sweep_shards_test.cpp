@@ -23,7 +23,8 @@ bool gnu_parallel_on_path() {
 class SweepShards : public test::CliTest {};
 
 TEST_F(SweepShards, ThreeShardsRunByGnuParallelMergeToTheBytesOfOneProcess) {
-  if (!gnu_parallel_on_path()) GTEST_SKIP() << "GNU parallel is not on PATH (Debian package `parallel`; scripts/install_deps.sh installs it)";
+  if (!gnu_parallel_on_path())
+    GTEST_SKIP() << "GNU parallel is not on PATH (Debian package `parallel`; scripts/install_deps.sh installs it)";
   json base = test::spacecraft_scenario();
   base["simulation"]["t_final"] = 1.0;
   write_scenario(base, "base.json");
@@ -37,8 +38,9 @@ TEST_F(SweepShards, ThreeShardsRunByGnuParallelMergeToTheBytesOfOneProcess) {
   ASSERT_EQ(single.status, 0) << single.output;
 
   // One process per shard, all three at once; --halt: any failing shard fails the command.
-  const std::string cmd = "parallel --will-cite --halt now,fail=1 -j 3 " + std::string(OFC_BINARY) + " sweep " + path("sweep.json") +
-                          " --shard {}/3 --csv " + path("shard_{}.csv") + " --jobs 1 -q ::: 1 2 3 </dev/null";
+  const std::string cmd = "parallel --will-cite --halt now,fail=1 -j 3 " + std::string(OFC_BINARY) + " sweep " +
+                          path("sweep.json") + " --shard {}/3 --csv " + path("shard_{}.csv") +
+                          " --jobs 1 -q ::: 1 2 3 </dev/null";
   auto par = test::shell(cmd);
   ASSERT_EQ(par.status, 0) << cmd << "\n" << par.output;
   for (int k = 1; k <= 3; ++k) {

@@ -20,9 +20,9 @@ namespace ofc::cli {
 namespace {
 
 using nlohmann::json;
+using test::by_hand;
 using test::Gains;
 using test::Verdict;
-using test::by_hand;
 
 class SweepVerdictCli : public test::CliTest {
  protected:
@@ -61,7 +61,10 @@ TEST_F(SweepVerdictCli, RhoMaxAndBindingAreTheoremOnesVerdictComputedByHand) {
   };
   json list = json::array();
   for (const auto& g : sets)
-    list.push_back({{"controller.Kp", g.Kp}, {"controller.Kv", g.Kv}, {"controller.Lp", g.Lp}, {"controller.Lv", g.Lv},
+    list.push_back({{"controller.Kp", g.Kp},
+                    {"controller.Kv", g.Kv},
+                    {"controller.Lp", g.Lp},
+                    {"controller.Lv", g.Lv},
                     {"controller.Lambda_d", g.Lambda_d}});
   test::write_text(path("sweep.json"), json({{"base", "base.json"}, {"list", list}}).dump(2));
   const auto r = test::run_ofc("sweep " + path("sweep.json") + " -q --jobs 2 --csv " + path("v.csv"));

@@ -38,7 +38,8 @@ class TuneCli : public test::CliTest {
 
 TEST_F(TuneCli, TunedScenarioRunsAndEveryEvaluationIsARow) {
   const std::string tune = write_tune();
-  const auto r = test::run_ofc("tune " + tune + " --out " + path("out/tuned.json") + " --evaluations " + path("ev.csv") + " --jobs 2");
+  const auto r =
+      test::run_ofc("tune " + tune + " --out " + path("out/tuned.json") + " --evaluations " + path("ev.csv") + " --jobs 2");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("constraints: NLopt inequality constraints"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("held-out"), std::string::npos);
@@ -109,7 +110,8 @@ TEST_P(TuneSignal, EndsCleanlyWithTheBestPointSoFar) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     freopen(log.c_str(), "w", stdout);
-    execl(OFC_BINARY, OFC_BINARY, "tune", tune.c_str(), "-q", "--jobs", "1", "--out", out.c_str(), "--evaluations", ev.c_str(), (char*)nullptr);
+    execl(OFC_BINARY, OFC_BINARY, "tune", tune.c_str(), "-q", "--jobs", "1", "--out", out.c_str(), "--evaluations", ev.c_str(),
+          (char*)nullptr);
     _exit(127);
   }
   // Wait for a few evaluations in the CSV's temporary file (streamed line by line).

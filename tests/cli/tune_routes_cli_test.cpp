@@ -20,8 +20,8 @@
 #include <sstream>
 
 #include "io/sweep_csv.hpp"
-#include "support/hand_axis_model.hpp"
 #include "support/csv_rows.hpp"
+#include "support/hand_axis_model.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
 #include "support/theorem_one.hpp"
@@ -60,8 +60,8 @@ class TuneRoutesCli : public test::CliTest {
   };
   Tuned tune(const json& extra, const std::string& tag) {
     Tuned t;
-    t.run = test::run_ofc("tune " + write_tune(extra, tag + ".json") + " -q --jobs 1 --out " + path(tag + "_out.json") + " --evaluations " +
-                          path(tag + "_ev.csv"));
+    t.run = test::run_ofc("tune " + write_tune(extra, tag + ".json") + " -q --jobs 1 --out " + path(tag + "_out.json") +
+                          " --evaluations " + path(tag + "_ev.csv"));
     if (fs::exists(path(tag + "_out.json"))) t.kp = read_json(tag + "_out.json")["controller"]["Kp"].get<double>();
     return t;
   }
@@ -100,10 +100,14 @@ TEST_F(TuneRoutesCli, EveryConstraintRouteEndsFeasibleNearTheKnownOptimum) {
       {"direct", {{"algorithm", "GN_DIRECT_L"}}, "constraints: penalty: rho_max", 0.08},
       {"bobyqa", {{"algorithm", "LN_BOBYQA"}}, "constraints: NLopt inequality constraints via AUGLAG around LN_BOBYQA", 0.01},
       {"override", {{"algorithm", "LN_BOBYQA"}, {"constraint_method", "penalty"}}, "constraints: penalty: rho_max", 0.02},
-      {"stability_rho", {{"algorithm", "LN_COBYLA"}, {"constraints", {{"stability_rho", 0.8}}}},
-       "constraints: NLopt inequality constraints: stability_rho", 0.01},
-      {"polish", {{"algorithm", "GN_DIRECT_L"}, {"local_algorithm", "LN_COBYLA"}},
-       "constraints: penalty (polish NLopt inequality constraints): rho_max", 0.01},
+      {"stability_rho",
+       {{"algorithm", "LN_COBYLA"}, {"constraints", {{"stability_rho", 0.8}}}},
+       "constraints: NLopt inequality constraints: stability_rho",
+       0.01},
+      {"polish",
+       {{"algorithm", "GN_DIRECT_L"}, {"local_algorithm", "LN_COBYLA"}},
+       "constraints: penalty (polish NLopt inequality constraints): rho_max",
+       0.01},
   };
   for (const auto& route : routes) {
     SCOPED_TRACE(route.tag);
@@ -143,7 +147,8 @@ TEST_F(TuneRoutesCli, SpectralRadiusConstraintIsTheHandBuiltSampledMapsRadius) {
     "parameters": {"sampling.period": {"min": 0.004, "max": 0.03, "start": 0.025}},
     "objective": {"weights": {"chatter": 1}}, "seeds": [1], "holdout_seeds": [2],
     "constraints": {"spectral_radius": 0.99}})");
-  const auto r = test::run_ofc("tune " + path("t.json") + " -q --jobs 1 --out " + path("o.json") + " --evaluations " + path("ev.csv"));
+  const auto r =
+      test::run_ofc("tune " + path("t.json") + " -q --jobs 1 --out " + path("o.json") + " --evaluations " + path("ev.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   const auto ev = test::read_csv_rows(test::read_text(path("ev.csv")), 1);
   ASSERT_GE(ev.size(), 3u);
@@ -167,7 +172,8 @@ TEST_F(TuneRoutesCli, SpectralRadiusConstraintIsTheHandBuiltSampledMapsRadius) {
 TEST_F(TuneRoutesCli, MaxSecondsStopsASearchWhoseEvaluationBudgetIsFarAway) {
   const auto start = std::chrono::steady_clock::now();
   // No tolerance may end it first (both 0): only the clock or the budget.
-  const Tuned t = tune({{"algorithm", "GN_DIRECT_L"}, {"max_evals", 100000}, {"max_seconds", 1.0}, {"xtol_rel", 0}, {"ftol_rel", 0}}, "time");
+  const Tuned t =
+      tune({{"algorithm", "GN_DIRECT_L"}, {"max_evals", 100000}, {"max_seconds", 1.0}, {"xtol_rel", 0}, {"ftol_rel", 0}}, "time");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(t.run.status, 0) << t.run.output;
   EXPECT_NE(t.run.output.find("stopped: max_seconds reached after "), std::string::npos) << t.run.output;
@@ -189,7 +195,8 @@ class TuneSeedsCli : public TuneRoutesCli {
   std::vector<double> metric_by_seed(int first, int last, const std::string& metric = "chatter") {
     json seeds = json::array();
     for (int s = first; s <= last; ++s) seeds.push_back(s);
-    test::write_text(path("seeds.json"), json({{"base", "noisy.json"}, {"grid", {{"controller.Kp", {1600}}}}, {"seeds", seeds}}).dump());
+    test::write_text(path("seeds.json"),
+                     json({{"base", "noisy.json"}, {"grid", {{"controller.Kp", {1600}}}}, {"seeds", seeds}}).dump());
     EXPECT_EQ(test::run_ofc("sweep " + path("seeds.json") + " -q --jobs 2 --csv " + path("seeds.csv")).status, 0);
     std::vector<double> out;
     for (const auto& r : test::read_csv_rows(test::read_text(path("seeds.csv")), 1)) out.push_back(std::stod(r.at(metric)));
@@ -208,11 +215,16 @@ TEST_F(TuneSeedsCli, AggregateMaxAndP95AreTheOrderStatisticsOfTheSeedsRuns) {
     SCOPED_TRACE(aggregate);
     json seeds = json::array();
     for (int s = 1; s <= 20; ++s) seeds.push_back(s);
-    const json t = {{"base", "noisy.json"}, {"algorithm", "LN_COBYLA"}, {"max_evals", 1},
+    const json t = {{"base", "noisy.json"},
+                    {"algorithm", "LN_COBYLA"},
+                    {"max_evals", 1},
                     {"parameters", {{"controller.Kp", {{"min", 800}, {"max", 3200}}}}},
-                    {"objective", {{"weights", {{"chatter", 1}}}, {"aggregate", aggregate}}}, {"seeds", seeds}, {"holdout_seeds", {21}}};
+                    {"objective", {{"weights", {{"chatter", 1}}}, {"aggregate", aggregate}}},
+                    {"seeds", seeds},
+                    {"holdout_seeds", {21}}};
     test::write_text(path("agg.json"), t.dump());
-    const auto r = test::run_ofc("tune " + path("agg.json") + " -q --jobs 2 --out " + path("agg_out.json") + " --evaluations " + path("agg.csv"));
+    const auto r = test::run_ofc("tune " + path("agg.json") + " -q --jobs 2 --out " + path("agg_out.json") + " --evaluations " +
+                                 path("agg.csv"));
     ASSERT_EQ(r.status, 0) << r.output;
     const auto ev = test::read_csv_rows(test::read_text(path("agg.csv")), 1);
     ASSERT_EQ(ev.size(), 1u);  // the start point, the base's Kp = 1600
@@ -228,7 +240,8 @@ TEST_F(TuneSeedsCli, HeldOutSeedsDefaultToTheTwentyAfterTheLargestSearchSeed) {
     "parameters": {"controller.Kp": {"min": 800, "max": 3200}},
     "objective": {"weights": {"final_att": 1}}, "seeds": [5, 3]})");
   test::write_text(path("h.json"), t.dump());
-  const auto r = test::run_ofc("tune " + path("h.json") + " -q --jobs 2 --out " + path("h_out.json") + " --evaluations " + path("h.csv"));
+  const auto r =
+      test::run_ofc("tune " + path("h.json") + " -q --jobs 2 --out " + path("h_out.json") + " --evaluations " + path("h.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("2 search seeds, 20 held-out seeds"), std::string::npos) << r.output;
   // The base's held-out row: mean final_att over seeds 6..25 (the 20 after the largest, 5),

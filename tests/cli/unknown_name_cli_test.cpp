@@ -25,7 +25,7 @@ TEST(UnknownNameCli, AnUnknownCommandIsNamedWithExitTwo) {
 TEST(UnknownNameCli, EachCommandMisspeltOnceIsSuggested) {
   for (const std::string& name : commands) {
     std::string dropped = name.substr(0, name.size() - 1);  // the last letter missing
-    std::string swapped = name;                              // two neighbours swapped
+    std::string swapped = name;                             // two neighbours swapped
     std::swap(swapped[1], swapped[2]);
     std::string replaced = name;  // one letter wrong ('x' is in no command name)
     replaced[name.size() / 2] = 'x';

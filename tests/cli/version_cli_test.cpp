@@ -103,7 +103,9 @@ TEST_F(VersionCli, MetricsCheckAndSweepFilesRecordThePrintedVersion) {
   const std::size_t paren = v.find(" (git ");
   // "0.1.0 (git abc1234)" -> the line ends with " git abc1234"; "0.1.0" -> no revision.
   const std::string tail = paren == std::string::npos ? "" : " git " + v.substr(paren + 6, v.size() - paren - 7);
-  if (tail.empty()) { EXPECT_EQ(first.find(" git "), std::string::npos) << first; }
+  if (tail.empty()) {
+    EXPECT_EQ(first.find(" git "), std::string::npos) << first;
+  }
   ASSERT_GE(first.size(), tail.size());
   EXPECT_EQ(first.substr(first.size() - tail.size()), tail) << first;
 

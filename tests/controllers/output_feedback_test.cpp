@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "controllers/lyapunov.hpp"
-#include "simulation/ode_integrator.hpp"
 #include "scenario/assembly.hpp"
+#include "simulation/ode_integrator.hpp"
 #include "support/random.hpp"
 #include "support/scenarios.hpp"
 #include "systems/rigid_bodies.hpp"
@@ -64,14 +64,16 @@ TEST(OutputFeedback, MatchesThePapersRigidBodyForm35And36) {
     const Vector3d w_r = w_d + ld * eps_de, w_o = w_e + le * eps_e;
     const Vector3d a_r = R.transpose() * d.omega_dot_0[0] + ld * eps_de_dot;
     auto C = [&](const Vector3d& w) { return Matrix3d(-skew(M * w)); };
-    const Vector3d u_ref = M * a_r + C(w_o) * w_r + kv * (w_r - w_o) + kp * eps_d;                       // (35)
-    const Vector3d z_dot_ref = M * a_r - (lp + 0.5 * lv * le * Qt_e.w()) * eps_e + kp * eps_d + C(w_o) * w_r +
-                               C(w_r).transpose() * w_o;                                                // (36)
+    const Vector3d u_ref = M * a_r + C(w_o) * w_r + kv * (w_r - w_o) + kp * eps_d;  // (35)
+    const Vector3d z_dot_ref =
+        M * a_r - (lp + 0.5 * lv * le * Qt_e.w()) * eps_e + kp * eps_d + C(w_o) * w_r + C(w_r).transpose() * w_o;  // (36)
     EXPECT_LT((u - u_ref).norm(), 1e-9 * u_ref.norm()) << "t=" << t;
     EXPECT_LT((Eigen::Map<Vector3d>(xc_dot) - z_dot_ref).norm(), 1e-9 * z_dot_ref.norm());
     // Qdot_e = 1/2 {0, R w_e} * Q_e.
     const Eigen::Quaterniond Qe_dot(Eigen::Quaterniond(0, w_e0.x(), w_e0.y(), w_e0.z()) * Qe);
-    EXPECT_LT((Eigen::Map<Eigen::Vector4d>(xc_dot + 3) - 0.5 * Eigen::Vector4d(Qe_dot.w(), Qe_dot.x(), Qe_dot.y(), Qe_dot.z())).norm(), 1e-14);
+    EXPECT_LT(
+        (Eigen::Map<Eigen::Vector4d>(xc_dot + 3) - 0.5 * Eigen::Vector4d(Qe_dot.w(), Qe_dot.x(), Qe_dot.y(), Qe_dot.z())).norm(),
+        1e-14);
   }
 }
 
@@ -107,8 +109,8 @@ TEST(OutputFeedback, EstimationErrorQuaternionObeysA5WithRelativeRate) {
   for (int k = 0; k < 5; ++k) {
     const Quaternion Q = rnd.quaternion(), Q_e = (Q * Quaternion::from_angle_axis(0.3, rnd.vector3())).normalized();
     const Vector3d w = rnd.vector3(), z = rnd.vector3();
-    double w0[14] = {Q.eta, Q.eps(0), Q.eps(1), Q.eps(2), w(0), w(1), w(2), z(0), z(1), z(2),
-                     Q_e.eta, Q_e.eps(0), Q_e.eps(1), Q_e.eps(2)};
+    double w0[14] = {Q.eta, Q.eps(0), Q.eps(1), Q.eps(2), w(0),       w(1),       w(2),
+                     z(0),  z(1),     z(2),     Q_e.eta,  Q_e.eps(0), Q_e.eps(1), Q_e.eps(2)};
     const double t0 = 0.5, h = 1e-4;
     auto Qt_e = [](const double* x) {
       return Quaternion::from_vector(Eigen::Vector4d(x[0], x[1], x[2], x[3])).inverse() *

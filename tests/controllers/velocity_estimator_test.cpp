@@ -56,7 +56,9 @@ TEST(DifferenceVelocity, FreeBodyIsTheQuaternionDifferenceThroughEq38) {
     const Vector3d xdot_expected = k == 0 ? Vector3d::Zero() : Vector3d(b * (2 * k - 1) * T);
     EXPECT_LE((v_hat.head<3>() - xdot_expected).cwiseAbs().maxCoeff(), 1e-12) << "k = " << k;
     EXPECT_LE((v_hat.tail<3>() - w_expected).cwiseAbs().maxCoeff(), 1e-12) << "k = " << k;
-    if (k > 0) { EXPECT_GT((v_hat.tail<3>() - omega * n).norm(), 1e-4); }  // the quotient, not the rate
+    if (k > 0) {
+      EXPECT_GT((v_hat.tail<3>() - omega * n).norm(), 1e-4);
+    }  // the quotient, not the rate
     for (int j = 0; j < 7; ++j) xs[j] = xs_next[j];
   }
 }
@@ -105,8 +107,11 @@ TEST(DifferenceVelocity, ArmIsTheJacobianTimesTheJointDifference) {
     const Vector6d expected = J * ((q - q_prev) / T);
     ASSERT_EQ(v_hat.size(), 6);
     EXPECT_LE((v_hat - expected).cwiseAbs().maxCoeff(), 1e-11) << "k = " << k;
-    if (k == 0) { EXPECT_EQ(v_hat, Vec::Zero(6)); }
-    else { EXPECT_GT(v_hat.norm(), 0.1); }  // the arm does move
+    if (k == 0) {
+      EXPECT_EQ(v_hat, Vec::Zero(6));
+    } else {
+      EXPECT_GT(v_hat.norm(), 0.1);
+    }  // the arm does move
     q_prev = q;
     xs = xs_next;
   }

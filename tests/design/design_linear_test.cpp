@@ -65,7 +65,10 @@ constexpr double kSame = 1e-9;
 
 /// The base's design with one parameter, the 1 ms delay, and the linear requirements.
 json linear_design(const std::string& parameter, double lo, double hi, const json& extra) {
-  json d = {{"name", "d"}, {"base", "base.json"}, {"parameters", {{parameter, {lo, hi}}}}, {"seeds", {{"search", {1}}, {"verify", {2}}}}};
+  json d = {{"name", "d"},
+            {"base", "base.json"},
+            {"parameters", {{parameter, {lo, hi}}}},
+            {"seeds", {{"search", {1}}, {"verify", {2}}}}};
   d["requirements"] = json::array({{{"kind", "delay"}, {"delay", 0.001}}});
   for (const auto& r : extra) d["requirements"].push_back(r);
   return d;

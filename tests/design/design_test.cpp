@@ -215,8 +215,9 @@ TEST(DesignCli, DesignsVerifiesAndWritesAScenarioThatMeetsTheBound) {
     s << in.rdbuf();
     return s.str();
   };
-  for (const char* name : {"design.json", "requirements.csv", "requirements.md", "search.csv", "verify.csv", "report.md", "loop.json",
-                           "certificate.json", "export/ofc_controller.c", "export/ofc_controller.h", "export/trace.csv"})
+  for (const char* name :
+       {"design.json", "requirements.csv", "requirements.md", "search.csv", "verify.csv", "report.md", "loop.json",
+        "certificate.json", "export/ofc_controller.c", "export/ofc_controller.h", "export/trace.csv"})
     EXPECT_EQ(bytes(f.dir / "out" / name), bytes(f.dir / "out1" / name)) << name;
 
   // The verification's files are those of the commands they name, run here on design.json: `ofc
@@ -238,13 +239,14 @@ TEST(DesignCli, DesignsVerifiesAndWritesAScenarioThatMeetsTheBound) {
   // The SIL replay, by the export tests' harness from the source tree and the test's C compiler:
   // the exported C reproduces every command of the trace within 1e-12 (as the report says).
   const std::string exe = (f.dir / "replay").string();
-  const test::Process cc = test::shell(std::string(OFC_C_COMPILER) + " -std=c99 -O2 -I '" + (f.dir / "out/export").string() + "' '" +
-                                       OFC_SOURCE_DIR + "/tests/export/replay.c' '" + (f.dir / "out/export/ofc_controller.c").string() +
-                                       "' -lm -o '" + exe + "'");
+  const test::Process cc =
+      test::shell(std::string(OFC_C_COMPILER) + " -std=c99 -O2 -I '" + (f.dir / "out/export").string() + "' '" + OFC_SOURCE_DIR +
+                  "/tests/export/replay.c' '" + (f.dir / "out/export/ofc_controller.c").string() + "' -lm -o '" + exe + "'");
   ASSERT_EQ(cc.status, 0) << cc.output;
   const test::Process rep = test::shell("'" + exe + "' '" + (f.dir / "out/export/trace.csv").string() + "' 1e-12 1e-12");
   EXPECT_EQ(rep.status, 0) << rep.output;
-  EXPECT_NE(bytes(f.dir / "out" / "report.md").find("**PASS**, rows 601"), std::string::npos) << bytes(f.dir / "out" / "report.md");
+  EXPECT_NE(bytes(f.dir / "out" / "report.md").find("**PASS**, rows 601"), std::string::npos)
+      << bytes(f.dir / "out" / "report.md");
 }
 
 // The joint-space Panda (its robot file named relative to the base scenario): a design's

@@ -43,13 +43,15 @@ class ExportC : public test::CliTest {
   /// The replay harness built with `cc` and the strict flags against the code in `dir`.
   std::string build_replay(const std::string& cc, const std::string& dir) {
     const std::string exe = path(dir + "/replay");
-    const auto r = test::shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + path(dir) + "/ofc_controller.c -lm -o " + exe);
+    const auto r = test::shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + path(dir) +
+                               "/ofc_controller.c -lm -o " + exe);
     EXPECT_EQ(r.status, 0) << cc << ":\n" << r.output;
     return exe;
   }
   std::string build_shared(const std::string& dir) {
     const std::string so = path(dir + "/libctl.so");
-    const auto r = test::shell(std::string(OFC_C_COMPILER) + kStrict + "-fPIC -shared " + path(dir) + "/ofc_controller.c -lm -o " + so);
+    const auto r =
+        test::shell(std::string(OFC_C_COMPILER) + kStrict + "-fPIC -shared " + path(dir) + "/ofc_controller.c -lm -o " + so);
     EXPECT_EQ(r.status, 0) << r.output;
     return so;
   }
@@ -106,7 +108,8 @@ INSTANTIATE_TEST_SUITE_P(CaseStudies, ExportReplay,
                                            ReplayCase{"spacecraft_actuated.json", "601", ""},  // commands before the actuator
                                            ReplayCase{"manipulator_output_feedback.json", "22001", ""},
                                            ReplayCase{"manipulator_passivity_difference.json", "22001", ""},
-                                           ReplayCase{"manipulator_output_feedback.json", "22001", "robots/comau_smart3s_proxy.urdf"},
+                                           ReplayCase{"manipulator_output_feedback.json", "22001",
+                                                      "robots/comau_smart3s_proxy.urdf"},
                                            ReplayCase{"ur5e_operational_output_feedback.json", "5001", ""},
                                            ReplayCase{"panda_joint_output_feedback.json", "6001", ""},
                                            ReplayCase{"panda_joint_passivity_difference.json", "6001", ""}),
@@ -324,10 +327,12 @@ TEST_F(ExportC, TwoExportsAreByteIdentical) {
 TEST_F(ExportC, PrefixRenamesEveryPublicName) {
   export_to(config("spacecraft_output_feedback.json"), "p", " --prefix att_");
   const std::string h = test::read_text(path("p/att_controller.h"));
-  for (const char* name : {"#define ATT_NY 4", "#define ATT_NU 3", "att_state;", "int att_step(", "int att_step_ref(", "void att_init("})
+  for (const char* name :
+       {"#define ATT_NY 4", "#define ATT_NU 3", "att_state;", "int att_step(", "int att_step_ref(", "void att_init("})
     EXPECT_NE(h.find(name), std::string::npos) << name;
   EXPECT_EQ(h.find("ofc_"), std::string::npos);
-  const auto r = test::shell(std::string(OFC_C_COMPILER) + kStrict + "-c " + path("p/att_controller.c") + " -o " + path("p/att.o"));
+  const auto r =
+      test::shell(std::string(OFC_C_COMPILER) + kStrict + "-c " + path("p/att_controller.c") + " -o " + path("p/att.o"));
   EXPECT_EQ(r.status, 0) << r.output;
 }
 

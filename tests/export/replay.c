@@ -78,7 +78,9 @@ int main(int argc, char **argv) {
         if (d > max_abs) max_abs = d;
         if (a > 0.0 && d / a > max_rel) max_rel = d / a;
         if (!(d <= rel * a + abs_tol)) {
-          if (bad < 5) fprintf(stderr, "replay: row %ld (t=%.9g) u_%d = %.17g, trace %.17g\n", k + 1, t_rows[k], j + 1, (double)u[j], u_rows[k][j]);
+          if (bad < 5)
+            fprintf(stderr, "replay: row %ld (t=%.9g) u_%d = %.17g, trace %.17g\n", k + 1, t_rows[k], j + 1, (double)u[j],
+                    u_rows[k][j]);
           ++bad;
         }
       }

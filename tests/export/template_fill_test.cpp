@@ -57,7 +57,9 @@ TEST(ExportTemplates, MissingValueIsRefusedByName) {
 }
 
 TEST(ExportTemplates, UnusedValueIsRefusedByName) {
-  const std::string why = template_error_of([] { (void)fill_texts({{"a.c.in", "int @NAME@;"}}, {{"NAME", "x"}, {"STALE", "1"}}); });
+  const std::string why = template_error_of([] {
+    (void)fill_texts({{"a.c.in", "int @NAME@;"}}, {{"NAME", "x"}, {"STALE", "1"}});
+  });
   EXPECT_NE(why.find("@STALE@"), std::string::npos) << why;
 }
 

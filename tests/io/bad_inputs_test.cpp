@@ -36,8 +36,8 @@ class BadInputs : public ofc::test::CliTest {
     if (kind == "sweep") return run_ofc("sweep " + quoted(file) + " --csv " + quoted(path("out.csv")) + " --jobs 1 -q");
     if (kind == "merge") return run_ofc("merge " + quoted(file) + " --csv " + quoted(path("out.csv")));
     if (kind == "tune")
-      return run_ofc("tune " + quoted(file) + " --out " + quoted(path("out.json")) + " --evaluations " +
-                     quoted(path("out.csv")) + " --jobs 1 -q");
+      return run_ofc("tune " + quoted(file) + " --out " + quoted(path("out.json")) + " --evaluations " + quoted(path("out.csv")) +
+                     " --jobs 1 -q");
     // robot: a manipulator scenario whose plant is this robot file
     json sc = json::parse(read_text((fs::path(OFC_SOURCE_DIR) / "configs/manipulator_output_feedback.json").string()));
     sc["system"]["model"] = file;
@@ -56,7 +56,8 @@ class BadInputs : public ofc::test::CliTest {
                       int status = 2) {
     EXPECT_EQ(p.status, status) << p.output;
     EXPECT_NE(p.output.find("ofc: error: " + file + ": " + key + ": "), std::string::npos)
-        << "expected the file " << file << " and key " << key << " in:\n" << p.output;
+        << "expected the file " << file << " and key " << key << " in:\n"
+        << p.output;
     EXPECT_NE(p.output.find(phrase), std::string::npos) << "expected \"" << phrase << "\" in:\n" << p.output;
     EXPECT_EQ(p.output.find("json.exception"), std::string::npos) << p.output;
     EXPECT_EQ(outputs(), std::vector<std::string>{}) << "an output file was left behind";
@@ -70,7 +71,12 @@ TEST_F(BadInputs, EveryCorpusFileIsRefusedWithItsFileKeyAndReason) {
   for (const auto& [name, c] : manifest["cases"].items()) {
     SCOPED_TRACE(name);
     const std::string kind = name.substr(0, name.find('/'));
-    const int k = kind == "scenario" ? 0 : kind == "robot" ? 1 : kind == "sweep" ? 2 : kind == "tune" ? 3 : kind == "merge" ? 4 : -1;
+    const int k = kind == "scenario" ? 0
+                  : kind == "robot"  ? 1
+                  : kind == "sweep"  ? 2
+                  : kind == "tune"   ? 3
+                  : kind == "merge"  ? 4
+                                     : -1;
     ASSERT_GE(k, 0) << "unknown kind " << kind;
     ++kinds_seen[k];
     const std::string file = (kCorpus / name).string();

@@ -249,7 +249,7 @@ TEST(Defaults, FreeBodyStartsAtTheIdentityOnItsDesiredMotionAtRest) {
   const auto st = scenario::build_setup(test::scenario_from(j));
   const auto r = run(j);
   for (int c = 1; c <= 3; ++c) EXPECT_EQ(r.data[c], 0.0) << "ed_" << c << "(0)";  // on the motion
-  EXPECT_EQ(st.s0.tail(3), Vector3d::Zero());                                      // at rest
+  EXPECT_EQ(st.s0.tail(3), Vector3d::Zero());                                     // at rest
 }
 
 TEST(Defaults, TranslatingBodiesStartTheirLineAtTheInitialPosition) {

@@ -116,9 +116,15 @@ TEST(JsonLayer, SeededMutationsOfTheConfigsAreInputErrorsOrDocuments) {
       for (int e = 0; e < edits; ++e) {
         const std::size_t at = rng() % m.size();
         switch (rng() % 3) {
-          case 0: m[at] = punct[rng() % punct.size()]; break;
-          case 1: m.insert(at, 1, punct[rng() % punct.size()]); break;
-          default: m.resize(at + 1); break;
+          case 0:
+            m[at] = punct[rng() % punct.size()];
+            break;
+          case 1:
+            m.insert(at, 1, punct[rng() % punct.size()]);
+            break;
+          default:
+            m.resize(at + 1);
+            break;
         }
       }
       (exercise(m, f.string()) ? accepted : refused) += 1;

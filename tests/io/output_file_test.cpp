@@ -75,7 +75,7 @@ TEST_F(OutputFile, UnwritableTargetsAreOutputErrorsNamingTheFile) {
   EXPECT_TRUE(fs::is_empty(path("taken")));
   EXPECT_EQ(test::read_text(path("plain")), "x");
   EXPECT_NO_THROW(check_writable(path("new/folder/r.csv")));  // will be created
-  EXPECT_FALSE(fs::exists(path("new")));                        // check_writable has no side effects
+  EXPECT_FALSE(fs::exists(path("new")));                      // check_writable has no side effects
 }
 
 }  // namespace

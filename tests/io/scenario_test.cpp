@@ -34,10 +34,26 @@ struct BadCase {
 TEST(Scenario, BadInputNamesFileKeyAndExpectation) {
   const std::vector<BadCase> cases = {
       {"negative gain", [](json& j) { j["controller"]["Kp"] = -1600; }, "controller.Kp", "positive"},
-      {"zero gain block", [](json& j) { j["controller"]["Lv"] = {{"attitude", 0}}; }, "controller.Lv.attitude", "positive"},
-      {"position block without positions", [](json& j) { j["controller"]["Kv"] = {{"position", 1}, {"attitude", 2}}; }, "controller.Kv.position", "n = 0"},
-      {"zero axis", [](json& j) { j["trajectory"]["attitude"][0]["axis"] = {0, 0, 0}; }, "trajectory.attitude[0].axis", "non-zero"},
-      {"non-unit quaternion", [](json& j) { j["trajectory"]["attitude"][0]["start"] = {1, 0.1, 0, 0}; }, "trajectory.attitude[0].start", "unit quaternion"},
+      {"zero gain block",
+       [](json& j) {
+         j["controller"]["Lv"] = {{"attitude", 0}};
+       },
+       "controller.Lv.attitude", "positive"},
+      {"position block without positions",
+       [](json& j) {
+         j["controller"]["Kv"] = {{"position", 1}, {"attitude", 2}};
+       },
+       "controller.Kv.position", "n = 0"},
+      {"zero axis",
+       [](json& j) {
+         j["trajectory"]["attitude"][0]["axis"] = {0, 0, 0};
+       },
+       "trajectory.attitude[0].axis", "non-zero"},
+      {"non-unit quaternion",
+       [](json& j) {
+         j["trajectory"]["attitude"][0]["start"] = {1, 0.1, 0, 0};
+       },
+       "trajectory.attitude[0].start", "unit quaternion"},
       {"negative period", [](json& j) { j["sampling"]["period"] = -0.005; }, "sampling.period", "non-negative"},
       {"negative rtol", [](json& j) { j["simulation"]["rtol"] = -1e-8; }, "simulation.rtol", "positive"},
       {"zero atol", [](json& j) { j["simulation"]["atol"] = 0; }, "simulation.atol", "positive"},
@@ -45,18 +61,48 @@ TEST(Scenario, BadInputNamesFileKeyAndExpectation) {
       {"unknown top key", [](json& j) { j["solver"] = 1; }, "solver", "unknown key"},
       {"missing key", [](json& j) { j["controller"].erase("Lp"); }, "controller.Lp", "missing"},
       {"wrong type", [](json& j) { j["controller"]["Kv"] = "35"; }, "controller.Kv", "positive number"},
-      {"non-PD inertia", [](json& j) { j["system"]["inertia"] = {1.0, -0.63, 0.85}; }, "system.inertia", "positive-definite"},
-      {"non-symmetric inertia", [](json& j) { j["system"]["inertia"] = {{1, 0.1, 0}, {0, 1, 0}, {0, 0, 1}}; }, "system.inertia", "symmetric"},
+      {"non-PD inertia",
+       [](json& j) {
+         j["system"]["inertia"] = {1.0, -0.63, 0.85};
+       },
+       "system.inertia", "positive-definite"},
+      {"non-symmetric inertia",
+       [](json& j) {
+         j["system"]["inertia"] = {{1, 0.1, 0}, {0, 1, 0}, {0, 0, 1}};
+       },
+       "system.inertia", "symmetric"},
       {"unknown system", [](json& j) { j["system"]["type"] = "quadrotor"; }, "system.type", "rigid_body"},
-      {"two attitudes for one body", [](json& j) { j["trajectory"]["attitude"].push_back(j["trajectory"]["attitude"][0]); }, "trajectory.attitude", "one per body"},
-      {"attitude error too large", [](json& j) { j["initial"]["attitude_error"] = {{0.9, 0.9, 0}}; }, "initial.attitude_error", "norm below 1"},
+      {"two attitudes for one body", [](json& j) { j["trajectory"]["attitude"].push_back(j["trajectory"]["attitude"][0]); },
+       "trajectory.attitude", "one per body"},
+      {"attitude error too large",
+       [](json& j) {
+         j["initial"]["attitude_error"] = {{0.9, 0.9, 0}};
+       },
+       "initial.attitude_error", "norm below 1"},
       {"bits out of range", [](json& j) { j["sensor"]["bits"] = 99; }, "sensor.bits", "bits"},
-      {"bad range", [](json& j) { j["sensor"]["range"] = {1, -1}; }, "sensor.range", "hi > lo"},
-      {"filter without tau", [](json& j) { j["controller"] = {{"type", "passivity"}, {"velocity", "quaternion_filter"}, {"Kp", 1}, {"Kv", 1}, {"Lambda_d", 1}}; }, "controller.filter_tau", "missing"},
-      {"difference in continuous time", [](json& j) { j["sampling"]["period"] = 0; j["controller"] = {{"type", "passivity"}, {"velocity", "difference"}, {"Kp", 1}, {"Kv", 1}, {"Lambda_d", 1}}; }, "controller.velocity", "sampling.period > 0"},
+      {"bad range",
+       [](json& j) {
+         j["sensor"]["range"] = {1, -1};
+       },
+       "sensor.range", "hi > lo"},
+      {"filter without tau",
+       [](json& j) {
+         j["controller"] = {{"type", "passivity"}, {"velocity", "quaternion_filter"}, {"Kp", 1}, {"Kv", 1}, {"Lambda_d", 1}};
+       },
+       "controller.filter_tau", "missing"},
+      {"difference in continuous time",
+       [](json& j) {
+         j["sampling"]["period"] = 0;
+         j["controller"] = {{"type", "passivity"}, {"velocity", "difference"}, {"Kp", 1}, {"Kv", 1}, {"Lambda_d", 1}};
+       },
+       "controller.velocity", "sampling.period > 0"},
       {"bad integrator", [](json& j) { j["simulation"]["integrator"] = "euler"; }, "simulation.integrator", "cvode"},
       {"bad ERK order", [](json& j) { j["simulation"]["order"] = 9; }, "simulation.order", "between 2 and 8"},
-      {"controller model of other bodies", [](json& j) { j["controller_model"] = {{"type", "rigid_bodies"}, {"bodies", json::array()}}; }, "controller_model", ""},
+      {"controller model of other bodies",
+       [](json& j) {
+         j["controller_model"] = {{"type", "rigid_bodies"}, {"bodies", json::array()}};
+       },
+       "controller_model", ""},
   };
   for (const auto& c : cases) {
     json j = test::spacecraft_scenario();
@@ -115,10 +161,10 @@ TEST(Scenario, ControllerModelInheritsTranslationAndMassesOfThePlant) {
   const auto st = scenario::build_setup(test::scenario_from(j));
   const auto point = st.model->make_point();
   st.model->evaluate(st.s0.data(), *point);
-  EXPECT_EQ(st.model->layout().n, 6);               // translation inherited
-  EXPECT_DOUBLE_EQ(point->M(0, 0), 50.0);            // mass inherited
-  EXPECT_DOUBLE_EQ(point->M(3, 3), 70.0);            // mass given
-  EXPECT_DOUBLE_EQ(point->M(6, 6), 1.4);             // the model's own inertia
+  EXPECT_EQ(st.model->layout().n, 6);      // translation inherited
+  EXPECT_DOUBLE_EQ(point->M(0, 0), 50.0);  // mass inherited
+  EXPECT_DOUBLE_EQ(point->M(3, 3), 70.0);  // mass given
+  EXPECT_DOUBLE_EQ(point->M(6, 6), 1.4);   // the model's own inertia
   // Saying the opposite of the plant is still an error.
   j["controller_model"]["translation"] = false;
   EXPECT_THROW(scenario::build_setup(test::scenario_from(j)), InputError);

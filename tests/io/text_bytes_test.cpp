@@ -32,13 +32,31 @@ std::size_t iconv_first_invalid(const std::string& s) {
 }
 
 TEST(TextBytes, Rfc3629BoundariesAgreeWithIconv) {
-  const std::vector<std::string> cases = {
-      "plain ascii", "\xC2\x80", "\xDF\xBF", "\xE0\xA0\x80", "\xEF\xBF\xBF", "\xF0\x90\x80\x80", "\xF4\x8F\xBF\xBF",  // valid
-      "\xC0\xAF", "\xC1\xBF", "\xE0\x9F\xBF", "\xF0\x8F\xBF\xBF",  // overlong
-      "\xED\xA0\x80", "\xED\xBF\xBF",                              // surrogates
-      "\xF4\x90\x80\x80", "\xF5\x80\x80\x80", "\xFF", "\xFE",      // above U+10FFFF, never used
-      "\x80", "ab\xBF", "\xC2", "x\xE0\xA0", "\xF0\x90\x80",       // lone continuation, truncated
-      "\xC2\x41", "\xE1\x80\x41", "<pare\xFF\xFFnt link=\"b\"/>"};
+  const std::vector<std::string> cases = {"plain ascii",
+                                          "\xC2\x80",
+                                          "\xDF\xBF",
+                                          "\xE0\xA0\x80",
+                                          "\xEF\xBF\xBF",
+                                          "\xF0\x90\x80\x80",
+                                          "\xF4\x8F\xBF\xBF",  // valid
+                                          "\xC0\xAF",
+                                          "\xC1\xBF",
+                                          "\xE0\x9F\xBF",
+                                          "\xF0\x8F\xBF\xBF",  // overlong
+                                          "\xED\xA0\x80",
+                                          "\xED\xBF\xBF",  // surrogates
+                                          "\xF4\x90\x80\x80",
+                                          "\xF5\x80\x80\x80",
+                                          "\xFF",
+                                          "\xFE",  // above U+10FFFF, never used
+                                          "\x80",
+                                          "ab\xBF",
+                                          "\xC2",
+                                          "x\xE0\xA0",
+                                          "\xF0\x90\x80",  // lone continuation, truncated
+                                          "\xC2\x41",
+                                          "\xE1\x80\x41",
+                                          "<pare\xFF\xFFnt link=\"b\"/>"};
   for (const std::string& s : cases) EXPECT_EQ(io::first_invalid_utf8(s), iconv_first_invalid(s)) << io::printable(s);
   EXPECT_EQ(io::first_invalid_utf8(""), std::string::npos);
 }

@@ -18,7 +18,6 @@ using ofc::test::read_text;
 using ofc::test::run_ofc;
 using ofc::test::write_text;
 
-
 class UrdfCli : public ofc::test::CliTest {
  protected:
   /// The joint-space scenario of the Panda preset with `model` as its robot, t_final short.
@@ -44,12 +43,13 @@ TEST_F(UrdfCli, BadUrdfEndsWithStatusTwoNamingFileLineAndElement) {
   };
   const std::string f = path("bad.urdf");
   const std::vector<Case> cases = {
-      {"<robot name=\"r\"><link name=\"b\">\n</robot>", f + ":1: (XML)"},  // not XML: the unclosed <link> on line 1
-      {std::string(kArm) + "<link name=\"l1\"/>\n</robot>", f + ":3: link 'l1'"},                      // no inertial
-      {std::string(kArm) + R"(<link name="l1"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+      {"<robot name=\"r\"><link name=\"b\">\n</robot>", f + ":1: (XML)"},          // not XML: the unclosed <link> on line 1
+      {std::string(kArm) + "<link name=\"l1\"/>\n</robot>", f + ":3: link 'l1'"},  // no inertial
+      {std::string(kArm) +
+           R"(<link name="l1"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 <joint name="s" type="prismatic"><parent link="l1"/><child link="l2"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
 <link name="l2"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>)",
-       f + ":4: joint 's'"},                                                                            // prismatic
+       f + ":4: joint 's'"},  // prismatic
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.expect);

@@ -13,15 +13,14 @@
 #include "io/robot_file.hpp"
 #include "io/urdf_file.hpp"
 #include "support/chain_eval.hpp"
-#include "support/source_tree.hpp"
 #include "support/max_abs.hpp"
+#include "support/source_tree.hpp"
 
 namespace ofc {
 namespace {
 
 using systems::ChainTerms;
 using systems::JointVec;
-
 
 /// Two joint lists of the same arm at 50 random poses: FK, J, M_q with rotors, g_q, C_q(q, a) as a
 /// matrix, C_q qdot and Jdot. Tolerance 1e-12 relative: the two chains are the same arm written
@@ -43,15 +42,20 @@ void expect_same_arm(const systems::RobotChain& dh, const systems::RobotChain& c
     const ChainTerms d = test::chain_terms(dh, q), t = test::chain_terms(chain, q);
     EXPECT_LE((t.p_ee - d.p_ee).norm(), 1e-12) << what << " pose " << k;
     EXPECT_LE(test::max_abs(t.R_ee - d.R_ee), 1e-12) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J) - Eigen::MatrixXd(d.J)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.J))) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - Eigen::MatrixXd(d.M_q)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.M_q))) << what << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - Eigen::VectorXd(d.g_q)), 1e-12 * test::max_abs(Eigen::VectorXd(d.g_q))) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.J) - Eigen::MatrixXd(d.J)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.J)))
+        << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(t.M_q) - Eigen::MatrixXd(d.M_q)), 1e-12 * test::max_abs(Eigen::MatrixXd(d.M_q)))
+        << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - Eigen::VectorXd(d.g_q)), 1e-12 * test::max_abs(Eigen::VectorXd(d.g_q)))
+        << what << " pose " << k;
     const Eigen::MatrixXd C = systems::christoffel(d, a);
     EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::christoffel(t, a)) - C), 1e-12 * test::max_abs(C)) << what << " pose " << k;
     const Eigen::VectorXd cqd = systems::coriolis_torque(d, qd);
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(systems::coriolis_torque(t, qd)) - cqd), 1e-12 * test::max_abs(cqd)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(systems::coriolis_torque(t, qd)) - cqd), 1e-12 * test::max_abs(cqd))
+        << what << " pose " << k;
     const Eigen::MatrixXd Jd = systems::jacobian_dot(d, qd);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot(t, qd)) - Jd), 1e-12 * test::max_abs(Jd)) << what << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot(t, qd)) - Jd), 1e-12 * test::max_abs(Jd))
+        << what << " pose " << k;
   }
 }
 
@@ -139,7 +143,8 @@ std::string error_of(const std::string& xml, const std::string& side = "") {
 const char* kHead = R"(<robot name="r"><link name="b"/>
 <joint name="j1" type="revolute"><parent link="b"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 )";
-const char* kLink1 = R"(<link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+const char* kLink1 =
+    R"(<link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
 )";
 
 TEST(UrdfFile, BadInputsNameTheFileTheLineAndTheElement) {
@@ -152,21 +157,24 @@ TEST(UrdfFile, BadInputsNameTheFileTheLineAndTheElement) {
   EXPECT_NE(no_inertial.find("link 'l1'"), std::string::npos) << no_inertial;
   EXPECT_NE(no_inertial.find("<inertial>"), std::string::npos) << no_inertial;
 
-  const std::string prismatic = error_of(std::string(kHead) + kLink1 +
+  const std::string prismatic = error_of(
+      std::string(kHead) + kLink1 +
       R"(<joint name="slide" type="prismatic"><parent link="l1"/><child link="l2"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
 <link name="l2"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>)");
   EXPECT_NE(prismatic.find("bad.urdf:4"), std::string::npos) << prismatic;
   EXPECT_NE(prismatic.find("joint 'slide'"), std::string::npos) << prismatic;
   EXPECT_NE(prismatic.find("prismatic"), std::string::npos) << prismatic;
 
-  const std::string branch = error_of(std::string(kHead) + kLink1 +
-      R"(<joint name="j2" type="fixed"><parent link="b"/><child link="other"/></joint><link name="other"/></robot>)");
+  const std::string branch =
+      error_of(std::string(kHead) + kLink1 +
+               R"(<joint name="j2" type="fixed"><parent link="b"/><child link="other"/></joint><link name="other"/></robot>)");
   EXPECT_NE(branch.find("tip_link"), std::string::npos) << branch;
   EXPECT_NE(branch.find("l1"), std::string::npos) << branch;
   EXPECT_NE(branch.find("other"), std::string::npos) << branch;
 
   // A link with two parents (a closed loop) is refused by urdfdom; its words are in the message.
-  const std::string cycle = error_of(std::string(kHead) + kLink1 +
+  const std::string cycle = error_of(
+      std::string(kHead) + kLink1 +
       R"(<joint name="j2" type="revolute"><parent link="l1"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
   EXPECT_NE(cycle.find("urdfdom"), std::string::npos) << cycle;
 
@@ -195,7 +203,7 @@ TEST(UrdfFile, InvalidUtf8IsRefusedBeforeEitherXmlParser) {
 
 TEST(UrdfFile, MissingMeshIsFineAndIgnoredTagsAreReported) {
   const std::string xml = std::string(kHead) +
-      R"(<link name="l1"><visual><geometry><mesh filename="package://absent/l1.stl"/></geometry></visual>
+                          R"(<link name="l1"><visual><geometry><mesh filename="package://absent/l1.stl"/></geometry></visual>
 <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
 <transmission name="t1"><type>x</type></transmission></robot>)";
   const io::UrdfRobot r = io::parse_urdf(xml, "w.urdf");
@@ -225,7 +233,7 @@ TEST(UrdfFile, EffortLimitsArePerChainJoint) {
   ASSERT_EQ(expected.size(), 7u);
   EXPECT_EQ(io::load_urdf(path).effort, expected);
   const std::string xml = std::string(kHead) + kLink1 +
-      R"(<joint name="f" type="fixed"><parent link="l1"/><child link="l2"/></joint>
+                          R"(<joint name="f" type="fixed"><parent link="l1"/><child link="l2"/></joint>
 <link name="l2"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
 <joint name="j2" type="continuous"><parent link="l2"/><child link="l3"/><axis xyz="0 1 0"/></joint>
 <link name="l3"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link></robot>)";

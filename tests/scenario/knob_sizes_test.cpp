@@ -53,7 +53,8 @@ std::vector<SystemCase> system_cases() {
     s.doc["actuator"] = {{"limit", 1000.0}, {"rate_limit", 1e6}};
     s.doc["sampling"] = {{"period", 0.001}};
     // One range per channel: positions have no default full scale.
-    s.doc["sensor"] = {{"noise_std", 1e-6}, {"bits", 16}, {"range", std::vector<std::vector<double>>(s.coordinates, {-4.0, 4.0})}, {"seed", 1}};
+    s.doc["sensor"] = {
+        {"noise_std", 1e-6}, {"bits", 16}, {"range", std::vector<std::vector<double>>(s.coordinates, {-4.0, 4.0})}, {"seed", 1}};
   }
   return c;
 }
@@ -80,8 +81,10 @@ TEST(KnobSizes, AnIndexBelowEachCountIsAKnobAndTheCountIsRefusedNamingTheIndex) 
       std::string list;
       int count;
     };
-    std::vector<Indexed> lists{{"actuator.limit", c.commands}, {"actuator.rate_limit", c.commands},
-                               {"sensor.noise_std", c.coordinates}, {"sensor.bits", c.coordinates}};
+    std::vector<Indexed> lists{{"actuator.limit", c.commands},
+                               {"actuator.rate_limit", c.commands},
+                               {"sensor.noise_std", c.coordinates},
+                               {"sensor.bits", c.coordinates}};
     if (c.joints > 0) lists.push_back({"initial.q", c.joints});
     if (c.joints > 0) lists.push_back({"initial.qdot", c.joints});
     if (c.bodies > 0) lists.push_back({"initial.velocity", c.bodies});
@@ -131,7 +134,8 @@ TEST(KnobSizes, EachIndexedKnobReadsBackWhatItSetAndNothingElse) {
     }
     if (c.bodies > 0) {
       Scenario v = base;
-      Knob::compile("initial.velocity", base).apply(v, KnobValue::of_rows(std::vector<std::vector<double>>(c.bodies, {0.0, 0.0, 0.0})));
+      Knob::compile("initial.velocity", base)
+          .apply(v, KnobValue::of_rows(std::vector<std::vector<double>>(c.bodies, {0.0, 0.0, 0.0})));
       Knob::compile("initial.velocity[" + std::to_string(c.bodies - 1) + "][2]", base).apply(v, 0.125);
       ASSERT_EQ(v.initial.velocity.size(), static_cast<std::size_t>(c.bodies));
       EXPECT_EQ(v.initial.velocity.back()(2), 0.125);

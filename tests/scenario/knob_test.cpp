@@ -6,9 +6,9 @@
 // changes the metrics. Plus the Problem/Instance classification and the errors.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "io/scenario.hpp"
@@ -93,7 +93,8 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"spacecraft_output_feedback.json", "initial.attitude_error", json::array({json::array({0.05, 0.0, -0.02})}), false},
         Case{"spacecraft_output_feedback.json", "controller_model.inertia", json::array({1.2, 0.9, 1.0}), true},
         Case{"spacecraft_output_feedback.json", "controller_model.inertia[1]", 0.5, true},
-        Case{"spacecraft_output_feedback.json", "system.inertia", json::parse("[[1, 0.1, 0], [0.1, 0.63, 0], [0, 0, 0.85]]"), true},
+        Case{"spacecraft_output_feedback.json", "system.inertia", json::parse("[[1, 0.1, 0], [0.1, 0.63, 0], [0, 0, 0.85]]"),
+             true},
         Case{"spacecraft_passivity_filter.json", "controller.filter_tau", 0.02, false},
         Case{"spacecraft_passivity_filter.json", "controller.velocity", "true", false},
         Case{"manipulator_output_feedback.json", "controller.Kp.position", 40000, false},

@@ -96,10 +96,12 @@ TEST(NoiseStream, FirstSamplesMatchGoldenValuesFromAnIndependentImplementation) 
   // used the platform's log and sqrt: sqrt is correctly rounded everywhere, log within an ulp or
   // so, which moves a sample by a few 1e-16 relative; 1e-15 relative asserted.
   const std::vector<std::pair<std::uint64_t, std::array<double, 6>>> golden = {
-      {0, {-0.4813233719983676, 0.10191855551453802, 0.0649879533388655, -0.6806030325635434,
-           1.8863239328876757, -1.0961189116175771}},
-      {1, {-0.039399956754155335, -0.38683176162104016, -0.24894784633514483, 0.6868236391793247,
-           -0.054646852321371536, -0.7951462437094922}}};
+      {0,
+       {-0.4813233719983676, 0.10191855551453802, 0.0649879533388655, -0.6806030325635434, 1.8863239328876757,
+        -1.0961189116175771}},
+      {1,
+       {-0.039399956754155335, -0.38683176162104016, -0.24894784633514483, 0.6868236391793247, -0.054646852321371536,
+        -0.7951462437094922}}};
   for (const auto& [seed, values] : golden) {
     GaussianNoise g(seed);
     for (double x : values) EXPECT_NEAR(g.next(), x, 1e-15 * std::abs(x)) << "seed " << seed;

@@ -15,8 +15,8 @@
 
 #include "scenario/assembly.hpp"
 #include "scenario/knob.hpp"
-#include "support/scenarios.hpp"
 #include "support/run_columns.hpp"
+#include "support/scenarios.hpp"
 #include "support/source_tree.hpp"
 
 namespace {
@@ -68,7 +68,7 @@ TEST(Actuator, SaturatedCommandMovesTheFreeMassAsAConstantForce) {
     EXPECT_EQ(at(r, k, ua), L) << "t = " << tk;  // the target lies at +x: the clamp gives +L exactly
   }
   EXPECT_TRUE(r.metrics.has_actuator);
-  EXPECT_EQ(r.metrics.saturated, 1.0);       // every sample clamped
+  EXPECT_EQ(r.metrics.saturated, 1.0);        // every sample clamped
   EXPECT_EQ(r.metrics.chatter_applied, 0.0);  // a constant applied force
   EXPECT_GT(r.metrics.chatter, 0.0);          // while the commanded one moves
 }
@@ -159,7 +159,8 @@ TEST(Actuator, DelayOfOneSampleEqualsTheControllerOutputShiftedByOneSample) {
   }
   // The applied command of the delayed run is the shifted run's command column.
   for (int jcol = 1; jcol <= 3; ++jcol) {
-    const std::size_t a = ofc::test::column(delayed, "ua_" + std::to_string(jcol)), b = ofc::test::column(shifted, "u_" + std::to_string(jcol));
+    const std::size_t a = ofc::test::column(delayed, "ua_" + std::to_string(jcol)),
+                      b = ofc::test::column(shifted, "u_" + std::to_string(jcol));
     for (std::size_t k = 0; k < delayed.row_count(); ++k) ASSERT_EQ(at(delayed, k, a), at(shifted, k, b)) << "row " << k;
   }
   // `chatter` stays the commanded one; chatter_applied runs over the applied commands c_0 .. c_K
@@ -191,7 +192,8 @@ TEST(Actuator, ChatterAppliedOfARateLimitedRampIsTheRampsStepsWithOrWithoutADela
 json actuator_config(const std::string& name) {
   std::ifstream in(ofc::test::source_file("configs/" + name));
   json j = json::parse(in);
-  if (j["system"].contains("model")) j["system"]["model"] = ofc::test::source_file("configs/" + j["system"]["model"].get<std::string>());
+  if (j["system"].contains("model"))
+    j["system"]["model"] = ofc::test::source_file("configs/" + j["system"]["model"].get<std::string>());
   return j;
 }
 
@@ -209,12 +211,15 @@ std::pair<double, double> actuator_hand_applied(const ofc::simulation::RunResult
     bool changed = false;
     for (int i = 0; i < p; ++i) {
       const double u = at(r, k, cols[static_cast<std::size_t>(i)]);
-      const double x = std::clamp(std::clamp(u, -L, L), prev[static_cast<std::size_t>(i)] - rate * T, prev[static_cast<std::size_t>(i)] + rate * T);
+      const double x = std::clamp(std::clamp(u, -L, L), prev[static_cast<std::size_t>(i)] - rate * T,
+                                  prev[static_cast<std::size_t>(i)] + rate * T);
       changed = changed || x != u;
       c[static_cast<std::size_t>(i)] = x;
     }
     if (k > 0)
-      for (int i = 0; i < p; ++i) sum += (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]) * (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < p; ++i)
+        sum += (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]) *
+               (c[static_cast<std::size_t>(i)] - prev[static_cast<std::size_t>(i)]);
     if (changed) ++clamped;
     prev = c;
   }
@@ -249,14 +254,15 @@ TEST(Actuator, ChatterAppliedIsTheLimitedRateLimitedCommandsChatterOnEverySystem
     ASSERT_TRUE(r.ok()) << cs.config << ": " << r.status;
     int p = cs.p;
     if (p == 0)
-      while (std::find(r.columns.begin(), r.columns.end(), std::string(cs.prefix) + std::to_string(p + 1)) != r.columns.end()) ++p;
+      while (std::find(r.columns.begin(), r.columns.end(), std::string(cs.prefix) + std::to_string(p + 1)) != r.columns.end())
+        ++p;
     ASSERT_GT(p, 0) << cs.config;
     ASSERT_EQ(r.row_count(), static_cast<std::size_t>(std::floor(cs.t_final / T * (1 + 1e-9))) + 1) << cs.config;
     const auto [chatter, saturated] = actuator_hand_applied(r, cs.prefix, p, cs.L, cs.rate, T);
     EXPECT_GT(saturated, 0.0) << cs.config << ": the limits must act";
     EXPECT_LT(saturated, 1.0) << cs.config << ": and not on every sample";
-    std::cout << "[ measured ] " << cs.config << ": saturated " << saturated << ", chatter " << r.metrics.chatter << ", chatter_applied "
-              << r.metrics.chatter_applied << "\n";
+    std::cout << "[ measured ] " << cs.config << ": saturated " << saturated << ", chatter " << r.metrics.chatter
+              << ", chatter_applied " << r.metrics.chatter_applied << "\n";
     EXPECT_NEAR(r.metrics.chatter_applied, chatter, 1e-12 * chatter) << cs.config;
     EXPECT_NEAR(r.metrics.saturated, saturated, 1e-15) << cs.config;
   }
@@ -296,7 +302,8 @@ TEST(Actuator, PerChannelLimitsOfTheWrongCountAndContinuousTimeAreInputErrors) {
 TEST(Actuator, KnobsSetTheBlockAsTheFileWouldAndRefuseWhatTheFileRefuses) {
   // A sweep or tune varies the actuator only through knobs: a run with the knobs' values must be
   // the run of a file that writes them (the same metrics, bit for bit), from a base without the block.
-  const ofc::scenario::Scenario base = ofc::test::scenario_from(free_axis(json::object()).patch(json::parse(R"([{"op": "remove", "path": "/actuator"}])")));
+  const ofc::scenario::Scenario base =
+      ofc::test::scenario_from(free_axis(json::object()).patch(json::parse(R"([{"op": "remove", "path": "/actuator"}])")));
   ASSERT_FALSE(base.actuator.given);
   ofc::scenario::Scenario s = base;
   ofc::scenario::Knob::compile("actuator.limit", base).apply(s, 0.5);

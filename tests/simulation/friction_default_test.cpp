@@ -38,8 +38,8 @@ KDL::Chain kdl_chain(const systems::RobotModel& m) {
 // Quintic time law s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (docs/reference/scenario.md): at the middle of the motion
 // s = 1/2, s_dot = 15/8 / duration and s_ddot = 0.
 constexpr double kDuration = 10.0;
-constexpr double kFc = 40.0;     // [N m] Coulomb level on joints 1-3
-constexpr double kEps = 0.01;    // [rad/s] tanh smoothing
+constexpr double kFc = 40.0;   // [N m] Coulomb level on joints 1-3
+constexpr double kEps = 0.01;  // [rad/s] tanh smoothing
 const double kDisp[3] = {0.2, 0.2, -0.6};
 constexpr double kAngle = -0.5;  // [rad] about the base x axis
 
@@ -48,19 +48,29 @@ nlohmann::json coulomb_scenario() {
   // the only difference between the controller's model and the plant is the plant's friction.
   nlohmann::json j = {
       {"name", "arm_coulomb"},
-      {"system", {{"type", "manipulator"}, {"model", kRobot},
-                  {"friction", {{"Fv", 0.0}, {"Fc", {kFc, kFc, kFc, 0, 0, 0}}, {"Fs", {kFc, kFc, kFc, 0, 0, 0}},
-                                {"vs", 0.1}, {"eps", kEps}}}}},
-      {"trajectory", {{"duration", kDuration},
-                      {"position", {{"displacement", {kDisp[0], kDisp[1], kDisp[2]}}}},
-                      {"attitude", {{{"axis", {1, 0, 0}}, {"angle", kAngle}}}}}},
-      {"controller", {{"type", "passivity"}, {"velocity", "true"},
-                      {"Kp", {{"position", 30000}, {"attitude", 20000}}},
-                      {"Kv", {{"position", 300}, {"attitude", 50}}},
-                      {"Lambda_d", 20}}},
+      {"system",
+       {{"type", "manipulator"},
+        {"model", kRobot},
+        {"friction",
+         {{"Fv", 0.0}, {"Fc", {kFc, kFc, kFc, 0, 0, 0}}, {"Fs", {kFc, kFc, kFc, 0, 0, 0}}, {"vs", 0.1}, {"eps", kEps}}}}},
+      {"trajectory",
+       {{"duration", kDuration},
+        {"position", {{"displacement", {kDisp[0], kDisp[1], kDisp[2]}}}},
+        {"attitude", {{{"axis", {1, 0, 0}}, {"angle", kAngle}}}}}},
+      {"controller",
+       {{"type", "passivity"},
+        {"velocity", "true"},
+        {"Kp", {{"position", 30000}, {"attitude", 20000}}},
+        {"Kv", {{"position", 300}, {"attitude", 50}}},
+        {"Lambda_d", 20}}},
       {"sampling", {{"period", 0}}},
-      {"simulation", {{"t_final", kDuration / 2}, {"integrator", "arkode_erk"}, {"order", 5},
-                      {"rtol", 1e-8}, {"atol", 1e-10}, {"log_period", 0.01}}}};
+      {"simulation",
+       {{"t_final", kDuration / 2},
+        {"integrator", "arkode_erk"},
+        {"order", 5},
+        {"rtol", 1e-8},
+        {"atol", 1e-10},
+        {"log_period", 0.01}}}};
   return j;
 }
 
@@ -160,8 +170,8 @@ nlohmann::json shipped(const char* name) {
 // The default controller model of an arm is the plant's robot file without friction: a model that
 // compensates nothing, distinct from the plant, which keeps the file's friction.
 TEST(ArmFriction, DefaultControllerModelCompensatesNothing) {
-  const scenario::Scenario sc = io::parse_scenario(shipped("manipulator_output_feedback.json"),
-                                             OFC_SOURCE_DIR "/configs/manipulator_output_feedback.json");
+  const scenario::Scenario sc =
+      io::parse_scenario(shipped("manipulator_output_feedback.json"), OFC_SOURCE_DIR "/configs/manipulator_output_feedback.json");
   ASSERT_FALSE(sc.controller_model.has_value());
   const scenario::Setup st = build_setup(sc);
   ASSERT_NE(st.model.get(), st.plant.get());

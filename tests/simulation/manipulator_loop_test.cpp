@@ -38,7 +38,9 @@ TEST(ManipulatorLoop, ContinuousTimeExactModelConvergesWithVDecreasing) {
   const RunResult r = simulate(io::parse_scenario(continuous_arm_scenario(), "/tmp/ofc_test/arm.json"));
   ASSERT_TRUE(r.ok()) << r.status;
   const std::size_t w = r.columns.size(), rows = r.row_count();
-  const auto col = [&](const char* c) { return std::size_t(std::find(r.columns.begin(), r.columns.end(), c) - r.columns.begin()); };
+  const auto col = [&](const char* c) {
+    return std::size_t(std::find(r.columns.begin(), r.columns.end(), c) - r.columns.begin());
+  };
   const std::size_t iV = col("V"), ied = col("ed_1"), iee = col("ee_1");
   ASSERT_EQ(r.columns.back(), "V");
   ASSERT_NE(std::find(r.columns.begin(), r.columns.end(), "tau_6"), r.columns.end());

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "scenario/assembly.hpp"
-#include "support/scenarios.hpp"
 #include "support/run_columns.hpp"
+#include "support/scenarios.hpp"
 
 namespace ofc::simulation {
 namespace {

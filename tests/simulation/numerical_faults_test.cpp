@@ -51,7 +51,8 @@ TEST(NumericalFaults, NonFiniteOrNonPositiveGainsAreAnInvalidInputStatus) {
   }
   Loop r = spacecraft_run();
   r.instance.gains.Lambda_e(0) = kNaN;  // an observer gain
-  EXPECT_TRUE(run(r.problem, r.instance).status.starts_with("invalid input: gain Lambda_e entry 1")) << run(r.problem, r.instance).status;
+  EXPECT_TRUE(run(r.problem, r.instance).status.starts_with("invalid input: gain Lambda_e entry 1"))
+      << run(r.problem, r.instance).status;
 }
 
 TEST(NumericalFaults, NonFiniteTimesAndStatesAreAnInvalidInputStatus) {
@@ -113,7 +114,8 @@ TEST(NumericalFaults, AModelWhoseInertiaIsNotFiniteOrSingularIsRefused) {
   r.problem.model = std::make_shared<SingularModel>(r.problem.model);
   const RunResult res = run(r.problem, r.instance);
   EXPECT_EQ(res.outcome, Outcome::invalid_input);
-  EXPECT_EQ(res.status, "invalid input: the controller model's inertia matrix M(q(0)) is not finite and positive definite (Property 1)");
+  EXPECT_EQ(res.status,
+            "invalid input: the controller model's inertia matrix M(q(0)) is not finite and positive definite (Property 1)");
 }
 
 TEST(NumericalFaults, ATunerCandidateThatMakesAnInvalidScenarioIsAFailedEvaluation) {

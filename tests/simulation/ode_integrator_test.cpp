@@ -25,7 +25,10 @@ struct Probe {
   long calls = 0;
   double t_max = -std::numeric_limits<double>::infinity();
   double u = 0.0;
-  void hit(double t) { ++calls; t_max = std::max(t_max, t); }
+  void hit(double t) {
+    ++calls;
+    t_max = std::max(t_max, t);
+  }
 };
 
 // Damped oscillator x'' + 0.4 x' + 4 x = 0, i.e. y' = A y with A = [[0, 1], [-4, -0.4]].
@@ -237,8 +240,8 @@ TEST(OdeIntegrator, NamedErkTablesAreToleranceProportionalAndAreTheOnesUsed) {
   EXPECT_NE(dp, run("", 1e-6).rhs);  // "" = the order-4 default (Zonneveld)
   Probe p;
   for (const char* bad : {"ARKODE_RK4", "ARKODE_KNOTH_WOLKE_3_3"})
-    EXPECT_THROW(OdeIntegrator(2, oscillator, &p, {.method = Method::arkode_erk, .erk_table = bad}),
-                 std::invalid_argument) << bad;
+    EXPECT_THROW(OdeIntegrator(2, oscillator, &p, {.method = Method::arkode_erk, .erk_table = bad}), std::invalid_argument)
+        << bad;
   // The list is ARKODE_ERKTableID in order (the integrator maps a name to its position).
   EXPECT_EQ(erk_table_names().size(), static_cast<std::size_t>(ARKODE_MAX_ERK_NUM - ARKODE_MIN_ERK_NUM + 1));
 }

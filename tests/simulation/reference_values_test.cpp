@@ -1,7 +1,7 @@
 // Regression against tests/data/reference_values (its README gives the provenance): noise-free
-// scenarios computed by an independent implementation of docs/model.md (Python/scipy, no shared code). Its README states the agreement a
-// correct implementation reaches: ~1e-9 absolute in e_d and e_e, 1e-7 of max |u| in u and tau,
-// 1e-6 relative in the metrics. These come after the first-principles tests of the other files.
+// scenarios computed by an independent implementation of docs/model.md (Python/scipy, no shared code). Its README states the
+// agreement a correct implementation reaches: ~1e-9 absolute in e_d and e_e, 1e-7 of max |u| in u and tau, 1e-6 relative in the
+// metrics. These come after the first-principles tests of the other files.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,7 +38,7 @@ void check_reference(const std::string& name) {
       const auto it = std::find(r.columns.begin(), r.columns.end(), key);
       ASSERT_NE(it, r.columns.end()) << "column " << key;
       const double ours = r.data[k * w + (it - r.columns.begin())], theirs = v.get<double>();
-      double tol = 1e-9;                                                    // e_d, e_e
+      double tol = 1e-9;  // e_d, e_e
       if (key.rfind("u_", 0) == 0 || key.rfind("tau_", 0) == 0) tol = 1e-7 * u_max;
       // V is quadratic in the errors, V ~ k |e|^2: an error of delta in e moves it by about
       // 2 sqrt(V k) delta, with k up to max(K_p, L_p) = 3e4 over the reference scenarios.
@@ -49,8 +49,12 @@ void check_reference(const std::string& name) {
   for (const auto& [key, v] : ref.at("metrics").items()) {
     const double theirs = v.get<double>();
     const Metrics& m = r.metrics;
-    const double ours = key == "rms_att" ? m.rms_att : key == "max_att" ? m.max_att : key == "chatter" ? m.chatter
-                        : key == "rms_pos" ? m.rms_pos : key == "max_pos" ? m.max_pos : NAN;
+    const double ours = key == "rms_att"   ? m.rms_att
+                        : key == "max_att" ? m.max_att
+                        : key == "chatter" ? m.chatter
+                        : key == "rms_pos" ? m.rms_pos
+                        : key == "max_pos" ? m.max_pos
+                                           : NAN;
     // 1e-6 relative, but never tighter than the 1e-9 absolute stated for e_d itself: the arm's
     // rms_pos (8.5e-6) inherits the integrator's ~1e-10 error in e_d (CVODE Adams at rtol 1e-10
     // gives 4e-6 relative; ERK at rtol 1e-12 reproduces it to 5e-11, so the model agrees).

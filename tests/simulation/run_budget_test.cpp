@@ -29,7 +29,6 @@ json short_run(const char* integrator) {
   return j;
 }
 
-
 /// The time in "... at t=X".
 double time_in(const std::string& status) { return std::stod(status.substr(status.rfind("at t=") + 5)); }
 

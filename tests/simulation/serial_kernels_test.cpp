@@ -41,7 +41,8 @@ struct Twin {
   Twin& operator=(const Twin&) = delete;
   bool same() const {
     for (std::size_t i = 0; i < ours.size(); ++i)
-      if (std::memcmp(NV_DATA_S(ours[i]), NV_DATA_S(theirs[i]), sizeof(double) * static_cast<std::size_t>(NV_LENGTH_S(ours[i]))) != 0)
+      if (std::memcmp(NV_DATA_S(ours[i]), NV_DATA_S(theirs[i]),
+                      sizeof(double) * static_cast<std::size_t>(NV_LENGTH_S(ours[i]))) != 0)
         return false;
     return true;
   }
@@ -55,7 +56,8 @@ struct Draw {
     const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
     if (u < 0.04) return 0.0;
     if (u < 0.08) return -0.0;
-    return std::uniform_real_distribution<double>(-1.0, 1.0)(rng) * std::pow(10.0, std::uniform_real_distribution<double>(-9.0, 9.0)(rng));
+    return std::uniform_real_distribution<double>(-1.0, 1.0)(rng) *
+           std::pow(10.0, std::uniform_real_distribution<double>(-9.0, 9.0)(rng));
   }
   void fill(Twin& t) {
     for (std::size_t i = 0; i < t.ours.size(); ++i)
@@ -64,12 +66,18 @@ struct Draw {
   /// A coefficient that is one of SUNDIALS' special cases about half the time.
   double coefficient(double other) {
     switch (std::uniform_int_distribution<int>(0, 7)(rng)) {
-      case 0: return 1.0;
-      case 1: return -1.0;
-      case 2: return other;
-      case 3: return -other;
-      case 4: return 0.0;
-      default: return (*this)();
+      case 0:
+        return 1.0;
+      case 1:
+        return -1.0;
+      case 2:
+        return other;
+      case 3:
+        return -other;
+      case 4:
+        return 0.0;
+      default:
+        return (*this)();
     }
   }
 };
@@ -158,7 +166,8 @@ TEST(SerialKernels, FusedAndArrayOperationsAreBitForBitSundials) {
           std::vector<double> a(static_cast<std::size_t>(nvec));
           for (double& ai : a) ai = draw.coefficient(draw());
           std::vector<N_Vector> Yo(t.ours.begin() + 1, t.ours.begin() + 1 + nvec), Zo(t.ours.begin() + 1 + nvec, t.ours.end());
-          std::vector<N_Vector> Yt(t.theirs.begin() + 1, t.theirs.begin() + 1 + nvec), Zt(t.theirs.begin() + 1 + nvec, t.theirs.end());
+          std::vector<N_Vector> Yt(t.theirs.begin() + 1, t.theirs.begin() + 1 + nvec),
+              Zt(t.theirs.begin() + 1 + nvec, t.theirs.end());
           std::vector<double> a2 = a;
           ASSERT_EQ(kern::scale_add_multi(nvec, a.data(), t.ours[0], Yo.data(), same_array ? Yo.data() : Zo.data()),
                     N_VScaleAddMulti_Serial(nvec, a2.data(), t.theirs[0], Yt.data(), same_array ? Yt.data() : Zt.data()));

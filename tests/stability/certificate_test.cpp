@@ -189,7 +189,8 @@ TEST(Certificate, RegionIsInsideTheEmpiricalOneAndAtLeastOmegaRho) {
   const Eigen::MatrixXd Linv_t = llt.matrixU().solve(Eigen::MatrixXd::Identity(d, d));
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal;
-  const double level = c.region->level, final_level = c.region->mu / (1 - c.region->lambda) + std::pow(c.region->lambda, 400) * level;
+  const double level = c.region->level,
+               final_level = c.region->mu / (1 - c.region->lambda) + std::pow(c.region->lambda, 400) * level;
   for (int p = 0; p < 2 * d + 8; ++p) {
     Eigen::VectorXd u(d);
     if (p < 2 * d) u = Eigen::VectorXd::Unit(d, p / 2) * (p % 2 ? -1.0 : 1.0);

@@ -99,7 +99,7 @@ TEST(StabilityConditions, RegionOfAttractionAndInitialStateOfThePaperCase) {
   const double e0 = Vector3d(-0.0044, -0.0022, -0.0009).norm();
   const double norm = initial_norm(c.setup);
   EXPECT_NEAR(norm, e0 * std::sqrt(1.0 + 1e-4), 1e-14);  // quaternion round-off of O(1e-16)
-  EXPECT_LT(norm, reg.radius);  // the paper's run lies inside Omega_rho: 0.00500 < 0.00714
+  EXPECT_LT(norm, reg.radius);                           // the paper's run lies inside Omega_rho: 0.00500 < 0.00714
   // An initial body rate w enters as sigma_d = Lambda_d e_d - w and sigma_e = -w.
   auto j = test::spacecraft_scenario();
   j["initial"]["velocity"] = {0.01, 0.0, 0.0};

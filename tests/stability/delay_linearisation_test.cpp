@@ -66,7 +66,9 @@ TEST(DelayLinearisation, SpectralRadiusMatchesTheHandAugmentedModel) {
     EXPECT_NEAR(lin.spectral_radius, ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, c.m, c.r), kRadiusTol);
   }
   // And the delay matters: at 2.5 T the radius is not the undelayed one.
-  EXPECT_GT(std::abs(ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, 2, 0.0025) - ofc::test::hand_spectral_radius(1.4, kPeriod)), 1e-3);
+  EXPECT_GT(
+      std::abs(ofc::test::hand_delayed_spectral_radius(1.4, kPeriod, 2, 0.0025) - ofc::test::hand_spectral_radius(1.4, kPeriod)),
+      1e-3);
 }
 
 TEST(DelayLinearisation, DelayLimitMatchesTheHandModelAndBracketsTheSimulation) {

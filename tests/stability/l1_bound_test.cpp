@@ -88,7 +88,7 @@ TEST(L1Bound, SlowJordanBlockTailBoundCoversTheExactTail) {
   const long N = b[0].terms;
   const double exact_tail = std::pow(a, N - 1) * (N * (1 - a) + a) / ((1 - a) * (1 - a));
   EXPECT_NEAR(b[0].partial, total - exact_tail, 1e-9 * total);
-  EXPECT_GE(b[0].tail, exact_tail);        // certified: never below the true tail
+  EXPECT_GE(b[0].tail, exact_tail);  // certified: never below the true tail
   EXPECT_GE(b[0].bound, total * (1 - 1e-12));
   EXPECT_LE(b[0].bound, total * (1 + 1e-3 + 1e-9));  // and within the asked relative tail
   // A tail bound that is not vacuous on a short truncation either: N = 2048 (a^N ~ 0.13).
@@ -122,9 +122,7 @@ TEST(L1Bound, AttainingSignsReachThePartialSumThroughTheRecursion) {
     for (int i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(std::abs(W(k, i)), wbar(i));
 }
 
-TEST(L1Bound, RefusesAnUnstableA) {
-  EXPECT_THROW(tail_norm(Eigen::MatrixXd::Identity(2, 2)), std::domain_error);
-}
+TEST(L1Bound, RefusesAnUnstableA) { EXPECT_THROW(tail_norm(Eigen::MatrixXd::Identity(2, 2)), std::domain_error); }
 
 }  // namespace
 }  // namespace ofc::stability

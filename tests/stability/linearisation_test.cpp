@@ -45,7 +45,8 @@ std::vector<Complex> hand_eigenvalues(double m, double kp, double kv, double ld,
 double spectrum_distance(std::vector<Complex> a, std::vector<Complex> b) {
   double worst = 0;
   for (const Complex& x : a) {
-    auto it = std::min_element(b.begin(), b.end(), [&](const Complex& p, const Complex& q) { return std::abs(p - x) < std::abs(q - x); });
+    auto it = std::min_element(b.begin(), b.end(),
+                               [&](const Complex& p, const Complex& q) { return std::abs(p - x) < std::abs(q - x); });
     worst = std::max(worst, std::abs(*it - x));
     b.erase(it);
   }
@@ -109,7 +110,9 @@ TEST(StabilityLinearisation, SampledMultipliersTendToTheExponentialOfTheContinuo
     ASSERT_EQ(lin.multipliers.size(), 12u);
     const double error = std::abs(std::log(lin.spectral_radius) / T - cont.max_real_part);
     EXPECT_LT(error, lambda2 * T) << "T = " << T;
-    if (previous_error > 0) { EXPECT_NEAR(previous_error / error, 10.0, 2.0); }
+    if (previous_error > 0) {
+      EXPECT_NEAR(previous_error / error, 10.0, 2.0);
+    }
     previous_error = error;
   }
 }
@@ -146,8 +149,9 @@ TEST(StabilityLinearisation, SampledMultipliersMatchTheHandDerivedPerAxisMap) {
       ASSERT_EQ(lin.multipliers.size(), 12u);
       std::vector<Complex> expected;
       for (double m : {1.0, 0.63, 0.85}) {
-        const Eigen::Vector4cd mu = Eigen::EigenSolver<Eigen::Matrix4d>(
-            test::hand_axis_sampled(m, factor * m, {1600, 35, 0.01, 2400, 120, 0.01}, T)).eigenvalues();
+        const Eigen::Vector4cd mu =
+            Eigen::EigenSolver<Eigen::Matrix4d>(test::hand_axis_sampled(m, factor * m, {1600, 35, 0.01, 2400, 120, 0.01}, T))
+                .eigenvalues();
         expected.insert(expected.end(), mu.data(), mu.data() + 4);
       }
       EXPECT_LT(spectrum_distance(lin.multipliers, expected), 1e-5);
@@ -177,8 +181,11 @@ TEST(StabilityLinearisation, PaperSpacecraftLosesStabilityWhereTheHandModelSays)
     EXPECT_GT(std::abs(hand - 1.0), 1e-3) << "T = " << T;
     j["sampling"]["period"] = T;
     const Linearisation lin = linearise_scenario(j);
-    if (f < 1) { EXPECT_LT(lin.spectral_radius, 1.0) << "T = " << T; }
-    else { EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T; }
+    if (f < 1) {
+      EXPECT_LT(lin.spectral_radius, 1.0) << "T = " << T;
+    } else {
+      EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T;
+    }
   }
 }
 

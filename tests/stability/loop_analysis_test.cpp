@@ -189,7 +189,8 @@ class LoopAnalysisConfigs : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(LoopAnalysisConfigs, MarginsAreFiniteAndConsistentAcrossRoutes) {
   const scenario::Scenario sc = io::load_scenario(test::source_file(std::string("configs/") + GetParam()));
-  const LoopAnalysis a = analyse_loop(sc, {0.0, 600, 12.0});  // the exact delay margin searched to 12 T (the arm's 24 + 6 d/T states)
+  const LoopAnalysis a =
+      analyse_loop(sc, {0.0, 600, 12.0});  // the exact delay margin searched to 12 T (the arm's 24 + 6 d/T states)
   ASSERT_TRUE(a.stable);
   // The sampled Jacobian's closed loop and the loop rebuilt from the plant in continuous time.
   EXPECT_NEAR(a.delay_exact.radius_nominal, a.spectral_radius, 1e-6);

@@ -175,9 +175,12 @@ TextbookErrors textbook_errors(double T, double T_exact) {
   in.period = T_exact;
   const ExactDelayMargin e = exact_delay_margin(in, 40.0);
   EXPECT_TRUE(e.extra);
-  return {std::abs(*m.gain_high.value / 3.6 - 1), std::abs(m.gain_high.frequency / std::sqrt(10.0) - 1),
-          std::abs(*m.phase.value / 29.11 - 1),   std::abs(m.phase.frequency / 1.784 - 1),
-          std::abs(*m.delay.value / 0.2847 - 1),  std::abs(m.disk_alpha / 0.4581 - 1),
+  return {std::abs(*m.gain_high.value / 3.6 - 1),
+          std::abs(m.gain_high.frequency / std::sqrt(10.0) - 1),
+          std::abs(*m.phase.value / 29.11 - 1),
+          std::abs(m.phase.frequency / 1.784 - 1),
+          std::abs(*m.delay.value / 0.2847 - 1),
+          std::abs(m.disk_alpha / 0.4581 - 1),
           std::abs((e.extra.value_or(0) + T_exact / 2) / 0.2847 - 1)};
 }
 

@@ -63,7 +63,8 @@ TEST(NoisePredictionOracle, TwoChannelLoopMatchesItsClosedForm) {
   double chatter2 = 0, att2 = m.e_att0.squaredNorm(), cmd2 = 0, est2 = 0;
   for (int i = 0; i < 2; ++i) {
     const double P = b[i] * b[i] * S(i) / (1 - a[i] * a[i]);
-    chatter2 += c[i] * c[i] * (a[i] - 1) * (a[i] - 1) * P + (c[i] * b[i] - d[i]) * (c[i] * b[i] - d[i]) * S(i) + d[i] * d[i] * S(i);
+    chatter2 +=
+        c[i] * c[i] * (a[i] - 1) * (a[i] - 1) * P + (c[i] * b[i] - d[i]) * (c[i] * b[i] - d[i]) * S(i) + d[i] * d[i] * S(i);
     att2 += P, est2 += P, cmd2 += c[i] * c[i] * P + d[i] * d[i] * S(i);
   }
   const PredictedNoise p = predict(m, S);
@@ -111,7 +112,8 @@ TEST(NoisePredictionOracle, MeasurementVarianceOfEveryChannelKindIsItsClosedForm
 json oracle_config(const std::string& name) {
   std::ifstream in(test::source_file("configs/" + name));
   json j = json::parse(in);
-  if (j["system"].contains("model")) j["system"]["model"] = test::source_file("configs/" + j["system"]["model"].get<std::string>());
+  if (j["system"].contains("model"))
+    j["system"]["model"] = test::source_file("configs/" + j["system"]["model"].get<std::string>());
   return j;
 }
 
@@ -146,7 +148,9 @@ PredictedNoise oracle_prediction(const MeasurementSensitivity& m, const Eigen::V
   const Eigen::MatrixXd G = m.C * (m.A - I), H = m.C * m.B - m.D;
   PredictedNoise p;
   p.chatter = std::sqrt((G * P * G.transpose()).trace() + (H * S * H.transpose()).trace() + (m.D * S * m.D.transpose()).trace());
-  auto rms = [&](const Eigen::VectorXd& e0, const Eigen::MatrixXd& E) { return std::sqrt(e0.squaredNorm() + (E * P * E.transpose()).trace()); };
+  auto rms = [&](const Eigen::VectorXd& e0, const Eigen::MatrixXd& E) {
+    return std::sqrt(e0.squaredNorm() + (E * P * E.transpose()).trace());
+  };
   p.rms_pos = rms(m.e_pos0, m.E_pos), p.rms_att = rms(m.e_att0, m.E_att), p.rms_est = rms(m.e_est0, m.E_est);
   p.rms_command = std::sqrt((m.C * P * m.C.transpose()).trace() + (m.D * S * m.D.transpose()).trace());
   return p;
@@ -168,8 +172,9 @@ TEST(NoisePredictionOracle, KroneckerSteinOnEverySystem) {
     double s0;
     int quaternion_from;  // first quaternion channel (quantised at 12 bits over [-1, 1]); -1: none
   };
-  for (const Case& cs : {Case{"spacecraft_output_feedback.json", 4, 1e-4, 0}, Case{"formation_two_spacecraft.json", 14, 1e-4, 6},
-                         Case{"manipulator_output_feedback.json", 6, 2e-6, -1}, Case{"panda_joint_output_feedback.json", 7, 2e-6, -1}}) {
+  for (const Case& cs :
+       {Case{"spacecraft_output_feedback.json", 4, 1e-4, 0}, Case{"formation_two_spacecraft.json", 14, 1e-4, 6},
+        Case{"manipulator_output_feedback.json", 6, 2e-6, -1}, Case{"panda_joint_output_feedback.json", 7, 2e-6, -1}}) {
     SCOPED_TRACE(cs.config);
     json j = oracle_config(cs.config);
     json stds = json::array(), bits = json::array(), range = json::array();
@@ -204,9 +209,9 @@ TEST(NoisePredictionOracle, KroneckerSteinOnEverySystem) {
       Eigen::VectorXd S1 = S;
       S1(i) *= 1.1;
       const PredictedNoise w1 = oracle_prediction(m, S1, stein.P(S1));
-      const double moved = std::max({std::abs(w1.chatter / want.chatter - 1), std::abs(w1.rms_att / want.rms_att - 1),
-                                     std::abs(w1.rms_est / want.rms_est - 1),
-                                     got.has_position ? std::abs(w1.rms_pos / want.rms_pos - 1) : 0.0});
+      const double moved =
+          std::max({std::abs(w1.chatter / want.chatter - 1), std::abs(w1.rms_att / want.rms_att - 1),
+                    std::abs(w1.rms_est / want.rms_est - 1), got.has_position ? std::abs(w1.rms_pos / want.rms_pos - 1) : 0.0});
       if (moved > 1e-6) {
         ++mattering;
         EXPECT_GT(moved, 10 * kTol) << "channel " << i;

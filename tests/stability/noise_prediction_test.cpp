@@ -147,7 +147,9 @@ TEST_F(NoisePredictionCli, PredictedChatterMatchesALongSeededSimulation) {
     std::stringstream h(line);
     for (std::string c; std::getline(h, c, ',');) names.push_back(c);
   }
-  const auto col = [&](const std::string& n) { return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  const auto col = [&](const std::string& n) {
+    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
   const int u1 = col("u_1");
   ASSERT_LT(u1 + 2, static_cast<int>(names.size()));
   std::vector<double> d2;
@@ -175,7 +177,8 @@ TEST_F(NoisePredictionCli, PredictedChatterMatchesALongSeededSimulation) {
   scenario::Setup setup = scenario::build_setup(test::scenario_from(resting_noisy_spacecraft(1.0)));
   const double predicted = predict_noise(setup).end.chatter;
   const double hand = hand_prediction().chatter;
-  EXPECT_NEAR(mean, predicted * predicted, 4.0 * stderr_mean) << "simulated chatter " << std::sqrt(mean) << ", predicted " << predicted;
+  EXPECT_NEAR(mean, predicted * predicted, 4.0 * stderr_mean)
+      << "simulated chatter " << std::sqrt(mean) << ", predicted " << predicted;
   EXPECT_NEAR(mean, hand * hand, 4.0 * stderr_mean) << "simulated chatter " << std::sqrt(mean) << ", hand model " << hand;
   std::cout << "[ measured ] simulated chatter " << std::sqrt(mean) << " (relative standard error of chatter^2 "
             << stderr_mean / mean << "), predicted " << predicted << ", hand model " << hand << "\n";
@@ -190,7 +193,8 @@ TEST_F(NoisePredictionCli, CheckJsonWritesThePredictionOfTheHandModel) {
   // so the levels crossed per sample, averaged over the 4 channels and the K = duration / T
   // samples, are (sin 0.15 + 1 - cos 0.15) / q / (4 K), q = 2 / 2^12.
   const std::string plain = write_scenario(resting_noisy_spacecraft(1.0), "plain.json");
-  ASSERT_LE(test::run_ofc("check " + plain + " --json " + path("plain_check.json")).status, 1);  // 1: (B11)-(B14) fail, still reported
+  ASSERT_LE(test::run_ofc("check " + plain + " --json " + path("plain_check.json")).status,
+            1);  // 1: (B11)-(B14) fail, still reported
   const auto j = read_json("plain_check.json");
   ASSERT_TRUE(j.contains("predicted")) << j.dump(2);
   const PredictedNoise hand = hand_prediction();
@@ -244,8 +248,8 @@ TEST_F(NoisePredictionCli, PredictionAlongTheRunMatchesTheMetricsOverSeeds) {
   EXPECT_NEAR(mean, chatter * chatter, 4.0 * std::sqrt(var / 8)) << "simulated " << std::sqrt(mean) << ", predicted " << chatter;
   EXPECT_NEAR(att, rms_att, 0.01 * att);
   std::cout << "[ measured ] along the run: simulated chatter " << std::sqrt(mean) << " (standard error of chatter^2 over seeds "
-            << std::sqrt(var / 8) / mean << " relative), predicted " << chatter << "; rms_att simulated " << att
-            << ", predicted " << rms_att << "\n";
+            << std::sqrt(var / 8) / mean << " relative), predicted " << chatter << "; rms_att simulated " << att << ", predicted "
+            << rms_att << "\n";
 }
 
 }  // namespace

@@ -46,7 +46,8 @@ TEST(StabilitySynthesis, KeepsTheBlockRatiosAndTheLambdas) {
   // Two translating bodies with per-block gains: every diagonal entry of a gain is scaled by the
   // same factor, so the position/attitude and body/body ratios are those of the scenario.
   auto j = test::spacecraft_scenario();
-  j["system"] = {{"type", "rigid_bodies"}, {"translation", true},
+  j["system"] = {{"type", "rigid_bodies"},
+                 {"translation", true},
                  {"bodies", {{{"inertia", {1.0, 0.63, 0.85}}, {"mass", 10.0}}, {{"inertia", {2.0, 2.0, 2.0}}, {"mass", 5.0}}}}};
   j["controller_model"] = j["system"];
   j["trajectory"]["attitude"] = {{{"axis", {1, 1, 1}}, {"angle", 0.5}}, {{"axis", {0, 0, 1}}, {"angle", 1.0}}};

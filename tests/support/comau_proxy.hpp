@@ -38,7 +38,8 @@ struct ComauProxy {
 };
 
 inline ComauProxy comau_proxy() {
-  const nlohmann::json robot = nlohmann::json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
+  const nlohmann::json robot =
+      nlohmann::json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
   systems::RobotModel m;  // kinematics only: the links' inertias stay zero
   Vector6d q_rest;
   for (int i = 0; i < 6; ++i) {

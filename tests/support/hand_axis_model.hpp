@@ -72,7 +72,8 @@ inline double hand_spectral_radius(double factor, double T) {
   const AxisGains g{1600, 35, 0.01, 2400, 120, 0.01};
   double r = 0;
   for (double m : {1.0, 0.63, 0.85})
-    r = std::max(r, Eigen::EigenSolver<Eigen::Matrix4d>(hand_axis_sampled(m, factor * m, g, T)).eigenvalues().cwiseAbs().maxCoeff());
+    r = std::max(r,
+                 Eigen::EigenSolver<Eigen::Matrix4d>(hand_axis_sampled(m, factor * m, g, T)).eigenvalues().cwiseAbs().maxCoeff());
   return r;
 }
 

@@ -10,9 +10,7 @@ namespace ofc::test {
 class Random {
  public:
   explicit Random(std::uint64_t seed = 42) : rng_(seed) {}
-  double uniform(double lo = -1.0, double hi = 1.0) {
-    return lo + (hi - lo) * (static_cast<double>(rng_() >> 11) * 0x1.0p-53);
-  }
+  double uniform(double lo = -1.0, double hi = 1.0) { return lo + (hi - lo) * (static_cast<double>(rng_() >> 11) * 0x1.0p-53); }
   Vector3d vector3(double scale = 1.0) { return scale * Vector3d(uniform(), uniform(), uniform()); }
   Quaternion quaternion() {
     Eigen::Vector4d v;

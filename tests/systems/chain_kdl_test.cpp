@@ -48,8 +48,6 @@ struct Case {
   const char* tip;   // KDL chain's end segment = our end effector
 };
 
-
-
 class ChainKdl : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
@@ -117,13 +115,15 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
     EXPECT_LE(test::max_abs(Eigen::VectorXd(systems::coriolis_torque(t, qd)) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
     const JointVec Cqd = systems::christoffel(t, qd) * qd;
     EXPECT_LE(test::max_abs(Eigen::VectorXd(Cqd) - cor_kdl), 1e-10 * cs) << c.file << " pose " << k;
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - grav_kdl), 1e-10 * grav_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(t.g_q) - grav_kdl), 1e-10 * grav_kdl.cwiseAbs().maxCoeff())
+        << c.file << " pose " << k;
 
     // Jdot (hybrid: d/dt of the base-frame Jacobian about the moving tip).
     KDL::Jacobian Jd(n);
     ASSERT_GE(jacdot.JntToJacDot(KDL::JntArrayVel(kq, kqd), Jd), 0);
     EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot_geometric(t, qd)) - Jd.data),
-              1e-10 * std::max(1.0, test::max_abs(Jd.data))) << c.file << " pose " << k;
+              1e-10 * std::max(1.0, test::max_abs(Jd.data)))
+        << c.file << " pose " << k;
 
     // Inverse dynamics at qddot up to 3 rad/s^2 (no rotors on either side), and forward dynamics
     // at that tau: ABA against KDL's forward solver.
@@ -137,7 +137,8 @@ TEST_P(ChainKdl, MatchesKdlAtFiftyRandomPoses) {
     ASSERT_GE(fd.CartToJnt(kq, kqd, ktau, no_wrench, kqdd_back), 0);
     const Eigen::VectorXd qdd_kdl = kqdd_back.data;
     const JointVec qdd_aba = systems::aba(model, q, qd, JointVec(tau_kdl), work);
-    EXPECT_LE(test::max_abs(Eigen::VectorXd(qdd_aba) - qdd_kdl), 1e-10 * qdd_kdl.cwiseAbs().maxCoeff()) << c.file << " pose " << k;
+    EXPECT_LE(test::max_abs(Eigen::VectorXd(qdd_aba) - qdd_kdl), 1e-10 * qdd_kdl.cwiseAbs().maxCoeff())
+        << c.file << " pose " << k;
   }
 }
 
@@ -183,7 +184,8 @@ TEST(ChainAlgorithms, JdotForwardDynamicsAndChristoffelIdentitiesOnTheTwistedArm
     const Eigen::MatrixXd fd = (Eigen::MatrixXd(tp.J) - Eigen::MatrixXd(tm.J)) / (2 * h);
     EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot(t, qd)) - fd), 1e-7 * std::max(1.0, test::max_abs(fd)));
     const Eigen::MatrixXd fdg = (Eigen::MatrixXd(tp.J_geometric) - Eigen::MatrixXd(tm.J_geometric)) / (2 * h);
-    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot_geometric(t, qd)) - fdg), 1e-7 * std::max(1.0, test::max_abs(fdg)));
+    EXPECT_LE(test::max_abs(Eigen::MatrixXd(systems::jacobian_dot_geometric(t, qd)) - fdg),
+              1e-7 * std::max(1.0, test::max_abs(fdg)));
 
     const JointVec qdd = systems::forward_dynamics(model, q, qd, tau);
     const JointVec resid = t.M_q * qdd + systems::coriolis_torque(t, qd) + t.g_q - tau;

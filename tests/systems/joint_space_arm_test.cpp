@@ -10,20 +10,19 @@
 #include <kdl/chaindynparam.hpp>
 
 #include "io/robot_file.hpp"
+#include "scenario/assembly.hpp"
 #include "support/chain_eval.hpp"
 #include "support/dh_kdl.hpp"
-#include "scenario/assembly.hpp"
+#include "support/max_abs.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
-#include "systems/manipulator.hpp"
 #include "support/source_tree.hpp"
-#include "support/max_abs.hpp"
+#include "systems/manipulator.hpp"
 
 namespace ofc::systems {
 namespace {
 
 using nlohmann::json;
-
 
 // The DH arm in joint space against KDL built straight from its DH rows (tests/support/dh_kdl.hpp):
 // M = M_q (KDL's H plus the rotor inertias), g = g_q, C(X, a) a = KDL's Coriolis torque at
@@ -87,7 +86,8 @@ json panda_scenario(const char* controller) {
   json j;
   j["name"] = "panda_test";
   j["system"] = {{"type", "manipulator"}, {"model", test::source_file("configs/robots/panda.urdf")}, {"space", "joint"}};
-  const std::vector<double> rest = {0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483};
+  const std::vector<double> rest = {
+      0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966, 0.7853981633974483};
   std::vector<double> goal = rest, q0 = rest;
   for (std::size_t i = 0; i < 7; ++i) {
     goal[i] += 0.3;

@@ -10,8 +10,8 @@
 #include <Eigen/SVD>
 
 #include "io/robot_file.hpp"
-#include "support/chain_eval.hpp"
 #include "simulation/ode_integrator.hpp"
+#include "support/chain_eval.hpp"
 #include "support/random.hpp"
 
 namespace ofc::systems {
@@ -38,8 +38,8 @@ Vector6d manip_friction(const Manipulator& arm, const Vector6d& qdot) {
 /// Random joint angles around the rest pose, away from the wrist singularity (|sin q5| large).
 Vector6d random_q(test::Random& rnd) {
   Vector6d q;
-  q << rnd.uniform(-1, 1), rnd.uniform(-0.8, 0.8), rnd.uniform(-0.8, 0.8), rnd.uniform(-1.5, 1.5),
-      rnd.uniform(0.8, 2.3), rnd.uniform(-2, 2);
+  q << rnd.uniform(-1, 1), rnd.uniform(-0.8, 0.8), rnd.uniform(-0.8, 0.8), rnd.uniform(-1.5, 1.5), rnd.uniform(0.8, 2.3),
+      rnd.uniform(-2, 2);
   return q;
 }
 

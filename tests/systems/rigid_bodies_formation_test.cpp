@@ -18,8 +18,8 @@
 
 #include "io/input_error.hpp"
 #include "scenario/assembly.hpp"
-#include "support/scenarios.hpp"
 #include "support/run_columns.hpp"
+#include "support/scenarios.hpp"
 
 namespace ofc::simulation {
 namespace {
@@ -42,16 +42,37 @@ struct Body {
 /// matrix (80 kg), each with its own motion, initial errors and gains. The position gains are
 /// scaled with the mass, so that both bodies' translational loops have the same eigenvalues.
 std::vector<Body> two_bodies() {
-  Body a{{1.0, 0.63, 0.85}, {1.4, 0.882, 1.19}, 50.0, 60.0, {1, 0, 0, 0}, {1, 1, 1}, 0.5235987755982988,
-         {0.0, 0.0, 0.0}, {1.0, 0.5, -0.3}, {-0.0044, -0.0022, -0.0009}, {0.02, -0.01, 0.015},
-         {0.02, -0.01, 0.0}, {0.01, 0.0, -0.02}, {}};
-  a.gains = {{"Kp", {800, 1600}}, {"Kv", {500, 35}}, {"Lambda_d", {1, 0.01}},
+  Body a{{1.0, 0.63, 0.85},
+         {1.4, 0.882, 1.19},
+         50.0,
+         60.0,
+         {1, 0, 0, 0},
+         {1, 1, 1},
+         0.5235987755982988,
+         {0.0, 0.0, 0.0},
+         {1.0, 0.5, -0.3},
+         {-0.0044, -0.0022, -0.0009},
+         {0.02, -0.01, 0.015},
+         {0.02, -0.01, 0.0},
+         {0.01, 0.0, -0.02},
+         {}};
+  a.gains = {{"Kp", {800, 1600}},   {"Kv", {500, 35}},   {"Lambda_d", {1, 0.01}},
              {"Lp", {10000, 2400}}, {"Lv", {3000, 120}}, {"Lambda_e", {4, 0.01}}};
-  Body b{{{2.0, 0.1, -0.05}, {0.1, 1.5, 0.02}, {-0.05, 0.02, 1.8}}, {2.2, 1.4, 1.9}, 80.0, 72.0,
-         {0.9800665778412416, 0.0, 0.19866933079506122, 0.0}, {0.0, 1.0, 0.5}, -0.8,
-         {2.0, 0.0, 0.0}, {-0.6, 0.2, 0.4}, {0.01, -0.005, 0.002}, {-0.01, 0.0, 0.02},
-         {1.97, 0.03, -0.02}, {0.0, 0.02, 0.01}, {}};
-  b.gains = {{"Kp", {1280, 3200}}, {"Kv", {800, 70}}, {"Lambda_d", {1, 0.01}},
+  Body b{{{2.0, 0.1, -0.05}, {0.1, 1.5, 0.02}, {-0.05, 0.02, 1.8}},
+         {2.2, 1.4, 1.9},
+         80.0,
+         72.0,
+         {0.9800665778412416, 0.0, 0.19866933079506122, 0.0},
+         {0.0, 1.0, 0.5},
+         -0.8,
+         {2.0, 0.0, 0.0},
+         {-0.6, 0.2, 0.4},
+         {0.01, -0.005, 0.002},
+         {-0.01, 0.0, 0.02},
+         {1.97, 0.03, -0.02},
+         {0.0, 0.02, 0.01},
+         {}};
+  b.gains = {{"Kp", {1280, 3200}},  {"Kv", {800, 70}},   {"Lambda_d", {1, 0.01}},
              {"Lp", {16000, 4800}}, {"Lv", {4800, 240}}, {"Lambda_e", {4, 0.01}}};
   return {a, b};
 }
@@ -65,8 +86,8 @@ const json kPassivityFilter = {{"type", "passivity"}, {"velocity", "quaternion_f
 json formation(const std::vector<Body>& bodies, bool translation, const json& controller, const json& simulation) {
   json sys = {{"type", "rigid_bodies"}, {"translation", translation}, {"bodies", json::array()}};
   json model = sys;
-  json att = json::array(), att_err = json::array(), vel = json::array(), pos = json::array(),
-       lin = json::array(), p_start = json::array(), p_disp = json::array();
+  json att = json::array(), att_err = json::array(), vel = json::array(), pos = json::array(), lin = json::array(),
+       p_start = json::array(), p_disp = json::array();
   for (const Body& b : bodies) {
     sys["bodies"].push_back({{"inertia", b.inertia}, {"mass", b.mass}});
     model["bodies"].push_back({{"inertia", b.model_inertia}, {"mass", b.model_mass}});
@@ -118,7 +139,8 @@ double body_mismatch(const RunResult& stacked, int stacked_n, const RunResult& s
   EXPECT_EQ(stacked.row_count(), single.row_count());
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (column in single, column in stacked)
   for (int j = 0; j < single_n; ++j)
-    pairs.emplace_back(test::column(single, prefix + std::to_string(j + 1)), test::column(stacked, prefix + std::to_string(3 * b + j + 1)));
+    pairs.emplace_back(test::column(single, prefix + std::to_string(j + 1)),
+                       test::column(stacked, prefix + std::to_string(3 * b + j + 1)));
   for (int j = 0; j < 3; ++j)
     pairs.emplace_back(test::column(single, prefix + std::to_string(single_n + j + 1)),
                        test::column(stacked, prefix + std::to_string(stacked_n + 3 * b + j + 1)));
@@ -162,7 +184,9 @@ TEST(Formation, TwoBodiesTogetherAreTwoIndependentLoops) {
       for (int b = 0; b < 2; ++b) {
         alone.push_back(run(formation({bodies[b]}, translation, controller, sim)));
         EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ed_"), 1e-12) << "body " << b;
-        if (observer) { EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ee_"), 1e-12) << "body " << b; }
+        if (observer) {
+          EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "ee_"), 1e-12) << "body " << b;
+        }
         EXPECT_LT(body_mismatch(both, n2, alone[b], n1, b, "u_"), 1e-10) << "body " << b;
       }
       // Teeth: the bodies do differ, so a mix-up of columns would show.
@@ -181,10 +205,13 @@ TEST(Formation, TwoBodiesTogetherAreTwoIndependentLoops) {
       }
       // The metrics are norms over the stacked errors and commands: their squares add up.
       const auto sq = [](double x) { return x * x; };
-      EXPECT_NEAR(sq(both.metrics.rms_att), sq(alone[0].metrics.rms_att) + sq(alone[1].metrics.rms_att), 1e-12 * sq(both.metrics.rms_att));
-      EXPECT_NEAR(sq(both.metrics.chatter), sq(alone[0].metrics.chatter) + sq(alone[1].metrics.chatter), 1e-10 * sq(both.metrics.chatter));
+      EXPECT_NEAR(sq(both.metrics.rms_att), sq(alone[0].metrics.rms_att) + sq(alone[1].metrics.rms_att),
+                  1e-12 * sq(both.metrics.rms_att));
+      EXPECT_NEAR(sq(both.metrics.chatter), sq(alone[0].metrics.chatter) + sq(alone[1].metrics.chatter),
+                  1e-10 * sq(both.metrics.chatter));
       if (translation) {  // braces: gtest's EXPECT is an if-else
-        EXPECT_NEAR(sq(both.metrics.rms_pos), sq(alone[0].metrics.rms_pos) + sq(alone[1].metrics.rms_pos), 1e-12 * sq(both.metrics.rms_pos));
+        EXPECT_NEAR(sq(both.metrics.rms_pos), sq(alone[0].metrics.rms_pos) + sq(alone[1].metrics.rms_pos),
+                    1e-12 * sq(both.metrics.rms_pos));
       }
     }
   }
@@ -226,9 +253,9 @@ TEST(Formation, RigidBodyIsRigidBodiesWithOneBody) {
 /// x_d(t) drops out, so it holds during the motion too.
 Eigen::Matrix4d translational_error_matrix(double m, double kp, double kv, double ld, double lp, double lv, double le) {
   Eigen::Matrix4d A;
-  A << -ld, ld, 1.0, 0.0,                 //
-      0.0, -le, 0.0, 1.0,                 //
-      -kp / m, 0.0, -kv / m, kv / m,      //
+  A << -ld, ld, 1.0, 0.0,             //
+      0.0, -le, 0.0, 1.0,             //
+      -kp / m, 0.0, -kv / m, kv / m,  //
       0.0, -lp / m, -kv / m, -(lv - kv) / m;
   return A;
 }
@@ -247,7 +274,8 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
     b.velocity = {0.0, 0.0, 0.0};
   }
   const double t_final = 6.0;
-  json j = formation(bodies, true, kOutputFeedback, {{"t_final", t_final}, {"rtol", 1e-12}, {"atol", 1e-14}, {"log_period", 0.01}});
+  json j =
+      formation(bodies, true, kOutputFeedback, {{"t_final", t_final}, {"rtol", 1e-12}, {"atol", 1e-14}, {"log_period", 0.01}});
   j.erase("controller_model");
   j["sampling"]["period"] = 0.0;
   const RunResult r = run(j);
@@ -261,7 +289,8 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
   for (int c = 0; c < 6; ++c) {
     const Body& b = bodies[c / 3];
     const auto g = [&](const char* name) { return b.gains.at(name).first; };
-    const Eigen::Matrix4d A = translational_error_matrix(b.mass, g("Kp"), g("Kv"), g("Lambda_d"), g("Lp"), g("Lv"), g("Lambda_e"));
+    const Eigen::Matrix4d A =
+        translational_error_matrix(b.mass, g("Kp"), g("Kv"), g("Lambda_d"), g("Lp"), g("Lv"), g("Lambda_e"));
     slowest = std::min(slowest, -Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues().real().maxCoeff());
     const double x_d0 = b.position_start[c % 3], x0 = b.position[c % 3], xdot0 = b.linear_velocity[c % 3];
     const Eigen::Vector4d xi0(x_d0 - x0, 0.0, -xdot0 + g("Lambda_d") * (x_d0 - x0), -xdot0);
@@ -297,7 +326,6 @@ TEST(Formation, TranslationWithAttitudesHeldIsTheLinearErrorSystem) {
   const double fitted = -(n * sty - st * sy) / (n * stt - st * st);
   EXPECT_NEAR(fitted, slowest, 0.005 * slowest) << "fitted " << fitted << " 1/s, linear analysis " << slowest << " 1/s";
 }
-
 
 /// Per-channel sensor lists for two translating bodies: 6 position channels, then 2 x 4
 /// quaternion components (docs/reference/scenario.md: `range`, `bits`, `noise_std` one per channel).
@@ -387,7 +415,6 @@ TEST(Formation, PositionsAreQuantisedWithTheirOwnStep) {
   EXPECT_LT(att, q_att);
 }
 
-
 /// The translational loop of one position coordinate of a rigid_bodies scenario, sampled, by
 /// hand from docs/model.md §2.1 and §3 (positions: C = 0, g = 0, A(.) = I): plant mass m, model mass m_c,
 /// desired x_d(t) = start + disp s(t / D) with the quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
@@ -398,8 +425,8 @@ TEST(Formation, PositionsAreQuantisedWithTheirOwnStep) {
 /// then u is held: x+ = x + T xdot + T^2 u / (2 m), xdot+ = xdot + T u / m (exact), and the
 /// observer steps by forward Euler: x_e+ = x_e + T v_e, z+ = z + T z'. Started at rest with
 /// x_e(0) = x(0) and v_e(0) = 0, so z(0) = 0. Returns x~_d at t_0 .. t_K.
-std::vector<double> hand_translation(double m, double m_c, const std::map<std::string, double>& g, double start,
-                                     double disp, double x0, double D, double T, long K) {
+std::vector<double> hand_translation(double m, double m_c, const std::map<std::string, double>& g, double start, double disp,
+                                     double x0, double D, double T, long K) {
   double x = x0, xdot = 0.0, x_e = x0, z = 0.0;
   std::vector<double> e;
   for (long k = 0; k <= K; ++k) {

@@ -101,8 +101,8 @@ TEST(RigidBodies, PropertiesOneToThree) {
     bodies.C(*point, a, Ca);
     bodies.C(*point, b, Cb);
     bodies.C(*point, Vec(2.0 * a - 3.0 * b), Cab);
-    EXPECT_LT((Ca + Ca.transpose()).norm(), 1e-15);                 // -2C skew
-    EXPECT_LT((Cab - (2.0 * Ca - 3.0 * Cb)).norm(), 1e-14);          // linearity
+    EXPECT_LT((Ca + Ca.transpose()).norm(), 1e-15);                       // -2C skew
+    EXPECT_LT((Cab - (2.0 * Ca - 3.0 * Cb)).norm(), 1e-14);               // linearity
     EXPECT_LE((Cb * c).norm(), M_M * b.norm() * c.norm() * (1 + 1e-12));  // bound
   }
 }

@@ -20,8 +20,8 @@ namespace {
 // operations. The Stribeck peak shows (Fs > Fc on joints 4-6), so a law that dropped it would
 // fail by ~1-10 N m.
 TEST(RobotChainFriction, FollowsTheSpecifiedLaw) {
-  const nlohmann::json file = nlohmann::json::parse(
-      std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
+  const nlohmann::json file =
+      nlohmann::json::parse(std::ifstream(std::string(OFC_SOURCE_DIR) + "/configs/robots/comau_smart3s_proxy.json"));
   const nlohmann::json& fj = file.at("friction");
   const double vs = fj.at("vs").get<double>(), eps = fj.at("eps").get<double>();
   const ChainFriction& friction = test::dh_proxy().chain->friction;

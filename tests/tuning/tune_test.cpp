@@ -117,7 +117,7 @@ TEST_F(TuneTest, WithAnActuatorJWeighsChatterAppliedAndSaturatedIsAConstraint) {
     sum_ch += r.metrics.chatter_applied;
     max_sat = std::max(max_sat, r.metrics.saturated);
   }
-  EXPECT_GT(max_sat, 0.0);  // the 2 N m limit clamps the initial transient
+  EXPECT_GT(max_sat, 0.0);                                                   // the 2 N m limit clamps the initial transient
   EXPECT_NE(sum_ch, e.runs[0].metrics.chatter + e.runs[1].metrics.chatter);  // applied, not commanded
   EXPECT_NEAR(e.J, sum_att / 2 + kWeight * sum_ch / 2, 1e-15);
   ASSERT_EQ(J.constraint_names(), std::vector<std::string>{"saturated"});
