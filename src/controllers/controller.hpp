@@ -55,6 +55,9 @@ class Controller {
   virtual void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) = 0;
   /// Continuous time: u(t) and xc_dot.
   virtual void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) = 0;
+  /// Whether derivative() exists: false for a law that is only defined on samples (a difference
+  /// quotient over T), which the continuous-time linearisation of `check` and `loop` cannot take.
+  virtual bool has_continuous_form() const { return true; }
   /// The observer whose state xc carries (the output-feedback controller), or nullptr.
   virtual const Observer* observer() const { return nullptr; }
   bool has_observer() const { return observer() != nullptr; }

@@ -20,6 +20,7 @@ class Passivity final : public Controller {
   void init(double t0, const double* y0, double* xc) override;
   void sample(double t, double T, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_next) override;
   void derivative(double t, const double* y, const Vec& v_true, const double* xc, Vec& u, double* xc_dot) override;
+  bool has_continuous_form() const override { return estimator_.source() != VelocitySource::difference; }
 
   /// v^ of the last evaluation.
   const Vec& v_hat() const { return v_hat_; }

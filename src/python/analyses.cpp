@@ -55,8 +55,9 @@ py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py
     } catch (const std::domain_error& e) {
       failed = e.what();
       return {};
+    } catch (const InputError&) {
+      throw;
     } catch (const std::runtime_error& e) {  // no fixed point found: the CLI's exit 2 (file: what)
-      if (dynamic_cast<const InputError*>(&e)) throw;
       throw InputError(sc.file, "", e.what());
     }
     std::optional<double> omega;

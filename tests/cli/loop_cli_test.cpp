@@ -84,6 +84,22 @@ TEST_F(LoopCli, ContinuousTimeScenarioExitsTwoNamingThePeriod) {
   EXPECT_NE(p.output.find("sampling.period"), std::string::npos) << p.output;
 }
 
+// A passivity law fed with a difference quotient exists on samples only: its loop used to end as
+// "the run failed" (exit 1, a logic_error from the continuous-time estimator) for both
+// passivity-difference presets; it is an input the linearisation cannot take, exit 2 naming the
+// key. Seen failing (exit 1, no key) with the check taken out of analyse_loop.
+TEST_F(LoopCli, DifferenceVelocityExitsTwoNamingTheKey) {
+  json j = test::spacecraft_scenario();
+  j["controller"] = {{"type", "passivity"}, {"velocity", "difference"}, {"Kp", 1600.0}, {"Kv", 35.0}, {"Lambda_d", 0.01}};
+  const auto p = test::run_ofc("loop " + write_scenario(j));
+  EXPECT_EQ(p.status, 2) << p.output;
+  EXPECT_NE(p.output.find("controller.velocity"), std::string::npos) << p.output;
+  // The same law with a continuous-time form (the quaternion filter) has its margins.
+  j["controller"]["velocity"] = "quaternion_filter";
+  j["controller"]["filter_tau"] = 0.01;
+  EXPECT_EQ(test::run_ofc("loop " + write_scenario(j)).status, 0);
+}
+
 TEST_F(LoopCli, SkewOutOfRangeExitsTwoNamingTheOption) {
   const std::string s = write_scenario(test::spacecraft_scenario());
   for (const char* bad : {"1.5", "-2", "nan"}) {
