@@ -18,8 +18,9 @@ modes taking turns for each command:
   rename    as soon as one final name has been replaced (its inode changed): between the renames
             of two outputs.
 A kill that leaves a temporary of the killed process behind is counted as mid-write; every
-command with an output of 64 kB or more needs at least one (the writes of smaller ones last
-microseconds: they are caught mid-write by chance, counted, not required). Then every final name is checked: absent (only when there was no
+command that streams rows into an output of 64 kB or more (simulate, sweep, tune) needs at least
+one; certify and design write each file whole, in microseconds to milliseconds, so theirs are
+caught by chance: counted, not required. Then every final name is checked: absent (only when there was no
 previous file), the previous bytes, or the reference bytes, nothing else. After a killed sweep,
 `ofc sweep --resume` must end with the reference bytes of the CSV and its summary. The
 NAME.tmp.PID files a killed process leaves (it cannot remove them) must not carry a final name
@@ -266,8 +267,11 @@ def main():
         for f in case.outputs:
             for s in glob.glob(glob.escape(f) + ".tmp.*"):
                 violations.append(f"{case.name}: {os.path.basename(s)} of a dead process is still there after an uninterrupted run")
-    for case in cases:  # a write of a few kB lasts microseconds: only large outputs must have been caught mid-write
-        if counts[case.name]["kills"] and not counts[case.name]["mid_write"] and not small(case):
+    # Only the commands that stream rows into a long-lived temporary must have been caught
+    # mid-write: certify and design write each file whole in microseconds to milliseconds, so a
+    # kill lands inside one by chance (counted, not required; 6 of 30 trials at --kills 150).
+    for case in cases:
+        if counts[case.name]["kills"] and not counts[case.name]["mid_write"] and case.streams and not small(case):
             violations.append(f"{case.name}: no SIGKILL landed while a temporary file was open (mid-write)")
 
     total_kills = sum(c["kills"] for c in counts.values())

@@ -65,9 +65,15 @@ def test_the_gil_is_released():
     """A Python thread counts while a run proceeds in another: with the GIL held for the whole
     run, the counting thread would stall for its length (its largest gap ~ the run's time).
     Seen failing with the gil_scoped_release of without_gil() removed (largest gap 0.7 s of a
-    0.7 s run)."""
+    0.7 s run). The run is the Panda preset held at rest for 3 x its length (t_final 18 s, about
+    0.6 s on an idle machine): no assertion on its time, only that a stall of half of it, whatever
+    it is, did not happen; the counting thread sleeps 1 ms, so its gaps are milliseconds unless
+    the GIL is held."""
+    with open(JOINT) as f:
+        d = json.load(f)
+    d["simulation"]["t_final"] = 18.0
     result = {}
-    worker = threading.Thread(target=lambda: result.update(r=ofc.simulate(JOINT)))
+    worker = threading.Thread(target=lambda: result.update(r=ofc.simulate(d, base_dir=CONFIGS)))
     gaps, last = [], time.perf_counter()
     worker.start()
     while worker.is_alive():
@@ -77,7 +83,7 @@ def test_the_gil_is_released():
         time.sleep(0.001)
     worker.join()
     run = result["r"]["stats"]["seconds"]
-    assert run > 0.2  # long enough to tell (0.7 s on an idle machine)
+    assert result["r"]["ok"]
     assert max(gaps) < 0.5 * run, (max(gaps), run)
 
 
