@@ -13,21 +13,6 @@ namespace ofc::io {
 
 namespace {
 
-/// "line L, column C" of a byte offset into `text` (both from 1; columns count bytes).
-std::string line_column(const std::string& text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 /// nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error
 /// while parsing value - invalid literal; last read: 'tru,'" without its internal prefix.
 std::string reason_of(const std::string& what) {
@@ -85,11 +70,11 @@ class CheckedSax {
       const std::size_t start = position >= last_token.size() ? position - last_token.size() : 0;
       throw InputError(file_, path(true),
                        "expected a number within double's range (about 1.8e308), got " + printable(last_token) + " at " +
-                           line_column(text_, start));
+                           line_and_column(text_, start));
     }
     if (text_.find_first_not_of(" \t\r\n") == std::string::npos)
       throw InputError(file_, "", "the file is empty (expected a JSON document)");
-    throw InputError(file_, "", "not valid JSON at " + line_column(text_, position) + ": " + reason_of(ex.what()));
+    throw InputError(file_, "", "not valid JSON at " + line_and_column(text_, position) + ": " + reason_of(ex.what()));
   }
 
  private:
