@@ -30,6 +30,12 @@ if [ "${1:-}" = "--count" ]; then
   exit 0
 fi
 
+# One clang-format process over every file first (about 4x faster than one per file); only when
+# it finds a difference, the per-file pass below names the files.
+if "$cf" --style=file --dry-run -Werror "${files[@]}" > /dev/null 2>&1; then
+  echo "check_format: all ${#files[@]} files formatted"
+  exit 0
+fi
 bad=()
 for f in "${files[@]}"; do
   if ! "$cf" --style=file --dry-run -Werror "$f" > /dev/null 2>&1; then
