@@ -65,7 +65,7 @@ unmount_all() {
   local m k
   for ((k = ${#mounts[@]} - 1; k >= 0; k--)); do
     m="$root/${mounts[$k]}"
-    mountpoint -q "$m" && umount -l "$m" 2>/dev/null || true
+    mountpoint -q "$m" && umount -R -l "$m" 2>/dev/null || true
   done
 }
 trap unmount_all EXIT
@@ -86,7 +86,11 @@ hostname > "$root/etc/hostname"
 printf '#!/bin/sh\nexit 101\n' > "$root/usr/sbin/policy-rc.d"; chmod +x "$root/usr/sbin/policy-rc.d"
 
 mount -t proc proc "$root/proc"
-mount -t sysfs sys "$root/sys"
+# /sys with its submounts (--rbind): slurmd needs the cgroup hierarchy under /sys/fs/cgroup,
+# which a plain sysfs mount leaves empty (the Slurm test then skipped: "No filesystem mounted on
+# /sys/fs/cgroup"); rslave, so that unmounting in the chroot never propagates to the host.
+mount --rbind /sys "$root/sys"
+mount --make-rslave "$root/sys"
 mount --bind /dev "$root/dev"
 mount --bind /dev/pts "$root/dev/pts"
 mount -t tmpfs -o size=2g tmpfs "$root/dev/shm"
