@@ -15,6 +15,7 @@
 #include "support/csv_rows.hpp"
 #include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
+#include "support/source_tree.hpp"
 #include "trajectory/desired_motion.hpp"
 
 namespace ofc {
@@ -239,9 +240,10 @@ TEST(DesignCli, DesignsVerifiesAndWritesAScenarioThatMeetsTheBound) {
   // The SIL replay, by the export tests' harness from the source tree and the test's C compiler:
   // the exported C reproduces every command of the trace within 1e-12 (as the report says).
   const std::string exe = (f.dir / "replay").string();
+  const std::string harness = test::source_file("tests/export/replay.c");  // the source tree, from CMake
   const test::Process cc =
-      test::shell(std::string(OFC_C_COMPILER) + " -std=c99 -O2 -I '" + (f.dir / "out/export").string() + "' '" + OFC_SOURCE_DIR +
-                  "/tests/export/replay.c' '" + (f.dir / "out/export/ofc_controller.c").string() + "' -lm -o '" + exe + "'");
+      test::shell(std::string(OFC_C_COMPILER) + " -std=c99 -O2 -I '" + (f.dir / "out" / "export").string() + "' '" + harness +
+                  "' '" + (f.dir / "out" / "export" / "ofc_controller.c").string() + "' -lm -o '" + exe + "'");
   ASSERT_EQ(cc.status, 0) << cc.output;
   const test::Process rep = test::shell("'" + exe + "' '" + (f.dir / "out/export/trace.csv").string() + "' 1e-12 1e-12");
   EXPECT_EQ(rep.status, 0) << rep.output;

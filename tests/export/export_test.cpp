@@ -16,6 +16,7 @@
 #include "export/loaded_controller.hpp"
 #include "io/scenario.hpp"
 #include "support/run_ofc.hpp"
+#include "support/source_tree.hpp"
 
 namespace ofc::exporter {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string config(const std::string& name) { return std::string(OFC_SOURCE_DIR) + "/configs/" + name; }
-std::string replay_source() { return std::string(OFC_SOURCE_DIR) + "/tests/export/replay.c"; }
+std::string replay_source() { return test::source_file("tests/export/replay.c"); }
 
 // The flags the generated code promises to compile warning-free with (docs/reference/export.md).
 const std::string kStrict = " -std=c99 -pedantic -Wall -Wextra -Werror -Wconversion -O2 ";
@@ -43,8 +44,8 @@ class ExportC : public test::CliTest {
   /// The replay harness built with `cc` and the strict flags against the code in `dir`.
   std::string build_replay(const std::string& cc, const std::string& dir) {
     const std::string exe = path(dir + "/replay");
-    const auto r = test::shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + path(dir) +
-                               "/ofc_controller.c -lm -o " + exe);
+    const std::string code = (std::filesystem::path(path(dir)) / "ofc_controller.c").string();
+    const auto r = test::shell(cc + kStrict + "-I " + path(dir) + " " + replay_source() + " " + code + " -lm -o " + exe);
     EXPECT_EQ(r.status, 0) << cc << ":\n" << r.output;
     return exe;
   }
