@@ -127,11 +127,12 @@ class Runner {
     Vec u;
     double h_next = 0.0;
     if (opt_.actuator) split_delay();
-    // Restart with the step the solver would have taken next (capped at T): the RHS is smooth
-    // within a sample, so the previous sample's step is a better first guess than SUNDIALS'
-    // estimate from scratch, which costs RHS calls and starts small at every jump.
-    // (CVODE restarts at order 1 after a re-initialisation, where its own estimate is better.)
-    const bool reuse = opt_.reuse_step && opt_.integrator.method == Method::arkode_erk;
+    // Restart with a first step from the interval just finished (capped at T), not SUNDIALS'
+    // estimate from scratch, which costs RHS calls at every jump: ERK takes the step it would
+    // have taken next (the RHS is smooth within a sample); CVODE Adams, which restarts at order
+    // 1, its order-1 estimate from the last interval's y'' (OdeIntegrator::restart_step).
+    // CVODE BDF keeps its own estimate (not measured; docs/studies/performance_limits.md s. 7).
+    const bool reuse = opt_.reuse_step && opt_.integrator.method != Method::cvode_bdf;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;
       sample_ = k;
@@ -162,7 +163,7 @@ class Runner {
         advance(integrator, t, t + delay_rest_, s);
         plant_.normalise(s);
         held_ = after;
-        integrator.reset(t + delay_rest_, s, reuse ? std::min(integrator.next_step(), T - delay_rest_) : 0.0);
+        integrator.reset(t + delay_rest_, s, reuse ? std::min(integrator.restart_step(), T - delay_rest_) : 0.0);
         advance(integrator, t + delay_rest_, static_cast<double>(k + 1) * T, s);
       } else {
         held_ = after;
@@ -170,7 +171,7 @@ class Runner {
         advance(integrator, t, static_cast<double>(k + 1) * T, s);
       }
       plant_.normalise(s);
-      h_next = integrator.next_step();
+      h_next = integrator.restart_step();
       for (int j = 0; j < nx_; ++j) xc[j] = xc_next[j];
     }
     result_.stats = integrator.stats();

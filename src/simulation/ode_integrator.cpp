@@ -119,6 +119,7 @@ struct OdeIntegrator::Impl {
   void setup_cvode();
   void setup_erk();
   void read_counters();
+  int restart_estimated(double t_stop, double* t_ret);
 
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* self);
   static void on_error(int code, const char* module, const char* function, char* msg, void* self);
@@ -135,12 +136,17 @@ struct OdeIntegrator::Impl {
   Owned<SUNLinearSolver, free_linear_solver> ls;
   Owned<SUNNonlinearSolver, free_nonlinear_solver> nls;
   std::unique_ptr<void, MemDeleter> mem;
+  // CVODE only: y'' at the end of the last interval (restart_step), and the state a reset with
+  // a given first step started from (the fall-back of advance_to). Allocated once.
+  Owned<N_Vector, free_vector> ydd, y0;
 
   double t = 0.0;
   bool ready = false;
   long done_steps = 0, done_rhs = 0;  // finished segments (before the last reset)
   long seg_steps = 0, seg_rhs = 0;    // the current segment, as SUNDIALS reports it
   long reinits = 0, failures = 0;
+  bool interpolant = false;  // CVODE: the last advance_to ended at t with a valid Nordsieck array
+  double h0_given = 0.0;     // CVODE: the first step passed to the last reset (0: estimated)
   std::exception_ptr pending;
   std::array<char, 512> message{};  // fixed buffer: the error handler must not allocate or throw
 };
@@ -187,7 +193,18 @@ void OdeIntegrator::Impl::setup_cvode() {
     // Adams is for non-stiff problems, where a fixed-point iteration converges without a Jacobian.
     nls.reset(created(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()), "SUNNonlinSol_FixedPoint"));
     check(CVodeSetNonlinearSolver(m, nls.get()), "CVodeSetNonlinearSolver");
+    // The corrector's convergence test accepts an iterate whose correction is within the local
+    // error test's own bound (coefficient 1) rather than a tenth of it (SUNDIALS' 0.1). A
+    // sampled run restarts at order 1 every sample, where the first correction is already near
+    // that bound, so with 0.1 nearly every step paid a second iteration (an RHS call and its
+    // vector work). Measured on the spacecraft's 3 s run (docs/studies/performance_limits.md
+    // section 7): with restart_step, 12.8 -> 9.4 RHS calls per sample, -9% instructions, and
+    // its error against a tight reference unchanged (the error test, not the corrector's
+    // convergence test, is what bounds it).
+    check(CVodeSetNonlinConvCoef(m, 1.0), "CVodeSetNonlinConvCoef");
   }
+  ydd.reset(created(N_VClone(y.get()), "N_VClone"));
+  y0.reset(created(N_VClone(y.get()), "N_VClone"));
 }
 
 void OdeIntegrator::Impl::setup_erk() {
@@ -223,6 +240,23 @@ void OdeIntegrator::Impl::read_counters() {
   }
   seg_steps = nst;
   seg_rhs = nfe + nfe_ls;
+}
+
+// advance_to's fall-back: the interval from (t, y0) again, as after a reset with h0 = 0.
+int OdeIntegrator::Impl::restart_estimated(double t_stop, double* t_ret) {
+  read_counters();  // the failed attempt's work is counted too
+  done_steps += seg_steps;
+  done_rhs += seg_rhs;
+  seg_steps = seg_rhs = 0;
+  message[0] = '\0';
+  h0_given = 0.0;
+  N_VScale(1.0, y0.get(), y.get());
+  void* m = mem.get();
+  int flag = CVodeReInit(m, t, y.get());
+  if (flag >= 0) flag = CVodeSetInitStep(m, 0.0);
+  if (flag >= 0) flag = CVodeSetStopTime(m, t_stop);
+  if (flag >= 0) flag = CVode(m, t_stop, y.get(), t_ret, CV_NORMAL);
+  return flag;
 }
 
 int OdeIntegrator::Impl::rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* self) {
@@ -267,6 +301,9 @@ void OdeIntegrator::reset(double t0, const double* y0, double h0) {
   }
   s.pending = nullptr;
   s.message[0] = '\0';
+  s.interpolant = false;
+  s.h0_given = s.erk() ? 0.0 : h0;
+  if (!s.erk() && h0 > 0.0) N_VScale(1.0, s.y.get(), s.y0.get());  // for advance_to's fall-back
   // ERKStepReset, not ERKStepReInit: the latter re-creates and re-checks the Butcher table and
   // re-runs the whole first-time setup at every sample. Reset only moves the state to (t0, y0);
   // the first RHS at (t0, y0) is still re-evaluated (the input jumped), but the step controller
@@ -309,6 +346,13 @@ void OdeIntegrator::advance_to(double t_stop, double* y_out) {
   } else {
     flag = CVodeSetStopTime(m, t_stop);
     if (flag >= 0) flag = CVode(m, t_stop, s.y.get(), &t_ret, CV_NORMAL);
+    if ((flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) && s.h0_given > 0.0 && !s.pending) {
+      // A given first step (e.g. restart_step's, from the previous interval) that CVODE could
+      // not reduce to a working one: the input jump changed y'' by orders of magnitude. Start
+      // the interval again from the same (t0, y0) with SUNDIALS' own estimate, so that a hint
+      // never fails a run that the estimate would have integrated.
+      flag = s.restart_estimated(t_stop, &t_ret);
+    }
   }
   s.read_counters();
   if (s.pending) {
@@ -323,6 +367,7 @@ void OdeIntegrator::advance_to(double t_stop, double* y_out) {
     throw IntegrationError(flag, flag_name(s.erk(), flag), t_ret, s.message.data());
   }
   s.t = t_stop;
+  s.interpolant = !s.erk();
   std::copy_n(y, s.n, y_out);
 }
 
@@ -339,6 +384,30 @@ IntegratorStats OdeIntegrator::stats() const {
 
 int OdeIntegrator::size() const { return impl_->n; }
 double OdeIntegrator::time() const { return impl_->t; }
+
+double OdeIntegrator::restart_step() const {
+  const Impl& s = *impl_;
+  if (s.erk()) return next_step();
+  if (!s.interpolant) return 0.0;
+  // CVODE restarts at order 1, whose local error is about h^2/2 |y''|. SUNDIALS' own estimate
+  // (cvHin, two RHS calls at the new state) is h = 0.5 sqrt(2 / ||y''||) in the error weights'
+  // RMS norm. Here y'' comes from the interpolating polynomial of the interval just finished
+  // (CVodeGetDky, no RHS call), i.e. from before the input jump: the held input changes y''
+  // little from one sample to the next, and the error test (unchanged) rejects a step that is
+  // too large. The factor 0.3 rather than 0.5: as cheap (within 0.1%) as 0.25..0.5 and the most
+  // accurate of them on the spacecraft's run (docs/studies/performance_limits.md section 7).
+  if (CVodeGetDky(s.mem.get(), s.t, 2, s.ydd.get()) != CV_SUCCESS) return 0.0;  // order 1: no y''
+  const double* y = N_VGetArrayPointer(s.y.get());
+  const double* ydd = N_VGetArrayPointer(s.ydd.get());
+  double sum = 0.0;
+  for (int i = 0; i < s.n; ++i) {
+    const double w = ydd[i] / (s.opt.rtol * std::abs(y[i]) + s.opt.atol);  // CVODE's error weights
+    sum += w * w;
+  }
+  const double norm = std::sqrt(sum / s.n);
+  if (!(norm > 0.0) || !std::isfinite(norm)) return 0.0;
+  return 0.3 * std::sqrt(2.0 / norm);
+}
 
 double OdeIntegrator::next_step() const {
   const Impl& s = *impl_;

@@ -97,10 +97,18 @@ class OdeIntegrator {
 
   /// (Re)initialises at (t0, y0): required before the first advance_to and after every input
   /// jump or failure. Copies y0 (size() values). `h0` > 0 sets the first step size (e.g. the
-  /// `next_step()` of the previous interval); 0 lets SUNDIALS estimate it.
+  /// `restart_step()` of the previous interval); 0 lets SUNDIALS estimate it. CVODE: should the
+  /// first interval fail with a given h0 (error test or convergence failures), advance_to
+  /// starts it again from (t0, y0) with the estimate.
   void reset(double t0, const double* y0, double h0 = 0.0);
   /// The step size the solver would attempt next (0 before the first step).
   double next_step() const;
+  /// A first step for `reset` at time() after an input jump, from the interval just finished:
+  /// ERK: next_step(). CVODE, which restarts at order 1: SUNDIALS' own order-1 estimate with the
+  /// y'' of the last interval's interpolating polynomial instead of two RHS calls at the new
+  /// state. 0 (estimate afresh) before the first advance_to, after a reset or a failure, and
+  /// when that polynomial is of order 1 or y'' is zero. State of this integrator only.
+  double restart_step() const;
 
   /// Integrates from time() to exactly t_stop >= time() and writes y(t_stop) to y_out; f is
   /// never evaluated past t_stop. Throws IntegrationError on a negative SUNDIALS flag, rethrows
