@@ -61,20 +61,33 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # scripts/build_sundials.sh (called by scripts/install_deps.sh) into .deps/sundials, found first;
 # the system package (compiled at -O0) when that is absent or OFC_SUNDIALS_PREFIX is empty. Every
 # output is the same either way (scripts/sundials_equivalence.sh); docs/build_and_ci.md.
+# Either is linked statically: `ofc` then maps two shared objects fewer at start-up and resolves
+# about 1 100 relocations fewer (docs/studies/performance_limits.md, section 8). Both are
+# position-independent archives (the prefix is built with -fPIC, Debian's are too), so the
+# Python module, a shared object, links them as well.
 set(OFC_SUNDIALS_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/.deps/sundials" CACHE PATH
     "SUNDIALS built by scripts/build_sundials.sh, used when present; empty: the system package")
 unset(SUNDIALS_DIR CACHE)  # searched afresh on every configure: the prefix may have appeared or gone
-# The stamp is written last (scripts/build_sundials.sh): a prefix without it is a build that did not finish.
+# The stamp is written last (scripts/build_sundials.sh): a prefix without it is a build that did
+# not finish. A prefix without archives is one an older scripts/build_sundials.sh built (shared
+# libraries only): running the script again replaces it.
 if(OFC_SUNDIALS_PREFIX AND EXISTS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp"
-   AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake")
+   AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials/SUNDIALSConfig.cmake"
+   AND EXISTS "${OFC_SUNDIALS_PREFIX}/lib/libsundials_cvode.a")
   find_package(SUNDIALS 6.4 REQUIRED CONFIG PATHS "${OFC_SUNDIALS_PREFIX}/lib/cmake/sundials" NO_DEFAULT_PATH)
   file(STRINGS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp" OFC_SUNDIALS_STAMP LIMIT_COUNT 1)
   set(OFC_SUNDIALS_KIND "optimised build of Debian's source (scripts/build_sundials.sh): ${OFC_SUNDIALS_STAMP}")
 else()
+  if(OFC_SUNDIALS_PREFIX AND EXISTS "${OFC_SUNDIALS_PREFIX}/ofc-build-stamp")
+    message(WARNING "${OFC_SUNDIALS_PREFIX} holds no static archives (built by an older "
+                    "scripts/build_sundials.sh): run the script again to use it; using the system package")
+  endif()
   find_package(SUNDIALS 6.4 REQUIRED)
   set(OFC_SUNDIALS_KIND "the system package, unoptimised (scripts/build_sundials.sh builds the optimised one)")
 endif()
-message(NOTICE "ofc: SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR}, ${OFC_SUNDIALS_KIND}")
+set(OFC_SUNDIALS_LIBRARIES SUNDIALS::cvode_static SUNDIALS::arkode_static SUNDIALS::nvecserial_static
+    SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static)
+message(NOTICE "ofc: SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR}, ${OFC_SUNDIALS_KIND}; linked statically")
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
@@ -109,8 +122,7 @@ target_compile_definitions(ofc_core PUBLIC OFC_VERSION="${PROJECT_VERSION}")
 find_package(Threads REQUIRED)
 target_link_libraries(ofc_core PUBLIC
   Eigen3::Eigen
-  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  ${OFC_SUNDIALS_LIBRARIES}
   nlohmann_json::nlohmann_json NLopt::nlopt Threads::Threads PkgConfig::URDFDOM
   ${CMAKE_DL_LIBS})  # dlopen: src/export/loaded_controller.cpp
 

@@ -6,8 +6,11 @@
 # Why: Debian 12's libsundials 6.4.1+dfsg1-3 is compiled without optimisation (its debian/rules
 # hands CMake -DCMAKE_C_FLAGS=-fcommon and no build type, so every function is -O0 code;
 # docs/studies/performance_limits.md). This script builds the same source, with Debian's patches,
-# the same version as the installed libsundials-dev, as a CMake Release build (-O3). The binary
-# package stays installed and is the fallback when .deps/sundials is absent.
+# the same version as the installed libsundials-dev, as a CMake Release build (-O3), into static
+# archives only: ofc links them into its programs, so that `ofc` loads two shared objects fewer
+# at start-up (docs/studies/performance_limits.md, section 8). They are position-independent, as
+# the Python module (src/python/) links the same library into a shared object. The binary package
+# stays installed and is the fallback when .deps/sundials is absent.
 #
 #   bash scripts/build_sundials.sh           # idempotent: nothing to do when already built
 #   OFC_SUNDIALS_FORCE=1 bash scripts/build_sundials.sh   # rebuild
@@ -28,10 +31,12 @@ if [ -z "$version" ]; then
   echo "build_sundials: libsundials-dev is not installed (scripts/install_deps.sh installs it)" >&2
   exit 1
 fi
-# What the stamp records: a different version or different options rebuild.
+# What the stamp records: a different version or different options rebuild, and so does a prefix
+# of an older version of this script (shared libraries, no archives: its stamp differs).
 modules="cvode arkode"
-want="sundials $version Release modules: $modules flags: -fcommon"
-if [ "${OFC_SUNDIALS_FORCE:-0}" != 1 ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+want="sundials $version Release modules: $modules libraries: static, position-independent flags: -fcommon"
+if [ "${OFC_SUNDIALS_FORCE:-0}" != 1 ] && [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] &&
+   [ -f "$prefix/lib/libsundials_cvode.a" ] && [ -f "$prefix/lib/libsundials_arkode.a" ]; then
   echo "build_sundials: $prefix already holds $want"
   exit 0
 fi
@@ -132,14 +137,17 @@ mkdir -p "$work"
 src=$(find "$work" -mindepth 1 -maxdepth 1 -type d -name 'sundials-*' | head -1)
 [ -n "$src" ] || { echo "build_sundials: apt-get source unpacked no sundials-* folder in $work" >&2; exit 1; }
 # As Debian configures it (double precision, 64-bit indices, -fcommon), but as a Release build,
-# only CVODE and ARKODE, shared libraries, no examples, no MPI, no Fortran interface.
+# only CVODE and ARKODE, static position-independent archives (no shared libraries: nothing
+# links them), no examples, no MPI, no Fortran interface. The archives are the same bytes on
+# every build of the same version (ar's deterministic mode, Debian's default; no debug
+# information, so no build path in them): docs/build_and_ci.md.
 cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS=-fcommon \
   -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
   -DBUILD_CVODE=ON -DBUILD_ARKODE=ON -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF \
-  -DBUILD_SHARED_LIBS=ON -DBUILD_STATIC_LIBS=OFF -DSUNDIALS_PRECISION=double -DSUNDIALS_INDEX_SIZE=64 \
+  -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
+  -DSUNDIALS_PRECISION=double -DSUNDIALS_INDEX_SIZE=64 \
   -DENABLE_MPI=OFF -DBUILD_FORTRAN_MODULE_INTERFACE=OFF \
-  -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF \
-  -DCMAKE_INSTALL_RPATH='$ORIGIN' > "$work/configure.log" 2>&1 || {
+  -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF > "$work/configure.log" 2>&1 || {
   tail -30 "$work/configure.log" >&2; echo "build_sundials: configuring $src failed" >&2; exit 1; }
 cmake --build "$work/build" -j"$(nproc)" > "$work/build.log" 2>&1 || {
   tail -30 "$work/build.log" >&2; echo "build_sundials: building $src failed" >&2; exit 1; }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Proves that the optimised SUNDIALS (scripts/build_sundials.sh, .deps/sundials) and Debian's
 # system package give every output of ofc identically: builds `ofc` against each in its own build
-# folder, checks with ldd that each binary loads the library it was built for, then runs
+# folder, checks on each link line that each binary links the library it was built for, then runs
 # scripts/compare_outputs.sh on the two (every config's simulate/check outputs, sweeps, shards and
 # merge, tunings, region, margins; byte for byte).
 #   bash scripts/sundials_equivalence.sh [quick|full] [SYSTEM_BUILD_DIR OPTIMISED_BUILD_DIR]
@@ -28,12 +28,20 @@ else
 fi
 cmake --build "$sys_dir" -j"$(nproc)" --target ofc > /dev/null
 cmake --build "$opt_dir" -j"$(nproc)" --target ofc > /dev/null
-# Each binary must load the library it claims: the system one from the system's folder, the
-# optimised one from .deps/sundials.
-sys_lib=$(ldd "$sys_dir/ofc" | awk '/libsundials_cvode/ {print $3}')
-opt_lib=$(ldd "$opt_dir/ofc" | awk '/libsundials_cvode/ {print $3}')
-echo "system build loads    $sys_lib"
-echo "optimised build loads $opt_lib"
-case "$opt_lib" in "$root/.deps/sundials/"*) ;; *) echo "sundials_equivalence: the optimised build does not load .deps/sundials" >&2; exit 1 ;; esac
-case "$sys_lib" in "$root/.deps/"*|"") echo "sundials_equivalence: the system build does not load the system library" >&2; exit 1 ;; esac
+# Each binary must link the library it claims: SUNDIALS is linked statically (CMakeLists.txt), so
+# the archive on `ofc`'s link line says which, the system one from the system's folder, the
+# optimised one from .deps/sundials; and neither may load a SUNDIALS shared object.
+# (Makefiles keep the link line in link.txt, Ninja in build.ninja.)
+archive() { cat "$1/CMakeFiles/ofc.dir/link.txt" "$1/build.ninja" 2> /dev/null | grep -o '[^ ]*libsundials_cvode\.a' | head -1 || true; }
+sys_lib=$(archive "$sys_dir")
+opt_lib=$(archive "$opt_dir")
+echo "system build links    $sys_lib"
+echo "optimised build links $opt_lib"
+case "$opt_lib" in "$root/.deps/sundials/"*) ;; *) echo "sundials_equivalence: the optimised build does not link .deps/sundials" >&2; exit 1 ;; esac
+case "$sys_lib" in "$root/.deps/"*|"") echo "sundials_equivalence: the system build does not link the system library" >&2; exit 1 ;; esac
+for dir in "$sys_dir" "$opt_dir"; do
+  if ldd "$dir/ofc" | grep -q libsundials; then
+    echo "sundials_equivalence: $dir/ofc loads a SUNDIALS shared object" >&2; exit 1
+  fi
+done
 bash scripts/compare_outputs.sh "$sys_dir/ofc" "$opt_dir/ofc" "$mode"
