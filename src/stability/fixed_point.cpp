@@ -20,14 +20,14 @@ Eigen::MatrixXd state_jacobian(OneSampleMap& map, const std::vector<double>& bas
 
 }  // namespace
 
-SampledLinearModel linearise_at_fixed_point(OneSampleMap& map, const FixedPointOptions& opt) {
-  SampledLinearModel out;
-  std::vector<double> w = map.nominal_rest(), next, trial(w.size());
-  const detail::Chart& chart = map.chart();
-  const int d = map.dimension();
+FixedPointSearch find_fixed_point(const detail::Chart& chart, std::vector<double> w0, const SampleMap& F,
+                                  const FixedPointOptions& opt) {
+  FixedPointSearch out;
+  std::vector<double> w = std::move(w0), next, trial(w.size());
+  const int d = chart.dim();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(d, d);
   auto residual = [&](const std::vector<double>& x) {
-    map.step(x, nullptr, next);
+    F(x, next);
     return Eigen::VectorXd(chart.local(x.data(), next.data()));
   };
   Eigen::VectorXd G = residual(w);
@@ -35,8 +35,12 @@ SampledLinearModel linearise_at_fixed_point(OneSampleMap& map, const FixedPointO
   // Newton: G(w + dx) ~ G(w) + (A - I) dx in the chart at w (A from w to F(w), both charts at w
   // and F(w) differing by O(G), which only slows the last digits of the convergence).
   for (int it = 0; it < opt.max_iterations && r > opt.tolerance; ++it) {
-    map.step(w, nullptr, next);
-    const Eigen::MatrixXd A = state_jacobian(map, w, next, opt.h);
+    F(w, next);
+    const std::vector<double> image = next;
+    const Eigen::MatrixXd A = detail::jacobian(chart, w, opt.h, [&](const std::vector<double>& x) {
+      F(x, next);
+      return chart.local(image.data(), next.data());
+    });
     const Eigen::VectorXd dx = -(A - I).partialPivLu().solve(G);
     chart.retract(w.data(), dx, trial.data());
     const Eigen::VectorXd G_new = residual(trial);
@@ -44,6 +48,20 @@ SampledLinearModel linearise_at_fixed_point(OneSampleMap& map, const FixedPointO
     w = trial, G = G_new, r = G.norm();
     out.iterations = it + 1;
   }
+  out.w = std::move(w);
+  out.residual = r;
+  return out;
+}
+
+SampledLinearModel linearise_at_fixed_point(OneSampleMap& map, const FixedPointOptions& opt) {
+  SampledLinearModel out;
+  const detail::Chart& chart = map.chart();
+  const FixedPointSearch fp = find_fixed_point(
+      chart, map.nominal_rest(), [&](const std::vector<double>& x, std::vector<double>& y) { map.step(x, nullptr, y); }, opt);
+  const std::vector<double>& w = fp.w;
+  const double r = fp.residual;
+  out.iterations = fp.iterations;
+  std::vector<double> next;
   if (!(r <= opt.tolerance * 1e3)) {
     std::ostringstream os;
     os << "no noise-free fixed point of the one-sample map found near the rest at the end of the motion (residual " << r

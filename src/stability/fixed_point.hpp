@@ -11,6 +11,7 @@
 /// x the chart coordinates about w*, m the measurement error, e the logged errors (x~_d, eps~_d
 /// of each body, e_e) and Z = d zeta / dx (33) for radii.
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "stability/one_sample_map.hpp"
@@ -37,6 +38,20 @@ struct SampledLinearModel {
   double offset_att() const { return e.segment(n_pos, n_att).norm(); }  ///< ||eps~_d*||
   double offset_est() const { return e.tail(n_est).norm(); }            ///< ||e_e*||
 };
+
+/// Newton's method for a fixed point w = F(w) of a map on the states of `chart`, from w0, as
+/// above: G(w) = local_w(F(w)), G'(w) ~ A(w) - I with A = dF by central differences (step
+/// options.h) in the charts at w and F(w); a step is taken only while it lowers ||G||. Shared by
+/// `certify` (below) and by stability::linearise for a law that exists on samples only. Returns
+/// where it stopped; the caller judges the residual. F's exceptions pass through.
+struct FixedPointSearch {
+  std::vector<double> w;  ///< the last accepted point
+  double residual = 0;    ///< ||G(w)||
+  int iterations = 0;     ///< Newton steps taken
+};
+using SampleMap = std::function<void(const std::vector<double>& w, std::vector<double>& next)>;
+FixedPointSearch find_fixed_point(const detail::Chart& chart, std::vector<double> w0, const SampleMap& F,
+                                  const FixedPointOptions& options = {});
 
 /// Throws std::runtime_error when Newton does not reach `tolerance` (no fixed point near the
 /// rest, or the integrator fails).

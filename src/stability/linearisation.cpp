@@ -10,6 +10,7 @@
 #include "controllers/output_feedback.hpp"
 #include "stability/bounds.hpp"
 #include "stability/chart.hpp"
+#include "stability/fixed_point.hpp"
 
 namespace ofc::stability {
 
@@ -126,41 +127,71 @@ Linearisation linearise(scenario::Setup& setup, const LinearisationOptions& opt,
   simulation::ClosedLoop loop{&plant, setup.motion.get(), controller, nullptr, StateVec()};
   const Chart chart(nw, quaternions);
   lin.dimension = chart.dim();
-  std::vector<double> w_dot(nw);
-  const auto* base = &w_eq;  // the chart's base point: the equilibrium being linearised about
-  auto f = [&](const std::vector<double>& w) {
-    simulation::continuous_closed_loop_rhs(loop, lin.t_eq, w.data(), w_dot.data());
-    return chart.rate(base->data(), w_dot.data());
-  };
-
-  // Newton on f = 0 in the chart, when the nominal point is not an equilibrium (model error).
-  Eigen::MatrixXd A = jacobian(chart, w_eq, opt.h, f);
-  lin.residual = f(w_eq).norm();
-  for (int iter = 0; iter < opt.newton_iterations && lin.residual > 1e-9; ++iter) {
-    std::vector<double> w_new(nw);
-    chart.retract(w_eq.data(), -A.partialPivLu().solve(f(w_eq)), w_new.data());
-    base = &w_new;
-    const double r_new = f(w_new).norm();
-    base = &w_eq;
-    if (!(r_new < lin.residual)) break;
-    w_eq = w_new;
-    lin.residual = r_new;
-    A = jacobian(chart, w_eq, opt.h, f);
-  }
-  if (!(lin.residual < 1e-6)) {
-    std::ostringstream os;
-    os << "linearisation: no equilibrium found at the end of the motion (residual " << lin.residual << ")";
-    throw std::runtime_error(os.str());
-  }
-  lin.eigenvalues = sorted_eigenvalues(A, false);
-  lin.max_real_part = lin.eigenvalues.front().real();
-
   lin.period = setup.options.T;
   lin.sampled = lin.period > 0.0;
+  simulation::IntegratorOptions integ = setup.options.integrator;
+  integ.rtol = std::min(integ.rtol, opt.sampled_rtol);
+  integ.atol = std::min(integ.atol, opt.sampled_atol);
+
+  lin.continuous_form = controller->has_continuous_form();
+  if (lin.continuous_form) {
+    std::vector<double> w_dot(nw);
+    const auto* base = &w_eq;  // the chart's base point: the equilibrium being linearised about
+    auto f = [&](const std::vector<double>& w) {
+      simulation::continuous_closed_loop_rhs(loop, lin.t_eq, w.data(), w_dot.data());
+      return chart.rate(base->data(), w_dot.data());
+    };
+
+    // Newton on f = 0 in the chart, when the nominal point is not an equilibrium (model error).
+    Eigen::MatrixXd A = jacobian(chart, w_eq, opt.h, f);
+    lin.residual = f(w_eq).norm();
+    for (int iter = 0; iter < opt.newton_iterations && lin.residual > 1e-9; ++iter) {
+      std::vector<double> w_new(nw);
+      chart.retract(w_eq.data(), -A.partialPivLu().solve(f(w_eq)), w_new.data());
+      base = &w_new;
+      const double r_new = f(w_new).norm();
+      base = &w_eq;
+      if (!(r_new < lin.residual)) break;
+      w_eq = w_new;
+      lin.residual = r_new;
+      A = jacobian(chart, w_eq, opt.h, f);
+    }
+    if (!(lin.residual < 1e-6)) {
+      std::ostringstream os;
+      os << "linearisation: no equilibrium found at the end of the motion (residual " << lin.residual << ")";
+      throw std::runtime_error(os.str());
+    }
+    lin.eigenvalues = sorted_eigenvalues(A, false);
+    lin.max_real_part = lin.eigenvalues.front().real();
+  } else {
+    // A law that exists on samples only (a difference quotient over T): the equilibrium is the
+    // fixed point of the one-sample map (fixed_point.hpp, as `certify` finds it), and there is
+    // no continuous-time A. With an actuator delay the same point is the delayed map's fixed
+    // point with every command in flight equal to its command (the input is then constant).
+    if (!lin.sampled)
+      throw std::logic_error("linearisation: a controller without a continuous-time form needs a sampling period");
+    const FixedPointSearch fp = find_fixed_point(
+        chart, w_eq,
+        [&](const std::vector<double>& w, std::vector<double>& next) {
+          next = w;
+          simulation::sample_step(loop, lin.t_eq, lin.period, integ, next.data(), next.data() + ns);
+        },
+        FixedPointOptions{opt.h, 12, 1e-11});
+    // Accepted as `certify` accepts its fixed point (1e3 x the tolerance, in chart units); the
+    // residual is reported per second, comparable with the continuous one.
+    lin.residual = fp.residual / lin.period;
+    if (!(fp.residual <= 1e-8)) {
+      std::ostringstream os;
+      os << "linearisation: no fixed point of the one-sample map found at the end of the motion (residual " << fp.residual
+         << " after " << fp.iterations << " Newton steps)";
+      throw std::runtime_error(os.str());
+    }
+    w_eq = fp.w;
+    lin.max_real_part = std::nan("");
+  }
+
+  lin.equilibrium = w_eq;
   if (lin.sampled) {
-    simulation::IntegratorOptions integ = setup.options.integrator;
-    integ.rtol = std::min(integ.rtol, opt.sampled_rtol);
-    integ.atol = std::min(integ.atol, opt.sampled_atol);
     // The actuator's gain (linear) is part of the linearised loop; its limit and rate limit are not.
     const double* gain =
         setup.options.actuator && !setup.options.actuator->gain.empty() ? setup.options.actuator->gain.data() : nullptr;

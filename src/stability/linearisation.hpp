@@ -8,7 +8,10 @@
 /// along the motion from the initial configuration; velocity zero), the observer is exact
 /// (x_e = x, Q_e = Q, z from (24) with v_e = 0, i.e. z = 0), a velocity filter at rest, each from
 /// the controller's own `init`. If the closed-loop right-hand side does not vanish there (model
-/// error in g), Newton's method on it finds the nearby equilibrium.
+/// error in g), Newton's method on it finds the nearby equilibrium. A law that exists on samples
+/// only (the passivity law fed with a difference quotient over T, `"velocity": "difference"`) has
+/// no right-hand side: its equilibrium is the fixed point of the one-sample map, found by Newton
+/// as `certify` finds it (fixed_point.hpp), and it has no continuous-time A (no `eigenvalues`).
 ///
 /// The closed loop is differentiated numerically from the very code `simulate` runs
 /// (simulation::continuous_closed_loop_rhs, simulation::sample_step), by central differences in a
@@ -42,8 +45,11 @@ struct Linearisation {
   double t_eq = 0;                                ///< [s] the motion rests from here on
   int dimension = 0;                              ///< chart dimension of w = [s; xc]
   double residual = 0;                            ///< ||f(w*)|| in the chart at the equilibrium used
+                                                  ///<   (sampled-only law: ||F(w*) - w*|| / T)
+  bool continuous_form = true;                    ///< false: a sampled-only law, no A, eigenvalues empty
+  std::vector<double> equilibrium;                ///< w* = [s; xc], the point linearised about
   std::vector<std::complex<double>> eigenvalues;  ///< of A [1/s], by decreasing real part
-  double max_real_part = 0;                       ///< [1/s] < 0: locally exponentially stable in continuous time
+  double max_real_part = 0;                       ///< [1/s] < 0: locally exponentially stable in continuous time (nan: no A)
   bool sampled = false;                           ///< the scenario is sampled-data
   double period = 0;                              ///< [s] T
   std::vector<std::complex<double>> multipliers;  ///< of Phi, by decreasing modulus
@@ -94,7 +100,8 @@ struct InputSensitivity {
 
 /// Linearise the scenario's closed loop (plant, controller's model, gains and controller type of
 /// `setup`). Throws std::runtime_error when no equilibrium is found or the integrator fails, and
-/// std::logic_error for a controller without a continuous-time form (the `difference` estimator).
+/// std::logic_error for a controller without a continuous-time form (the `difference` estimator)
+/// in a continuous-time scenario.
 /// When `sensitivity` is given and the scenario is sampled-data, it is filled too.
 /// The errors the simulation logs for a closed-loop state w (the plant's ns values, then the
 /// controller's): e_d of the plant against X_d (each quaternion taken in X_d's hemisphere), then,

@@ -43,11 +43,6 @@ LoopAnalysis analyse_loop(const scenario::Scenario& sc, const LoopAnalysisOption
     throw InputError(sc.file, "sampling.period",
                      "expected a sampled-data scenario (a period > 0): `loop` breaks the sampled loop at the plant input");
   scenario::Setup setup = scenario::build_setup(sc);
-  if (!setup.controller->has_continuous_form())
-    throw InputError(sc.file, "controller.velocity",
-                     "a velocity estimate with a continuous-time form (`quaternion_filter` or `true`): `loop` linearises "
-                     "the controller in continuous time and samples it, and a difference quotient over T has no such form "
-                     "(`ofc certify`, which linearises the one-sample map itself, takes it)");
   LoopAnalysis a;
   LinearisationOptions lopt;
   lopt.max_delay_periods = 0;  // the delay limit is delay_margin_exact.hpp's here, not re-linearised

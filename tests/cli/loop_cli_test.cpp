@@ -85,19 +85,23 @@ TEST_F(LoopCli, ContinuousTimeScenarioExitsTwoNamingThePeriod) {
 }
 
 // A passivity law fed with a difference quotient exists on samples only: its loop used to end as
-// "the run failed" (exit 1, a logic_error from the continuous-time estimator) for both
-// passivity-difference presets; it is an input the linearisation cannot take, exit 2 naming the
-// key. Seen failing (exit 1, no key) with the check taken out of analyse_loop.
-TEST_F(LoopCli, DifferenceVelocityExitsTwoNamingTheKey) {
+// "the run failed" (exit 1, a logic_error from the continuous-time estimator), then was refused
+// (exit 2). Its equilibrium is now the one-sample map's fixed point, and it has margins. Seen
+// failing (exit 2) with the refusal put back in analyse_loop; the numbers are checked against a
+// hand model in LoopAnalysis.SpacecraftDifferenceLawIsTheHandAxisModel.
+TEST_F(LoopCli, DifferenceVelocityHasItsMargins) {
   json j = test::spacecraft_scenario();
   j["controller"] = {{"type", "passivity"}, {"velocity", "difference"}, {"Kp", 1600.0}, {"Kv", 35.0}, {"Lambda_d", 0.01}};
-  const auto p = test::run_ofc("loop " + write_scenario(j));
-  EXPECT_EQ(p.status, 2) << p.output;
-  EXPECT_NE(p.output.find("controller.velocity"), std::string::npos) << p.output;
-  // The same law with a continuous-time form (the quaternion filter) has its margins.
-  j["controller"]["velocity"] = "quaternion_filter";
-  j["controller"]["filter_tau"] = 0.01;
-  EXPECT_EQ(test::run_ofc("loop " + write_scenario(j)).status, 0);
+  const auto p = test::run_ofc("loop " + write_scenario(j) + " --json " + path("d.json"));
+  ASSERT_EQ(p.status, 0) << p.output;
+  const json d = read_json("d.json");
+  ASSERT_EQ(d["channels"].size(), 3u);
+  for (const auto& c : d["channels"]) {
+    EXPECT_GT(c["gain_margin"][1].get<double>(), 1.0);
+    EXPECT_GT(c["phase_margin"].get<double>(), 0.0);
+    EXPECT_GT(c["disk"]["alpha"].get<double>(), 0.0);
+  }
+  EXPECT_LT(d["spectral_radius"].get<double>(), 1.0);
 }
 
 TEST_F(LoopCli, SkewOutOfRangeExitsTwoNamingTheOption) {

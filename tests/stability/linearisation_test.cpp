@@ -7,8 +7,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+
 #include "support/hand_axis_model.hpp"
+#include "support/run_ofc.hpp"
 #include "support/scenarios.hpp"
+#include "support/source_tree.hpp"
 
 namespace ofc::stability {
 namespace {
@@ -187,6 +193,52 @@ TEST(StabilityLinearisation, PaperSpacecraftLosesStabilityWhereTheHandModelSays)
       EXPECT_GT(lin.spectral_radius, 1.0) << "T = " << T;
     }
   }
+}
+
+/// A law that exists on samples only (the passivity law with a difference quotient) has no
+/// continuous-time right-hand side: its equilibrium is the one-sample map's fixed point. With a
+/// gravity model error (the Panda's link 4 30% heavier than the controller believes) the nominal
+/// rest is not one: the arm sags until K_p e_d balances the error. At the point found the plant
+/// itself must be in static equilibrium under the command held there, its state derivative zero:
+/// a physical condition, not the Newton residual. Tolerance: the fixed point is accepted at
+/// ||F(w*) - w*|| <= 1e-8 over T = 1 ms, i.e. accelerations up to ~1e-5 rad/s^2; 1e-4 is allowed,
+/// against accelerations of order 1 rad/s^2 at the nominal rest. Seen failing with the Newton
+/// steps taken out (w* left at the nominal rest): the accelerations are 0.66-3.0 rad/s^2 and the
+/// offset 0.
+TEST(StabilityLinearisation, DifferenceLawsEquilibriumIsTheStaticBalanceOfThePlantUnderModelError) {
+  const std::string robot = test::source_file("configs/robots/panda.urdf");
+  std::string urdf = test::read_text(robot);
+  std::size_t at = 0;
+  for (int k = 0; k < 4; ++k) at = urdf.find("<mass value=\"", at) + 1;  // link 4's mass
+  at += std::string("mass value=\"").size();
+  const std::size_t end = urdf.find('"', at);
+  urdf.replace(at, end - at, std::to_string(std::stod(urdf.substr(at, end - at)) / 1.3));
+  const std::filesystem::path believed =
+      std::filesystem::temp_directory_path() / ("ofc_linearisation_panda_" + std::to_string(::getpid()) + ".urdf");
+  test::write_text(believed.string(), urdf);
+  nlohmann::json j = nlohmann::json::parse(test::read_text(test::source_file("configs/panda_joint_passivity_difference.json")));
+  j["system"]["model"] = robot;
+  j["controller_model"] = {{"model", believed.string()}};
+  j.erase("sensor");
+  scenario::Setup st = scenario::build_setup(test::scenario_from(j));
+  InputSensitivity in;
+  const Linearisation lin = linearise(st, {}, nullptr, &in);
+  std::filesystem::remove(believed);
+  EXPECT_FALSE(lin.continuous_form);
+  EXPECT_TRUE(lin.eigenvalues.empty());
+  EXPECT_LT(lin.spectral_radius, 1.0);
+  const systems::MechanicalSystem& plant = *st.plant;
+  const int ns = plant.state_size(), n = plant.layout().n;
+  ASSERT_GE(static_cast<int>(lin.equilibrium.size()), ns);
+  std::vector<double> s_dot(ns);
+  plant.rhs(lin.t_eq, lin.equilibrium.data(), in.c_eq.data(), s_dot.data());
+  for (int i = 0; i < ns; ++i) EXPECT_LT(std::abs(s_dot[i]), 1e-4) << "state " << i;
+  // and it is not the nominal rest: the arm sags from the desired end pose.
+  trajectory::DesiredState d;
+  st.motion->evaluate(lin.t_eq, d);
+  double offset = 0;
+  for (int i = 0; i < n; ++i) offset = std::max(offset, std::abs(lin.equilibrium[i] - d.X_d.x(i)));
+  EXPECT_GT(offset, 1e-4);
 }
 
 }  // namespace

@@ -142,6 +142,67 @@ TEST(LoopAnalysis, DecoupledSpacecraftsAllChannelDiskMarginIsItsSmallestLoopAtAT
   EXPECT_LT(a.all->check_distance, 1e-6);
 }
 
+/// One axis of the spacecraft under the passivity law (37) fed with a difference quotient,
+/// broken at the plant input, by hand (docs/model.md §2.2 and §3; independent of src/). About
+/// the rest (Q_d fixed, v_d = a_d = 0), small angles as in hand_axis_model.hpp: e_d = -theta/2,
+/// de_d/dt = -w^/2 (A5 at eta = 1), C(X, w^) v_r and g vanish to first order. The law's state is
+/// the previous measured angle theta_p, and w^ = (theta - theta_p) / T:
+///   u = M vdot_r + K_v (v_r - w^) + K_p e_d,  v_r = Lambda_d e_d,  vdot_r = -Lambda_d w^ / 2,
+/// x = [theta, w, theta_p]:  theta+ = theta + T w + T^2 u / (2 m),  w+ = w + T u / m,  theta_p+ = theta.
+DiscreteLoop hand_difference_axis_open_loop(double m) {
+  const double kp = 1600, kv = 35, ld = 0.01, m_c = 1.4 * m, T = kAxisT;
+  const Eigen::RowVector3d w_hat(1 / T, 0, -1 / T), theta(1, 0, 0);
+  const Eigen::RowVector3d u = (-m_c * ld / 2 - kv) * w_hat + (-kv * ld / 2 - kp / 2) * theta;
+  DiscreteLoop L;
+  L.A = Eigen::MatrixXd::Zero(3, 3);
+  L.A(0, 0) = 1, L.A(0, 1) = T, L.A(1, 1) = 1, L.A(2, 0) = 1;
+  L.B = Eigen::MatrixXd::Zero(3, 1);
+  L.B(0, 0) = T * T / (2 * m);
+  L.B(1, 0) = T / m;
+  L.C = -u;
+  L.D = Eigen::MatrixXd::Zero(1, 1);
+  L.T = T;
+  return L;
+}
+
+// The sampled-only law's loop: its equilibrium is the one-sample map's fixed point (there is no
+// continuous-time right-hand side), and L(z) and the gain margins are the hand model's.
+// Seen failing (2026-12-24, a broken copy linked before the library): the difference memory
+// updated as (y_k + y_k-1) / 2 instead of y_k in controllers/velocity_estimator.cpp (the L(z)
+// comparison fails at every frequency).
+TEST(LoopAnalysis, SpacecraftDifferenceLawIsTheHandAxisModel) {
+  nlohmann::json j = test::spacecraft_scenario();
+  j["controller"] = {{"type", "passivity"}, {"velocity", "difference"}, {"Kp", 1600.0}, {"Kv", 35.0}, {"Lambda_d", 0.01}};
+  const LoopAnalysis a = analyse_loop(test::scenario_from(j), {0.0, 2000});
+  ASSERT_EQ(a.channels, 3);
+  ASSERT_EQ(a.per_channel.size(), 3u) << "no margins: " << a.unstable_reason;
+  // Tolerances as SpacecraftReturnRatio's: central differences (h = 1e-6, rtol 1e-12) give ~1e-6
+  // relative in the entries of the linearisation.
+  for (double w : {0.1, 1.0, 10.0, 40.0, 200.0, 628.3185307179586}) {
+    const Eigen::MatrixXcd L = response_at(a.loop, w);
+    for (int i = 0; i < 3; ++i) {
+      const std::complex<double> hand = response_at(hand_difference_axis_open_loop(kAxisInertia[i]), w)(0, 0);
+      EXPECT_NEAR(std::abs(L(i, i) - hand), 0.0, 1e-5 * std::abs(hand) + 1e-6) << "w " << w << " axis " << i;
+      for (int k = 0; k < 3; ++k)
+        if (k != i) {
+          EXPECT_LT(std::abs(L(i, k)), 1e-6 * std::abs(hand) + 1e-6);
+        }
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const DiscreteLoop h = hand_difference_axis_open_loop(kAxisInertia[i]);
+    auto radius = [&](double k) { return closed_loop_radius(h, Eigen::MatrixXcd::Constant(1, 1, k)); };
+    const ChannelMargins& c = a.per_channel[i];
+    ASSERT_TRUE(c.gain_high.value) << i;
+    EXPECT_LT(radius(*c.gain_high.value * (1 - 1e-4)), 1.0);
+    EXPECT_GT(radius(*c.gain_high.value * (1 + 1e-4)), 1.0);
+    if (c.gain_low.value) {
+      EXPECT_GT(radius(*c.gain_low.value * (1 - 1e-4)), 1.0);
+      EXPECT_LT(radius(*c.gain_low.value * (1 + 1e-4)), 1.0);
+    }
+  }
+}
+
 /// A coupled 2 x 2 loop: a random stable plant with PD-like static feedback, sampled.
 DiscreteLoop coupled_loop() {
   std::mt19937 gen(7);
@@ -229,7 +290,8 @@ INSTANTIATE_TEST_SUITE_P(Systems, LoopAnalysisConfigs,
                          ::testing::Values("spacecraft_output_feedback.json", "spacecraft_passivity_filter.json",
                                            "spacecraft_actuated.json", "formation_two_spacecraft.json",
                                            "formation_two_spacecraft_passivity_filter.json", "manipulator_output_feedback.json",
-                                           "panda_joint_output_feedback.json"));
+                                           "panda_joint_output_feedback.json", "manipulator_passivity_difference.json",
+                                           "panda_joint_passivity_difference.json"));
 
 TEST(LoopAnalysis, ContinuousTimeScenarioIsAnInputErrorNamingThePeriod) {
   nlohmann::json j = test::spacecraft_scenario();
