@@ -131,7 +131,7 @@ class Runner {
     // estimate from scratch, which costs RHS calls at every jump: ERK takes the step it would
     // have taken next (the RHS is smooth within a sample); CVODE Adams, which restarts at order
     // 1, its order-1 estimate from the last interval's y'' (OdeIntegrator::restart_step).
-    // CVODE BDF keeps its own estimate (not measured; docs/studies/performance_limits.md s. 7).
+    // CVODE BDF keeps its own estimate (not measured; docs/studies/performance_limits.md section 7b).
     const bool reuse = opt_.reuse_step && opt_.integrator.method != Method::cvode_bdf;
     for (long k = 0;; ++k) {
       const double t = static_cast<double>(k) * T;

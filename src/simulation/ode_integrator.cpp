@@ -198,7 +198,7 @@ void OdeIntegrator::Impl::setup_cvode() {
     // sampled run restarts at order 1 every sample, where the first correction is already near
     // that bound, so with 0.1 nearly every step paid a second iteration (an RHS call and its
     // vector work). Measured on the spacecraft's 3 s run (docs/studies/performance_limits.md
-    // section 7): with restart_step, 12.8 -> 9.4 RHS calls per sample, -9% instructions, and
+    // section 7b): with restart_step, 12.79 -> 9.46 RHS calls per sample, -9% instructions, and
     // its error against a tight reference unchanged (the error test, not the corrector's
     // convergence test, is what bounds it).
     check(CVodeSetNonlinConvCoef(m, 1.0), "CVodeSetNonlinConvCoef");
@@ -395,7 +395,7 @@ double OdeIntegrator::restart_step() const {
   // (CVodeGetDky, no RHS call), i.e. from before the input jump: the held input changes y''
   // little from one sample to the next, and the error test (unchanged) rejects a step that is
   // too large. The factor 0.3 rather than 0.5: as cheap (within 0.1%) as 0.25..0.5 and the most
-  // accurate of them on the spacecraft's run (docs/studies/performance_limits.md section 7).
+  // accurate of them on the spacecraft's run (docs/studies/performance_limits.md section 7b).
   if (CVodeGetDky(s.mem.get(), s.t, 2, s.ydd.get()) != CV_SUCCESS) return 0.0;  // order 1: no y''
   const double* y = N_VGetArrayPointer(s.y.get());
   const double* ydd = N_VGetArrayPointer(s.ydd.get());
