@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "campaign/ordered_pool.hpp"
+#include "io/number_text.hpp"
 #include "scenario/assembly.hpp"
 #include "scenario/knob.hpp"
 #include "stability/linearisation.hpp"
@@ -14,12 +15,7 @@ namespace ofc::campaign {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 4); }
 
 constexpr StressKind kKinds[] = {StressKind::model_scale, StressKind::noise_power, StressKind::bits,  StressKind::period,
                                  StressKind::friction,    StressKind::delay,       StressKind::limit, StressKind::gain};

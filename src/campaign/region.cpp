@@ -6,6 +6,7 @@
 
 #include "campaign/ordered_pool.hpp"
 #include "campaign/region_initial_state.hpp"
+#include "io/number_text.hpp"
 #include "sensors/noise.hpp"
 
 namespace ofc::campaign {
@@ -25,12 +26,7 @@ class LastRow final : public simulation::RowSink {
   std::vector<double> row_;
 };
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 4); }
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "cli/version.hpp"
 #include "io/certificate_json.hpp"
 #include "io/measurement_error_trace.hpp"
+#include "io/number_text.hpp"
 #include "io/scenario.hpp"
 #include "stability/analysis.hpp"
 #include "stability/certificate.hpp"
@@ -31,11 +32,7 @@ void add_certify(CLI::App& app, CertifyOptions& opt) {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 6); }
 
 void print(const scenario::Scenario& sc, const stability::Certificate& c, std::optional<double> omega, std::ostream& o) {
   const auto& M = c.model;

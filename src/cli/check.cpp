@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/version.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 #include "io/result_files.hpp"
 #include "io/scenario.hpp"
@@ -47,11 +48,7 @@ Report make_report(const scenario::Scenario& sc, std::optional<double> rho) {
   return r;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 6); }
 
 /// The noise prediction (docs/model.md §4), when the scenario is sampled with a sensor.
 void print_prediction(const Report& r, std::ostream& o) {

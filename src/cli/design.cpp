@@ -20,6 +20,7 @@
 #include "io/design_file.hpp"
 #include "io/design_report.hpp"
 #include "io/design_results.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 
 namespace ofc::cli {
@@ -35,11 +36,7 @@ void add_design(CLI::App& app, DesignOptions& opt) {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream o;
-  o << std::setprecision(4) << x;
-  return o.str();
-}
+std::string num(double x) { return io::significant(x, 4); }
 
 void print_rows(const std::vector<io::RequirementRow>& rows) {
   std::cout << "\n  " << std::left << std::setw(44) << "requirement" << std::right << std::setw(12) << "value" << std::setw(12)

@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "cli/version.hpp"
 #include "io/loop_json.hpp"
+#include "io/number_text.hpp"
 #include "io/scenario.hpp"
 #include "stability/loop_analysis.hpp"
 
@@ -25,11 +26,7 @@ void add_loop(CLI::App& app, LoopOptions& opt) {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 6); }
 
 std::string db(double k) { return num(20.0 * std::log10(k)) + " dB"; }
 

@@ -13,9 +13,9 @@
 #include "cli/commands.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
-#include "cli/report_format.hpp"
 #include "io/campaign_results.hpp"
 #include "io/input_error.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario.hpp"
 
@@ -58,7 +58,7 @@ void add_margins(CLI::App& app, MarginsOptions& opt) {
 
 namespace {
 
-std::string num(double v) { return num5(v); }
+std::string num(double v) { return io::significant(v, 5); }
 
 std::string curves_path(const std::string& csv) {
   std::filesystem::path p(csv);

@@ -13,9 +13,9 @@
 #include "cli/commands.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/progress.hpp"
-#include "cli/report_format.hpp"
 #include "io/campaign_results.hpp"
 #include "io/input_error.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario.hpp"
 
@@ -54,7 +54,7 @@ void add_region(CLI::App& app, RegionOptions& opt) {
 
 namespace {
 
-std::string num(double v) { return num5(v); }
+std::string num(double v) { return io::significant(v, 5); }
 
 std::pair<int, int> parse_slice(const std::string& text, int K) {
   const std::string what = "expected two component indices I,J with 1 <= I, J <= " + std::to_string(K) + " and I != J";

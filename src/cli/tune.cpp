@@ -19,6 +19,7 @@
 #include "cli/progress.hpp"
 #include "cli/version.hpp"
 #include "io/csv_stream.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario_edit.hpp"
 #include "io/sweep_csv.hpp"
@@ -50,11 +51,7 @@ void add_tune(CLI::App& app, TuneOptions& opt) {
 
 namespace {
 
-std::string short_num(double x) {
-  std::ostringstream o;
-  o << std::setprecision(4) << x;
-  return o.str();
-}
+std::string short_num(double x) { return io::significant(x, 4); }
 
 /// The provenance a tuned scenario carries in its description (api::tuned_description).
 std::string tuned_description(const tuning::TuneSpec& spec, const tuning::Evaluation& best, const tuning::TuneResult& r) {

@@ -7,6 +7,7 @@
 
 #include "campaign/ordered_pool.hpp"
 #include "design/linear_requirements.hpp"
+#include "io/number_text.hpp"
 #include "scenario/assembly.hpp"
 #include "scenario/input_error.hpp"
 #include "simulation/metric_table.hpp"
@@ -84,12 +85,7 @@ std::optional<double> metric_value(const Requirement& r, const RunOutcome& run, 
   return info.value(run.metrics);
 }
 
-std::string short_number(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
+std::string short_number(double x) { return io::significant(x, 4); }
 
 }  // namespace
 

@@ -4,18 +4,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/number_text.hpp"
 #include "scenario/assembly.hpp"
 
 namespace ofc::design {
 
 namespace {
 
-std::string short_number(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
+std::string short_number(double x) { return io::significant(x, 4); }
 
 /// The base on its desired motion: continuous time, exact measurements, exact model, the initial
 /// state left to its defaults (on the desired motion's start), the true velocity for a

@@ -6,18 +6,14 @@
 #include "io/certificate_json.hpp"
 #include "io/csv_stream.hpp"
 #include "io/loop_json.hpp"
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 
 namespace ofc::io {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
+std::string num(double x) { return io::significant(x, 4); }
 
 std::string opt_num(const std::optional<double>& x, const std::string& unit = "") {
   return x ? num(*x) + unit : std::string("none");

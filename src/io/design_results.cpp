@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "io/number_text.hpp"
 #include "io/output_file.hpp"
 #include "io/scenario_edit.hpp"
 #include "io/tune_file.hpp"
@@ -15,12 +16,7 @@ using design::RequirementKind;
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream o;
-  o.precision(4);
-  o << x;
-  return o.str();
-}
+std::string num(double x) { return io::significant(x, 4); }
 
 std::string limits(const std::vector<double>& L) {
   if (L.size() == 1) return num(L[0]);

@@ -16,6 +16,7 @@
 #include "io/design_file.hpp"
 #include "io/design_results.hpp"
 #include "io/loop_json.hpp"
+#include "io/number_text.hpp"
 #include "io/scenario.hpp"
 #include "python/bindings.hpp"
 #include "python/common.hpp"
@@ -31,17 +32,11 @@ scenario::Scenario load_scenario(const Document& d) {
   return d.from_dict() ? io::parse_scenario(io::parse_json_text(d.text, d.file), d.file) : io::load_scenario(d.path);
 }
 
-std::string num(double v, int precision) {
-  std::ostringstream os;
-  os << std::setprecision(precision) << v;
-  return os.str();
-}
-
 /// `ofc certify` (src/cli/certify.cpp): the certificate, and Theorem 1's Omega_rho beside it.
 py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
   if (!(noise_sigmas > 0.0) || !std::isfinite(noise_sigmas))
-    argument_error("noise_sigmas", "expected a number K > 0, got " + num(noise_sigmas, 6));
+    argument_error("noise_sigmas", "expected a number K > 0, got " + io::significant(noise_sigmas, 6));
   const scenario::Scenario sc = without_gil(d.file, [&] { return load_scenario(d); });
   warn(sc.warnings);
   std::string failed;  // the CLI's exit 1: no certificate, and why
@@ -81,7 +76,7 @@ py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py
 /// `ofc loop` (src/cli/loop.cpp): the margins' JSON, with the frequency responses as columns.
 py::dict loop(py::handle arg, double skew, int points, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
-  if (!(skew >= -1.0 && skew <= 1.0)) argument_error("skew", "expected a number in [-1, 1], got " + num(skew, 6));
+  if (!(skew >= -1.0 && skew <= 1.0)) argument_error("skew", "expected a number in [-1, 1], got " + io::significant(skew, 6));
   if (points < 16 || points > 1000000)
     argument_error("points", "expected an integer in [16, 1000000], got " + std::to_string(points));
   const scenario::Scenario sc = without_gil(d.file, [&] { return load_scenario(d); });
@@ -169,11 +164,11 @@ py::dict design(py::handle arg, int jobs, const py::object& base_dir, const py::
   // The verification: fresh seeds, every corner, tolerances 10x tighter; loop, certify, export.
   const design::Verification ver = without_gil(d.file, [&] { return design::verify(*evaluator, best.p, threads); });
   const design::CandidateResult& v = ver.result;
-  // design.json's description, as the CLI writes it (num: 4 significant digits there)
+  // design.json's description, as the CLI writes it (4 significant digits there)
   std::ostringstream desc;
   desc << "ofc design " << spec.file << ": the best of " << r.evaluations.size() << " candidates (worst g "
-       << num(best.worst_g, 4) << " on " << spec.search_seeds.size() << " search seeds), verified on " << spec.verify_seeds.size()
-       << " seeds: " << (v.pass ? "PASS" : "FAIL") << " (ofc " << version_string() << ")";
+       << io::significant(best.worst_g, 4) << " on " << spec.search_seeds.size() << " search seeds), verified on "
+       << spec.verify_seeds.size() << " seeds: " << (v.pass ? "PASS" : "FAIL") << " (ofc " << version_string() << ")";
   py::dict p;
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) p[py::str(spec.parameters[i].path)] = best.p[i];
   out["best"] = *r.best;

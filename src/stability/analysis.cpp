@@ -1,4 +1,5 @@
 #include "stability/analysis.hpp"
+#include "io/number_text.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -8,12 +9,7 @@ namespace ofc::stability {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return io::significant(v, 6); }
 
 std::vector<Departure> departures(const scenario::Scenario& sc) {
   std::vector<Departure> d;
