@@ -65,25 +65,42 @@ LoopAnalysis spacecraft_loop(double delay = -1.0, int points = 2000) {
   return analyse_loop(test::scenario_from(j), {0.0, points});
 }
 
+/// `a`'s L(z) at the plant input against the per-axis hand loops hand(m) (the axes decouple).
+/// The linearisation's entries carry ~1e-6 relative central-difference error (h = 1e-6, rtol 1e-12),
+/// about 1e-7 absolute in L where |L| <= 1 (measured: off-diagonal entries up to 1.7e-7, and 5e-8
+/// at z = -1 where the hand model's L vanishes; 3e-3 at 0.1 rad/s where |L| ~ 1e4): 1e-5 relative
+/// plus 1e-6 absolute on the diagonal, 1e-6 relative plus 1e-6 absolute off it.
+void expect_return_ratio_of_hand_axes(const LoopAnalysis& a, DiscreteLoop (*hand)(double)) {
+  for (double w : {0.1, 1.0, 10.0, 40.0, 200.0, 628.3185307179586}) {
+    const Eigen::MatrixXcd L = response_at(a.loop, w);
+    for (int i = 0; i < 3; ++i) {
+      const std::complex<double> h = response_at(hand(kAxisInertia[i]), w)(0, 0);
+      EXPECT_NEAR(std::abs(L(i, i) - h), 0.0, 1e-5 * std::abs(h) + 1e-6) << "w " << w << " axis " << i;
+      for (int k = 0; k < 3; ++k)
+        if (k != i) {
+          EXPECT_LT(std::abs(L(i, k)), 1e-6 * std::abs(h) + 1e-6);
+        }
+    }
+  }
+}
+
+/// Channel c's gain margins are where the hand loop h with that gain inserted crosses the circle.
+void expect_gain_margins_of_hand_loop(const ChannelMargins& c, const DiscreteLoop& h) {
+  auto radius = [&](double k) { return closed_loop_radius(h, Eigen::MatrixXcd::Constant(1, 1, k)); };
+  ASSERT_TRUE(c.gain_high.value);
+  EXPECT_LT(radius(*c.gain_high.value * (1 - 1e-4)), 1.0);
+  EXPECT_GT(radius(*c.gain_high.value * (1 + 1e-4)), 1.0);
+  if (c.gain_low.value) {
+    EXPECT_GT(radius(*c.gain_low.value * (1 - 1e-4)), 1.0);
+    EXPECT_LT(radius(*c.gain_low.value * (1 + 1e-4)), 1.0);
+  }
+}
+
 TEST(LoopAnalysis, SpacecraftReturnRatioIsTheHandAxisModels) {
   const LoopAnalysis a = spacecraft_loop();
   ASSERT_EQ(a.channels, 3);
   EXPECT_TRUE(a.stable);  // L(z) is built before (and whatever) the closed loop's verdict: compared below either way
-  // The linearisation's entries carry ~1e-6 relative central-difference error (h = 1e-6, rtol 1e-12),
-  // about 1e-7 absolute in L where |L| <= 1 (measured: off-diagonal entries up to 1.7e-7, and 5e-8
-  // at z = -1 where the hand model's L vanishes; 3e-3 at 0.1 rad/s where |L| ~ 1e4): 1e-5 relative
-  // plus 1e-6 absolute on the diagonal, 1e-6 relative plus 1e-6 absolute off it.
-  for (double w : {0.1, 1.0, 10.0, 40.0, 200.0, 628.3185307179586}) {
-    const Eigen::MatrixXcd L = response_at(a.loop, w);
-    for (int i = 0; i < 3; ++i) {
-      const std::complex<double> hand = response_at(hand_axis_open_loop(kAxisInertia[i]), w)(0, 0);
-      EXPECT_NEAR(std::abs(L(i, i) - hand), 0.0, 1e-5 * std::abs(hand) + 1e-6) << "w " << w << " axis " << i;
-      for (int k = 0; k < 3; ++k)
-        if (k != i) {
-          EXPECT_LT(std::abs(L(i, k)), 1e-6 * std::abs(hand) + 1e-6);
-        }
-    }
-  }
+  expect_return_ratio_of_hand_axes(a, hand_axis_open_loop);
 }
 
 TEST(LoopAnalysis, SpacecraftGainMarginsAreWhereTheHandClosedLoopCrossesTheCircle) {
@@ -91,15 +108,9 @@ TEST(LoopAnalysis, SpacecraftGainMarginsAreWhereTheHandClosedLoopCrossesTheCircl
   ASSERT_EQ(a.per_channel.size(), 3u) << "no margins: " << a.unstable_reason;
   for (int i = 0; i < 3; ++i) {
     const DiscreteLoop h = hand_axis_open_loop(kAxisInertia[i]);
-    auto radius = [&](double k) { return closed_loop_radius(h, Eigen::MatrixXcd::Constant(1, 1, k)); };
     const ChannelMargins& c = a.per_channel[i];
-    ASSERT_TRUE(c.gain_high.value) << i;
-    EXPECT_LT(radius(*c.gain_high.value * (1 - 1e-4)), 1.0);
-    EXPECT_GT(radius(*c.gain_high.value * (1 + 1e-4)), 1.0);
-    if (c.gain_low.value) {
-      EXPECT_GT(radius(*c.gain_low.value * (1 - 1e-4)), 1.0);
-      EXPECT_LT(radius(*c.gain_low.value * (1 + 1e-4)), 1.0);
-    }
+    SCOPED_TRACE("channel " + std::to_string(i));
+    expect_gain_margins_of_hand_loop(c, h);
     ASSERT_TRUE(c.phase.value);
     // The phase margin: the hand loop with e^{-j PM} inserted has an eigenvalue at e^{j w_c T}.
     const std::complex<double> rot = std::polar(1.0, -*c.phase.value * M_PI / 180);
@@ -176,30 +187,10 @@ TEST(LoopAnalysis, SpacecraftDifferenceLawIsTheHandAxisModel) {
   const LoopAnalysis a = analyse_loop(test::scenario_from(j), {0.0, 2000});
   ASSERT_EQ(a.channels, 3);
   ASSERT_EQ(a.per_channel.size(), 3u) << "no margins: " << a.unstable_reason;
-  // Tolerances as SpacecraftReturnRatio's: central differences (h = 1e-6, rtol 1e-12) give ~1e-6
-  // relative in the entries of the linearisation.
-  for (double w : {0.1, 1.0, 10.0, 40.0, 200.0, 628.3185307179586}) {
-    const Eigen::MatrixXcd L = response_at(a.loop, w);
-    for (int i = 0; i < 3; ++i) {
-      const std::complex<double> hand = response_at(hand_difference_axis_open_loop(kAxisInertia[i]), w)(0, 0);
-      EXPECT_NEAR(std::abs(L(i, i) - hand), 0.0, 1e-5 * std::abs(hand) + 1e-6) << "w " << w << " axis " << i;
-      for (int k = 0; k < 3; ++k)
-        if (k != i) {
-          EXPECT_LT(std::abs(L(i, k)), 1e-6 * std::abs(hand) + 1e-6);
-        }
-    }
-  }
+  expect_return_ratio_of_hand_axes(a, hand_difference_axis_open_loop);
   for (int i = 0; i < 3; ++i) {
-    const DiscreteLoop h = hand_difference_axis_open_loop(kAxisInertia[i]);
-    auto radius = [&](double k) { return closed_loop_radius(h, Eigen::MatrixXcd::Constant(1, 1, k)); };
-    const ChannelMargins& c = a.per_channel[i];
-    ASSERT_TRUE(c.gain_high.value) << i;
-    EXPECT_LT(radius(*c.gain_high.value * (1 - 1e-4)), 1.0);
-    EXPECT_GT(radius(*c.gain_high.value * (1 + 1e-4)), 1.0);
-    if (c.gain_low.value) {
-      EXPECT_GT(radius(*c.gain_low.value * (1 - 1e-4)), 1.0);
-      EXPECT_LT(radius(*c.gain_low.value * (1 + 1e-4)), 1.0);
-    }
+    SCOPED_TRACE("channel " + std::to_string(i));
+    expect_gain_margins_of_hand_loop(a.per_channel[i], hand_difference_axis_open_loop(kAxisInertia[i]));
   }
 }
 
