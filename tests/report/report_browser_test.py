@@ -11,12 +11,17 @@ sweep), opened in headless Chromium through Selenium. Asserts:
     metrics file is shown;
   - the comparison table's means and ratios equal means over the metrics files computed here;
   - the parts without files (tune, region, margins) are listed as missing;
-  - then, with a short tune, region and margins run added to the folder, a second report: those
-    three parts are rendered (not missing), their figures decode, their table cells and the tune
-    summary equal the files to 4 digits; and two builds of that report are the same bytes.
+  - then, with a short tune, region, margins, loop and certify run added to the folder (and a run at
+    rest beside the certificate), a second report: those five parts are rendered (not missing),
+    their figures decode, their table cells and the tune summary equal the files to 4 digits (the
+    loop's per channel; the certificate's bounds per coordinate, and the simulated deviation at rest
+    computed here from the run's CSV); and two builds of that report are the same bytes.
 A number "to 4 significant digits" must be printed with at most 4 of them (a fifth digit, even a
 right one, is a failure: the page promises 4).
 Exit 77 (ctest SKIP_RETURN_CODE) with a message only when no browser can start.
+Deliberate breaks of scripts/report.py seen failing (2026-12-24, a copy run with --source): the loop
+table's gain_low and gain_high swapped (6 failures), the certificate's "simulated / bound" written
+as bound / simulated (6 failures).
 
     /usr/bin/python3 tests/report/report_browser_test.py --ofc BUILD/ofc --source SOURCE_DIR
 """
@@ -118,7 +123,8 @@ def make_results(ofc, source, results):
 
 
 def add_tune_region_margins(ofc, results):
-    """A 4-evaluation tune, a 2-direction region and a margins table of the short spacecraft."""
+    """A 4-evaluation tune, a 2-direction region, a margins table, the loop margins and the linear
+    certificate (with a run at rest beside it) of the short spacecraft."""
     with open(os.path.join(results, "sweeps", "base.json")) as f:
         base = json.load(f)
     base["name"] = "tiny"
@@ -136,6 +142,14 @@ def add_tune_region_margins(ofc, results):
          "--csv", stem + "_region.csv", "--json", stem + "_region.json", "--slice-csv", stem + "_region_slice.csv"])
     run([ofc, "margins", stem + ".json", "--seeds", "1", "--resolution", "0.5", "--max-factor", "2", "--jobs", "2",
          "--csv", stem + "_margins.csv", "--json", stem + "_margins.json"])
+    run([ofc, "loop", stem + ".json", "--points", "200", "--json", stem + "_loop.json", "--csv", stem + "_loop.csv"])
+    run([ofc, "certify", stem + ".json", "--linear-only", "--json", stem + "_certify.json"])
+    # The run at rest that the certificate's table and figure set beside the bounds: the same
+    # scenario with its real sensor, 0.3 s past the end of the motion.
+    base["simulation"]["t_final"] = base["trajectory"]["duration"] + 0.3
+    with open(stem + "_rest.json", "w") as f:
+        json.dump(base, f)
+    run([ofc, "simulate", stem + "_rest.json", "-q", "--csv", stem + "_certify_rest.csv"])
 
 
 def render(source, results, page, ofc):
@@ -171,9 +185,9 @@ def figures_decode(driver, what):
 def check_tune_region_margins(driver, results):
     """The second report: the three parts rendered from their files."""
     missing = driver.execute_script("const m = document.getElementById('missing'); return m ? m.textContent : '';")
-    for part in ("tuning (ofc tune)", "region (ofc region)", "margins (ofc margins)"):
+    for part in ("tuning (ofc tune)", "region (ofc region)", "margins (ofc margins)", "loop (ofc loop)", "certify (ofc certify)"):
         check(part not in missing, f"'{part}' is listed as missing although its files are there: {missing!r}")
-    for section in ("tunes", "regions", "margins"):
+    for section in ("tunes", "regions", "margins", "loops", "certificates"):
         n = driver.execute_script(f"const h = document.getElementById('{section}'); if (!h) return -1; let k = 0;"
                                   " for (let e = h.nextElementSibling; e && e.tagName !== 'H2'; e = e.nextElementSibling)"
                                   " k += e.querySelectorAll('img').length; return k;")
@@ -193,8 +207,15 @@ def check_tune_region_margins(driver, results):
         "return Array.from(document.querySelectorAll('table.extra')).map(t => [t.dataset.file,"
         " Array.from(t.querySelectorAll('th')).map(h => h.textContent.trim()),"
         " Array.from(t.querySelectorAll('tr')).slice(1).map(r => Array.from(r.querySelectorAll('td')).map(c => c.textContent.trim()))]);")
-    check(sorted(f for f, _, _ in tables) == ["tiny_margins.json", "tiny_region.json"], f"extra tables: {[f for f, _, _ in tables]}")
+    check(sorted(f for f, _, _ in tables) == ["tiny_certify.json", "tiny_loop.json", "tiny_margins.json", "tiny_region.json"],
+          f"extra tables: {[f for f, _, _ in tables]}")
     for f, head, trs in tables:
+        if f == "tiny_loop.json":
+            check_loop_table(os.path.join(results, f), head, trs)
+            continue
+        if f == "tiny_certify.json":
+            check_certificate_table(os.path.join(results, f), head, trs)
+            continue
         with open(os.path.join(results, f)) as fh:
             doc = json.load(fh)
         docs = [doc] if "region" in f else doc["table"]
@@ -206,6 +227,49 @@ def check_tune_region_margins(driver, results):
                     check(same_to_4_digits(text, value), f"{f} {key}: shown {text!r}, file {value!r}")
                 else:
                     check(text == ("-" if value is None else str(value)), f"{f} {key}: shown {text!r}, file {value!r}")
+
+
+def shown_as(text, value):
+    """A table cell against its file's value: 4 digits for a number, "none" for a null."""
+    return text == "none" if value is None else same_to_4_digits(text, value)
+
+
+def check_loop_table(path, head, trs):
+    """Per channel: the gain margins, phase, classical delay and disk margins of the loop's JSON."""
+    with open(path) as fh:
+        doc = json.load(fh)
+    check(head == ["channel", "gain_low", "gain_high", "phase_margin", "delay_margin", "disk_alpha"], f"loop table head {head}")
+    check(len(trs) == len(doc["channels"]), f"loop: {len(trs)} rows shown, {len(doc['channels'])} channels in the file")
+    for i, (tr, ch) in enumerate(zip(trs, doc["channels"])):
+        want = (i + 1, ch["gain_margin"][0], ch["gain_margin"][1], ch["phase_margin"], ch["delay_margin"], ch["disk"]["alpha"])
+        for key, text, value in zip(head, tr, want):
+            check(shown_as(text, value), f"loop channel {i + 1} {key}: shown {text!r}, file {value!r}")
+
+
+def check_certificate_table(path, head, trs):
+    """Per error coordinate (positions, attitudes, estimate errors, in the file's order): the l1 and
+    ellipsoid bounds of the JSON, and the largest deviation from the fixed point's errors over the
+    run at rest beside it, computed here from its CSV."""
+    with open(path) as fh:
+        doc = json.load(fh)
+    l1, el, off = doc["ultimate_bound"]["l1"], doc["ultimate_bound"]["ellipsoid"], doc["fixed_point_errors"]
+    want = [(b, el["pos"][k], off["pos"][k], f"ed_{k + 1}") for k, b in enumerate(l1.get("pos", []))]
+    n = len(want)
+    for body, bs in enumerate(l1.get("att", [])):
+        want += [(b, el["att"][body][k], off["att"][body][k], f"ed_{n + 3 * body + k + 1}") for k, b in enumerate(bs)]
+    want += [(b, el["est"][k], off["est"][k], f"ee_{k + 1}") for k, b in enumerate(l1.get("est", []))]
+    with open(path[: -len(".json")] + "_rest.csv") as fh:
+        rows = [l.rstrip("\n").split(",") for l in fh if not l.startswith("#")]
+    cols, rows = rows[0], [r for r in rows[1:] if float(r[0]) >= doc["rest_time"]]
+    check(len(rows) > 0, "certificate: the run at rest has no row after rest_time")
+    check(len(trs) == len(want), f"certificate: {len(trs)} rows shown, {len(want)} coordinates in the file")
+    for tr, (b, e, e0, col) in zip(trs, want):
+        sim = max(abs(float(r[cols.index(col)]) - e0) for r in rows)
+        cells = dict(zip(head, tr))
+        check(same_to_4_digits(cells["l1_bound"], b), f"certificate {col} l1 bound: shown {cells['l1_bound']!r}, file {b!r}")
+        check(same_to_4_digits(cells["ellipsoid_bound"], e), f"certificate {col} ellipsoid: shown {cells['ellipsoid_bound']!r}, file {e!r}")
+        check(same_to_4_digits(cells["simulated_at_rest"], sim), f"certificate {col} at rest: shown {cells['simulated_at_rest']!r}, from the csv {sim!r}")
+        check(same_to_4_digits(cells["simulated / bound"], sim / b), f"certificate {col} ratio: shown {cells['simulated / bound']!r}, {sim / b!r}")
 
 
 def start_browser():
