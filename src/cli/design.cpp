@@ -141,8 +141,9 @@ int run_design(const DesignOptions& opt) {
                                std::string(replay.ran ? (replay.passed ? "PASS: " : "FAIL: ") : "") + replay.summary
                          : "none: " + ver.export_error)
             << "\n";
-  std::cout << "\n-> " << dir
-            << "report.md, design.json, requirements.md, requirements.csv, verify.csv, loop.json, certificate.json, export/\n";
+  std::cout << "\n-> " << dir << "report.md, design.json, requirements.md, requirements.csv, verify.csv"
+            << (ver.loop ? ", loop.json" : "") << (ver.certificate ? ", certificate.json" : "") << (ver.code ? ", export/" : "")
+            << "\n";
   if (r.interrupted) {
     std::cout << "interrupted: the best candidate so far is verified and written\n";
     return interrupt_status();

@@ -1,6 +1,7 @@
 #include "io/design_report.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "io/certificate_json.hpp"
@@ -40,8 +41,16 @@ std::vector<std::string> verification_files() {
 
 void write_verification_files(const std::string& dir, const std::string& name, const design::Verification& v,
                               const std::string& version) {
+  // A file this verification does not write is removed (std::filesystem::remove: nothing if
+  // absent), so that DIR never holds an earlier design's margins, certificate or controller beside
+  // this design's report, which says "none" for them.
+  auto drop = [&](const char* file) { std::filesystem::remove(dir + file); };
   if (v.loop) write_loop_json(dir + "loop.json", name, *v.loop, version);
+  else
+    drop("loop.json");
   if (v.certificate) write_certificate_json(dir + "certificate.json", name, *v.certificate, v.omega, version);
+  else
+    drop("certificate.json");
   if (v.code) {
     write_atomically(dir + "export/" + v.code->header_name, [&](std::ostream& o) { o << v.code->header; });
     write_atomically(dir + "export/" + v.code->source_name, [&](std::ostream& o) { o << v.code->source; });
@@ -50,6 +59,9 @@ void write_verification_files(const std::string& dir, const std::string& name, c
     const std::size_t w = v.trace_columns.size();
     for (std::size_t k = 0; k + w <= v.trace.size(); k += w) trace.row(v.trace.data() + k, w);
     trace.commit();
+  } else {
+    for (const char* file : {"export/ofc_controller.h", "export/ofc_controller.c", "export/trace.csv", "export/replay.c"})
+      drop(file);
   }
 }
 

@@ -251,6 +251,30 @@ TEST(DesignCli, DesignsVerifiesAndWritesAScenarioThatMeetsTheBound) {
       << bytes(f.dir / "out" / "report.md");
 }
 
+// A design whose verification writes no margins, certificate or controller (a continuous-time
+// base: `loop`, `certify` and `export` take sampled data only) into a folder that holds an earlier
+// design's: those files are removed, not left beside a report that says "none" for them. Seen
+// failing with the removal taken out of io::write_verification_files: all six stayed.
+TEST(DesignCli, AVerificationWithoutMarginsLeavesNoEarlierDesignsFiles) {
+  const DesignFolder f("stale");
+  json base = test::spacecraft_scenario(0.5);
+  base["sampling"]["period"] = 0.0;
+  base.erase("sensor");
+  std::ofstream(f.dir / "base.json") << base.dump(2);
+  json d = minimal_design();
+  d["budget"]["evaluations"] = 1;
+  f.write(d);
+  fs::create_directories(f.dir / "out" / "export");
+  const char* earlier[] = {"loop.json",        "certificate.json", "export/ofc_controller.c", "export/ofc_controller.h",
+                           "export/trace.csv", "export/replay.c"};
+  for (const char* name : earlier) std::ofstream(f.dir / "out" / name) << "an earlier design's\n";
+  const test::Process p = test::run_ofc_in(f.dir.string(), "design design.json --out out -j 2");
+  EXPECT_TRUE(p.status == 0 || p.status == 1) << p.output;  // a verdict either way, not an error
+  EXPECT_TRUE(fs::exists(f.dir / "out" / "report.md"));
+  for (const char* name : earlier) EXPECT_FALSE(fs::exists(f.dir / "out" / name)) << name << "\n" << p.output;
+  EXPECT_EQ(p.output.find("loop.json"), std::string::npos) << p.output;  // not named among the files written
+}
+
 // The joint-space Panda (its robot file named relative to the base scenario): a design's
 // design.json in another folder still finds the robot (the path is re-anchored), and the
 // requirement kinds run on an arm (7 torque limits, the linearised delay margin). Broken on
