@@ -54,7 +54,9 @@ py::dict sweep(py::handle arg, int jobs, const std::optional<std::string>& shard
                const py::object& base_dir, const py::object& progress_cb) {
   const Document d = document_of(arg, base_dir);
   const int threads = jobs_of(jobs);
-  const auto [k, n] = shard ? shard_of(*shard) : std::pair<int, int>{0, 0};
+  // Not a structured binding: the lambdas below capture k and n, which clang 14 cannot do with one.
+  const std::pair<int, int> part = shard ? shard_of(*shard) : std::pair<int, int>{0, 0};
+  const int k = part.first, n = part.second;
   Progress progress(progress_cb);
   const campaign::SweepSpec spec =
       without_gil(d.file, [&] { return d.from_dict() ? io::parse_sweep(d.text, d.file) : io::load_sweep(d.path); });
