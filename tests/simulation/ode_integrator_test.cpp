@@ -1,4 +1,5 @@
 #include "simulation/ode_integrator.hpp"
+#include "support/integrator_methods.hpp"
 
 #include <arkode/arkode_butcher_erk.h>
 #include <gtest/gtest.h>
@@ -12,13 +13,6 @@
 
 namespace ofc::simulation {
 namespace {
-
-struct Case {
-  Method method;
-  const char* name;
-};
-constexpr Case kCases[] = {
-    {Method::cvode_adams, "cvode_adams"}, {Method::cvode_bdf, "cvode_bdf"}, {Method::arkode_erk, "arkode_erk"}};
 
 // The user data of every RHS below: counts calls, records the latest t evaluated, holds an input.
 struct Probe {
@@ -82,7 +76,7 @@ std::array<double, 2> solve(OdeIntegrator& ode, double t_end, double t0 = 0.0, c
 double bound(const IntegratorOptions& o) { return 100.0 * (o.rtol * 2.0 + o.atol); }
 
 TEST(OdeIntegrator, MatchesTheDampedOscillatorClosedForm) {
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     auto error = [&c](double rtol, double atol) {
       const IntegratorOptions o{.method = c.method, .rtol = rtol, .atol = atol};
@@ -97,7 +91,7 @@ TEST(OdeIntegrator, MatchesTheDampedOscillatorClosedForm) {
 }
 
 TEST(OdeIntegrator, SplittingAnAdvanceAgreesAndStopsExactly) {
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     const IntegratorOptions o{.method = c.method};
     Probe p1, p2;
@@ -119,7 +113,7 @@ TEST(OdeIntegrator, SplittingAnAdvanceAgreesAndStopsExactly) {
 
 TEST(OdeIntegrator, ResetRestartsExactlyLikeAFreshIntegrator) {
   const double y1[2] = {-0.3, 0.7};
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     Probe p1, p2;
     OdeIntegrator used(2, oscillator, &p1, {.method = c.method}), fresh(2, oscillator, &p2, {.method = c.method});
@@ -147,7 +141,7 @@ TEST(OdeIntegrator, ZeroOrderHoldLoopWithResetsMatchesTheExactSolution) {
   // y' = -y + u_k on [kT, (k+1)T): y_{k+1} = u_k + (y_k - u_k) e^{-T}, exactly. The map
   // contracts by e^{-T} per sample, so per-segment errors (<~ 10 rtol) do not accumulate.
   const double T = 0.1;
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     const IntegratorOptions o{.method = c.method};
     Probe p;
@@ -166,7 +160,7 @@ TEST(OdeIntegrator, ZeroOrderHoldLoopWithResetsMatchesTheExactSolution) {
 }
 
 TEST(OdeIntegrator, StatsAccumulateAcrossResetsAndMovesAndCountEveryRhsCall) {
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     Probe p;
     OdeIntegrator first(2, oscillator, &p, {.method = c.method});
@@ -248,7 +242,7 @@ TEST(OdeIntegrator, NamedErkTablesAreToleranceProportionalAndAreTheOnesUsed) {
 
 TEST(OdeIntegrator, RethrowsTheRhsExceptionUnchanged) {
   const double y0 = 1.0;
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     Probe p;
     OdeIntegrator ode(1, throws_boom, &p, {.method = c.method});
@@ -278,7 +272,7 @@ TEST(OdeIntegrator, BlowUpAndNanBecomeIntegrationErrorsNearTheSingularity) {
   // reached when SUNDIALS gives up is very close to 1 (an explicit RK step may land just past the
   // pole, hence two-sided). max_steps = 20000 only shortens the final creep (500000 takes seconds).
   const double y0 = 1.0;
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     for (RhsFn f : {riccati, nan_after_one}) {
       SCOPED_TRACE(std::string(c.name) + (f == riccati ? " riccati" : " nan"));
       OdeIntegrator ode(1, f, nullptr, {.method = c.method, .max_steps = 20000});
@@ -302,7 +296,7 @@ TEST(OdeIntegrator, BlowUpAndNanBecomeIntegrationErrorsNearTheSingularity) {
 }
 
 TEST(OdeIntegrator, HonoursMaxStepsAndMaxStep) {
-  for (const Case& c : kCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     Probe p;
     // 100 time units at rtol 1e-8 take well over SUNDIALS' default of 500 steps (measured

@@ -8,16 +8,10 @@
 #include <cmath>
 
 #include "simulation/ode_integrator.hpp"
+#include "support/integrator_methods.hpp"
 
 namespace ofc::simulation {
 namespace {
-
-struct RestartCase {
-  Method method;
-  const char* name;
-};
-constexpr RestartCase kRestartCases[] = {
-    {Method::cvode_adams, "cvode_adams"}, {Method::cvode_bdf, "cvode_bdf"}, {Method::arkode_erk, "arkode_erk"}};
 
 // y0' = -a y0 + u0;  y1' = w y2,  y2' = -w y1 + u1, the input u held over each period.
 constexpr double kA = 2.0, kW = 10.0, kT = 0.05;
@@ -84,7 +78,7 @@ TEST(RestartStep, ZeroOrderHoldLoopMatchesItsExactDiscretisation) {
   // sqrt(det) = 0.87, so errors add up to at most ~1/(1 - 0.87) ~ 8 samples' worth (a factor 2
   // more for the non-normal transient): 200 (rtol |y|max + atol) in all. SUNDIALS' default
   // rtol 1e-4 in place of ours would miss it by orders of magnitude.
-  for (const RestartCase& c : kRestartCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     for (double rtol : {1e-6, 1e-8, 1e-10}) {
       const IntegratorOptions o{.method = c.method, .rtol = rtol, .atol = rtol * 1e-2};
@@ -105,7 +99,7 @@ TEST(RestartStep, ZeroOrderHoldLoopMatchesItsExactDiscretisation) {
 }
 
 TEST(RestartStep, IsZeroWithoutAFinishedIntervalAndOwnedByEachIntegrator) {
-  for (const RestartCase& c : kRestartCases) {
+  for (const test::MethodCase& c : test::kMethodCases) {
     SCOPED_TRACE(c.name);
     const IntegratorOptions o{.method = c.method};
     Held h;
