@@ -11,11 +11,11 @@ has the bounds only.
 Importable: make_figures(json_path) -> [(caption, matplotlib Figure), ...], and
 rest_deviation(json_path) -> per coordinate (name, bound, ellipsoid bound, simulated max or None).
 """
-import argparse
 import csv
 import json
 import os
 
+import figure_files
 import matplotlib
 
 matplotlib.use("Agg")
@@ -88,21 +88,10 @@ def make_figures(json_path):
     return [(caption, fig)]
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("json")
-    ap.add_argument("--out", default=None)
-    a = ap.parse_args()
-    out = a.out or os.path.dirname(os.path.abspath(a.json))
-    os.makedirs(out, exist_ok=True)
-    base = os.path.basename(a.json)[: -len(".json")]
-    for name, b, e, sim in rest_deviation(a.json):
+def print_table(json_path):
+    for name, b, e, sim in rest_deviation(json_path):
         print(f"{name:24s} l1 {b:.4g}  ellipsoid {e:.4g}  simulated at rest {'-' if sim is None else f'{sim:.4g}'}")
-    for k, (caption, fig) in enumerate(make_figures(a.json)):
-        path = os.path.join(out, f"{base}_{k + 1}.png")
-        fig.savefig(path, dpi=100)
-        print(path)
 
 
 if __name__ == "__main__":
-    main()
+    figure_files.main(__doc__.split("\n\n")[0], make_figures, print_table)

@@ -8,12 +8,11 @@ all-channel mu bound. The CSV is read from beside the JSON (<stem>_loop.json -> 
 
 Importable: make_figures(json_path) -> [(caption, matplotlib Figure), ...].
 """
-import argparse
 import csv
 import json
 import math
-import os
 
+import figure_files
 import matplotlib
 
 matplotlib.use("Agg")
@@ -90,19 +89,5 @@ def make_figures(json_path):
     return figs
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("json")
-    ap.add_argument("--out", default=None)
-    a = ap.parse_args()
-    out = a.out or os.path.dirname(os.path.abspath(a.json))
-    os.makedirs(out, exist_ok=True)
-    base = os.path.basename(a.json)[: -len(".json")]
-    for k, (caption, fig) in enumerate(make_figures(a.json)):
-        path = os.path.join(out, f"{base}_{k + 1}.png")
-        fig.savefig(path, dpi=100)
-        print(path)
-
-
 if __name__ == "__main__":
-    main()
+    figure_files.main(__doc__.split("\n\n")[0], make_figures)

@@ -32,6 +32,20 @@ scenario::Scenario load_scenario(const Document& d) {
   return d.from_dict() ? io::parse_scenario(io::parse_json_text(d.text, d.file), d.file) : io::load_scenario(d.path);
 }
 
+/// The CLI's exit 1 ("the run failed") as a result: the scenario and the reason in `status`;
+/// otherwise the command's JSON text as a dict with `status` "ok".
+py::dict with_status(const std::string& scenario, const std::string& failed, const std::string& text) {
+  if (!failed.empty()) {
+    py::dict out;
+    out["scenario"] = scenario;
+    out["status"] = failed;
+    return out;
+  }
+  py::dict out = from_json(text);
+  out["status"] = "ok";
+  return out;
+}
+
 /// `ofc certify` (src/cli/certify.cpp): the certificate, and Theorem 1's Omega_rho beside it.
 py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py::object& base_dir) {
   const Document d = document_of(arg, base_dir);
@@ -62,15 +76,7 @@ py::dict certify(py::handle arg, double noise_sigmas, bool linear_only, const py
     }
     return io::certificate_json_text(sc.name, c, omega, version_string());
   });
-  if (!failed.empty()) {
-    py::dict out;
-    out["scenario"] = sc.name;
-    out["status"] = failed;
-    return out;
-  }
-  py::dict out = from_json(text);
-  out["status"] = "ok";
-  return out;
+  return with_status(sc.name, failed, text);
 }
 
 /// `ofc loop` (src/cli/loop.cpp): the margins' JSON, with the frequency responses as columns.
@@ -102,15 +108,8 @@ py::dict loop(py::handle arg, double skew, int points, const py::object& base_di
       return {};
     }
   });
-  if (!failed.empty()) {
-    py::dict out;
-    out["scenario"] = sc.name;
-    out["status"] = failed;
-    return out;
-  }
-  py::dict out = from_json(text);
-  out["status"] = "ok";
-  out["responses"] = columns_of_doubles(names, rows);
+  py::dict out = with_status(sc.name, failed, text);
+  if (failed.empty()) out["responses"] = columns_of_doubles(names, rows);
   return out;
 }
 
