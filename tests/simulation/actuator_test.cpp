@@ -199,7 +199,7 @@ json actuator_config(const std::string& name) {
 
 /// chatter_applied and saturated recomputed from a run's commanded columns (PREFIX_1..PREFIX_p,
 /// one row per sample): c_k = clamp(clamp(u_k, -L, L), c_k-1 - r T, c_k-1 + r T), c_-1 = 0,
-/// as SPEC section 8 / docs/reference/scenario.md say, with no delay anywhere.
+/// as docs/reference/scenario.md says, with no delay anywhere.
 std::pair<double, double> actuator_hand_applied(const ofc::simulation::RunResult& r, const std::string& prefix, int p, double L,
                                                 double rate, double T) {
   std::vector<std::size_t> cols;
